@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(mgcd VERSION 0.1.0 DESCRIPTION "Multigrid contact detection and a threaded DEM packing simulator" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MGCD_WERROR "Treat warnings as errors" OFF)
+set(MGCD_SANITIZE "" CACHE STRING "Sanitizers: address,undefined | thread | empty")
+option(MGCD_VALIDATE "Compile the expensive validate() checks into the detectors" OFF)
+set(MGCD_PARALLEL "tbb" CACHE STRING "Parallel backend of core/parallel.hpp: tbb | serial")
+set_property(CACHE MGCD_PARALLEL PROPERTY STRINGS tbb serial)
+option(MGCD_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(MGCD_BUILD_APPS "Build the command-line programs" ON)
+option(MGCD_CORE_ONLY "Build only mgcd::core (and its tests): no VTK/spdlog needed" OFF)
+
+# Flags every mgcd target gets (not exported to consumers).
+add_library(mgcd_warnings INTERFACE)
+target_compile_options(mgcd_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MGCD_WERROR}>:-Werror>)
+# Deterministic floating point: no fused multiply-add contraction, so results do not depend on
+# how the compiler schedules a loop (Box2D does the same).
+add_library(mgcd_fp INTERFACE)
+target_compile_options(mgcd_fp INTERFACE -ffp-contract=off)
+if(MGCD_SANITIZE)
+  add_compile_options(-fsanitize=${MGCD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${MGCD_SANITIZE})
+endif()
+install(TARGETS mgcd_warnings mgcd_fp EXPORT mgcdTargets)
+
+include(GNUInstallDirs)
+find_package(Threads REQUIRED)
+if(MGCD_PARALLEL STREQUAL "tbb")
+  find_package(TBB CONFIG REQUIRED)
+endif()
+
+add_subdirectory(core)
+if(NOT MGCD_CORE_ONLY)
+  add_subdirectory(dem)
+  add_subdirectory(io)
+  if(MGCD_BUILD_APPS)
+    add_subdirectory(apps)
+  endif()
+endif()
+
+if(MGCD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Install + export so a downstream project can find_package(mgcd) and link mgcd::core.
+include(CMakePackageConfigHelpers)
+install(EXPORT mgcdTargets NAMESPACE mgcd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgcd)
+configure_package_config_file(cmake/mgcdConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mgcdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgcd)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mgcdConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mgcdConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mgcdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mgcd)

@@ -1,0 +1,40 @@
+# mgcd::core — contact detection: geometry, domains, grid levels, cells, detectors, pair lists.
+# Knows no particles and no files.
+add_library(mgcd_core
+  src/brute_force.cpp
+  src/detector.cpp
+  src/level_plan.cpp
+  src/multigrid.cpp
+  src/multilevel_boxing.cpp
+  src/parallel.cpp
+  src/single_grid.cpp
+  src/validate.cpp
+  src/workloads.cpp
+  src/grid/cell_grid.cpp
+  src/grid/cell_hash.cpp
+  src/grid/grid_geometry.cpp
+  src/grid/level_scans.cpp
+  src/grid/levels.cpp
+  src/grid/pair_sink.cpp
+)
+add_library(mgcd::core ALIAS mgcd_core)
+set_target_properties(mgcd_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mgcd_core)
+target_include_directories(mgcd_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(mgcd_core PUBLIC cxx_std_20)
+find_package(fmt CONFIG REQUIRED)
+target_link_libraries(mgcd_core PRIVATE mgcd_warnings mgcd_fp fmt::fmt PUBLIC Threads::Threads)
+if(MGCD_PARALLEL STREQUAL "tbb")
+  target_link_libraries(mgcd_core PUBLIC TBB::tbb)
+  target_compile_definitions(mgcd_core PUBLIC MGCD_PARALLEL_TBB=1)
+else()
+  target_compile_definitions(mgcd_core PUBLIC MGCD_PARALLEL_TBB=0)
+endif()
+if(MGCD_VALIDATE)
+  target_compile_definitions(mgcd_core PUBLIC MGCD_VALIDATE=1)
+endif()
+
+install(TARGETS mgcd_core EXPORT mgcdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/mgcd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,122 @@
+#pragma once
+/// The one interface every contact detector implements, and the statistics it reports.
+///
+/// Threading contract: a Detector object is used by one caller at a time (it owns reusable
+/// scratch buffers). A call runs in parallel on the caller's oneTBB arena, so the thread count is
+/// whatever the caller set (see mgcd::ThreadLimit in parallel.hpp). The output does not depend on
+/// the thread count: it is the set of overlapping pairs sorted by (i, j).
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mgcd/core/domain.hpp"
+#include "mgcd/core/geometry.hpp"
+#include "mgcd/core/pair.hpp"
+#include "mgcd/core/status.hpp"
+
+namespace mgcd {
+
+/// What one grid level of a call did. For single-level methods there is one entry.
+struct LevelStats {
+  double cell_size = 0.0;          ///< Requested cell edge (largest native box side, with margin).
+  Vec3 cell_edge{0.0, 0.0, 0.0};   ///< Actual cell edge per axis (periodic axes divide the period).
+  std::size_t native = 0;          ///< Objects whose own level this is.
+  std::size_t target = 0;          ///< Objects tested against this level's natives (incl. native).
+  std::size_t native_cells = 0;    ///< Non-empty cells holding native objects.
+  std::size_t target_cells = 0;    ///< Non-empty cells holding finer target objects.
+  std::size_t entries = 0;         ///< Cell entries stored (boxing: big objects are many entries).
+  std::size_t pairs = 0;           ///< Overlapping pairs found on this level.
+};
+
+/// Wall seconds per phase of one call.
+struct PhaseSeconds {
+  double validate = 0.0;  ///< Input checks, sizes.
+  double bin = 0.0;       ///< Cell keys, sort, CSR build.
+  double scan = 0.0;      ///< Pair tests over the stencils.
+  double merge = 0.0;     ///< Concatenating per-worker buffers and sorting the pairs.
+  double total = 0.0;
+};
+
+struct DetectStats {
+  std::string method;
+  std::size_t n = 0;
+  std::size_t pairs = 0;
+  std::size_t candidates = 0;      ///< Box-box tests done (the work the grid could not avoid).
+  std::vector<LevelStats> levels;
+  PhaseSeconds seconds;
+  /// Bytes held by the detector's scratch buffers after the call (capacity, counted), plus the
+  /// output's capacity. Monotone over the detector's lifetime: buffers are reused, not freed.
+  std::size_t peak_bytes = 0;
+};
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+
+  /// Short method name as the CLI spells it ("mgcd", "nbs", ...).
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+
+  /// Finds every pair of overlapping boxes. `out` is replaced by the pairs sorted by (i, j),
+  /// i < j, each once, with the minimum-image shift on periodic axes. On a bad input it returns
+  /// the error (naming the first bad box) and leaves `out` empty.
+  [[nodiscard]] virtual Status detect(std::span<const Aabb> boxes, const Domain& domain,
+                                      PairList& out) = 0;
+
+  /// Statistics of the last successful call.
+  [[nodiscard]] const DetectStats& stats() const noexcept { return stats_; }
+
+ protected:
+  DetectStats stats_;
+};
+
+/// Detector choice, as the CLI names them.
+enum class Method {
+  kMultigrid,              ///< "mgcd": the paper's MGCD, every smaller object re-binned per level.
+  kMultigridSingleInsert,  ///< "mgcd-single-insert": each object binned once (HGrid-style queries).
+  kSingleGrid,             ///< "nbs": one grid, cell = largest object.
+  kMultilevelBoxing,       ///< "boxing": Iwai et al.; big objects registered in the fine cells.
+  kBruteForce,             ///< "brute": O(N^2) oracle.
+};
+
+[[nodiscard]] std::string_view method_name(Method m) noexcept;
+/// Parses a CLI method name; returns false when the name is unknown.
+[[nodiscard]] bool parse_method(std::string_view name, Method& out) noexcept;
+
+/// How the level plan is made (Multigrid, MultilevelBoxing).
+struct LevelPlanOptions {
+  /// Geometric spacing of the level thresholds when automatic: C^{m+1} = C^m / ratio (> 1).
+  /// Levels that end up without native objects are dropped, so a bimodal input gets exactly
+  /// the paper's two levels C_b = W_b, C_s = W_s.
+  double ratio = 2.0;
+  /// Explicit level thresholds, strictly decreasing and positive: object i belongs to the first
+  /// level m with s_i >= sizes[m] (level 0 takes everything >= sizes[0]; the last level takes
+  /// the rest). Empty: automatic.
+  std::vector<double> thresholds;
+};
+
+/// Cell storage of one grid level.
+enum class CellStorage {
+  kSorted,  ///< NBS-style: keys radix-sorted into CSR, neighbours found by monotone cursors.
+  kHash,    ///< Hash map of non-empty cells (open addressing), one lookup per neighbour cell.
+};
+
+struct DetectorOptions {
+  LevelPlanOptions plan;
+  CellStorage storage = CellStorage::kSorted;
+  /// Multigrid only: run the levels as concurrent tasks. Keeps every level's grid alive at once
+  /// (memory grows with the level count); the default keeps one level alive at a time.
+  bool concurrent_levels = false;
+  /// MultilevelBoxing only: refuse (kResourceLimit) a level whose big objects would take more
+  /// cell registrations than this (16 bytes each, twice for the sort).
+  std::uint64_t boxing_max_entries = std::uint64_t{1} << 28;
+};
+
+[[nodiscard]] std::unique_ptr<Detector> make_detector(Method method,
+                                                      const DetectorOptions& options = {});
+
+}  // namespace mgcd

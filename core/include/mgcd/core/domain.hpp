@@ -1,0 +1,28 @@
+#pragma once
+/// The space the boxes live in: bounds, and per axis open or periodic.
+
+#include <array>
+
+#include "mgcd/core/geometry.hpp"
+
+namespace mgcd {
+
+/// On a periodic axis k the space is the circle [lo[k], hi[k]) of period hi[k] - lo[k]: a box is
+/// equal to its copies shifted by whole periods, and a pair overlaps when its minimum images do.
+/// Box centres may lie outside [lo, hi) on a periodic axis (they are wrapped), as long as the
+/// resulting image shift fits in an int8 (|shift| <= 127 periods).
+/// On an open axis the bounds are informational only: boxes may lie anywhere.
+struct Domain {
+  Vec3 lo{0.0, 0.0, 0.0};
+  Vec3 hi{0.0, 0.0, 0.0};
+  std::array<bool, 3> periodic{false, false, false};
+
+  [[nodiscard]] double period(int axis) const noexcept { return hi[axis] - lo[axis]; }
+  [[nodiscard]] bool any_periodic() const noexcept {
+    return periodic[0] || periodic[1] || periodic[2];
+  }
+  /// A domain with every axis open: the bounds do not matter.
+  [[nodiscard]] static Domain open() noexcept { return Domain{}; }
+};
+
+}  // namespace mgcd

@@ -1,0 +1,199 @@
+#pragma once
+/// The project's one parallel layer (STYLE habit 5). Nothing else includes oneTBB: every
+/// parallel loop, reduction, task group and per-worker buffer of core, dem, io and the apps goes
+/// through here, so a serial reference build is one CMake switch (-DMGCD_PARALLEL=serial).
+///
+/// Determinism: parallel_for with a grain splits [begin, end) the same way for any thread count
+/// (simple partitioning: halving until a piece is at most `grain` long), and reduce() joins the
+/// pieces in a fixed tree, so a floating-point sum does not depend on the number of threads.
+
+#include <cstddef>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#if MGCD_PARALLEL_TBB
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_invoke.h>
+#include <oneapi/tbb/parallel_reduce.h>
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
+#endif
+
+namespace mgcd::par {
+
+/// Caps the number of threads every parallel call in this process may use while it lives
+/// (oneTBB global_control). n <= 0 means "all hardware threads".
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int n);
+  ~ThreadLimit();
+  ThreadLimit(const ThreadLimit&) = delete;
+  ThreadLimit& operator=(const ThreadLimit&) = delete;
+
+ private:
+#if MGCD_PARALLEL_TBB
+  oneapi::tbb::global_control control_;
+#endif
+};
+
+/// Threads the next parallel call may use (1 in the serial build).
+[[nodiscard]] int max_threads() noexcept;
+/// Hardware threads of this machine.
+[[nodiscard]] int hardware_threads() noexcept;
+/// True in the serial build (-DMGCD_PARALLEL=serial).
+[[nodiscard]] bool serial_backend() noexcept;
+
+/// Calls f(b, e) on pieces [b, e) that cover [begin, end). Pieces are at most `grain` long and
+/// their boundaries depend only on (begin, end, grain), never on the thread count.
+template <class F>
+void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) {
+  if (end <= begin) return;
+  if (grain == 0) grain = 1;
+#if MGCD_PARALLEL_TBB
+  oneapi::tbb::parallel_for(
+      oneapi::tbb::blocked_range<std::size_t>(begin, end, grain),
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); },
+      oneapi::tbb::simple_partitioner{});
+#else
+  // Same pieces as the simple partitioner would make, run in order.
+  struct Splitter {
+    std::size_t grain;
+    F& fn;
+    void run(std::size_t b, std::size_t e) {
+      if (e - b > grain) {
+        const std::size_t m = b + (e - b) / 2;
+        run(b, m);
+        run(m, e);
+      } else {
+        fn(b, e);
+      }
+    }
+  } s{grain, f};
+  s.run(begin, end);
+#endif
+}
+
+/// Deterministic reduction: body(b, e, acc) -> acc over pieces as in parallel_for, joined by
+/// join(left, right) in a fixed tree. The result is bitwise the same for any thread count.
+template <class T, class Body, class Join>
+[[nodiscard]] T reduce(std::size_t begin, std::size_t end, std::size_t grain, T identity,
+                       Body&& body, Join&& join) {
+  if (end <= begin) return identity;
+  if (grain == 0) grain = 1;
+#if MGCD_PARALLEL_TBB
+  return oneapi::tbb::parallel_deterministic_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(begin, end, grain), identity,
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, T acc) {
+        return body(r.begin(), r.end(), std::move(acc));
+      },
+      join, oneapi::tbb::simple_partitioner{});
+#else
+  struct Splitter {
+    std::size_t grain;
+    const T& id;
+    Body& b;
+    Join& j;
+    T run(std::size_t lo, std::size_t hi) {
+      if (hi - lo > grain) {
+        const std::size_t m = lo + (hi - lo) / 2;
+        T left = run(lo, m);
+        T right = run(m, hi);
+        return j(std::move(left), std::move(right));
+      }
+      return b(lo, hi, T(id));
+    }
+  } s{grain, identity, body, join};
+  return s.run(begin, end);
+#endif
+}
+
+/// Runs the callables, possibly at the same time, and returns when all are done.
+template <class... F>
+void invoke(F&&... fs) {
+#if MGCD_PARALLEL_TBB
+  oneapi::tbb::parallel_invoke(std::forward<F>(fs)...);
+#else
+  (fs(), ...);
+#endif
+}
+
+/// A group of tasks run concurrently; wait() returns when all are done (and rethrows the first
+/// exception one of them threw).
+class TaskGroup {
+ public:
+  template <class F>
+  void run(F&& f) {
+#if MGCD_PARALLEL_TBB
+    group_.run(std::forward<F>(f));
+#else
+    f();
+#endif
+  }
+  void wait() {
+#if MGCD_PARALLEL_TBB
+    group_.wait();
+#endif
+  }
+
+ private:
+#if MGCD_PARALLEL_TBB
+  oneapi::tbb::task_group group_;
+#endif
+};
+
+/// One T per worker thread, created on first use by that thread and kept across calls (so the
+/// buffers inside are reused). local() must not be held across a parallel call. Iteration order
+/// in for_each is unspecified: callers that need a fixed order sort what they collected.
+template <class T>
+class WorkerLocal {
+ public:
+  T& local() {
+#if MGCD_PARALLEL_TBB
+    return ets_.local();
+#else
+    return one_;
+#endif
+  }
+  template <class F>
+  void for_each(F&& f) {
+#if MGCD_PARALLEL_TBB
+    for (T& t : ets_) f(t);
+#else
+    f(one_);
+#endif
+  }
+  template <class F>
+  void for_each(F&& f) const {
+#if MGCD_PARALLEL_TBB
+    for (const T& t : ets_) f(t);
+#else
+    f(one_);
+#endif
+  }
+
+ private:
+#if MGCD_PARALLEL_TBB
+  oneapi::tbb::enumerable_thread_specific<T> ets_;
+#else
+  T one_;
+#endif
+};
+
+/// Exclusive prefix sum in place over counts; returns the total. Serial: it is memory-bound and
+/// only ever runs over per-block or per-cell counts here.
+template <class T>
+T exclusive_scan(std::vector<T>& v) {
+  T run{};
+  for (auto& x : v) {
+    const T c = x;
+    x = run;
+    run += c;
+  }
+  return run;
+}
+
+}  // namespace mgcd::par

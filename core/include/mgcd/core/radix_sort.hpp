@@ -1,0 +1,96 @@
+#pragma once
+/// Stable LSD radix sort over 64-bit keys, parallel over fixed blocks (par::parallel_for), so
+/// the result — the unique stable order — is the same for any thread count. Used to bin objects
+/// into cells (counting sort of cell keys) and to put pair lists in (i, j) order.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd {
+
+/// Reusable scratch of radix_sort (kept by the caller so that warm calls do not allocate).
+struct RadixScratch {
+  std::vector<std::uint32_t> histogram;
+  [[nodiscard]] std::size_t bytes() const noexcept {
+    return histogram.capacity() * sizeof(std::uint32_t);
+  }
+};
+
+/// Number of bits needed to hold values 0 .. n-1 (at least 1).
+[[nodiscard]] constexpr int bits_for(std::uint64_t n) noexcept {
+  int b = 1;
+  while (b < 64 && (std::uint64_t{1} << b) < n) ++b;
+  return b;
+}
+
+/// Sorts `data` stably by key(x) & (2^key_bits - 1). `tmp` is used as the second buffer (its
+/// contents are lost; it is resized to data.size()).
+template <class T, class KeyFn>
+void radix_sort(std::vector<T>& data, std::vector<T>& tmp, int key_bits, KeyFn key,
+                RadixScratch& scratch) {
+  const std::size_t n = data.size();
+  if (n < 2 || key_bits <= 0) return;
+  if (n <= 64) {  // insertion sort: stable, no buffers
+    for (std::size_t a = 1; a < n; ++a) {
+      T v = data[a];
+      const std::uint64_t kv = key(v);
+      std::size_t b = a;
+      while (b > 0 && key(data[b - 1]) > kv) {
+        data[b] = data[b - 1];
+        --b;
+      }
+      data[b] = v;
+    }
+    return;
+  }
+  constexpr int kDigitBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
+  constexpr std::size_t kBlock = std::size_t{1} << 15;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  tmp.resize(n);
+  scratch.histogram.resize(blocks * kBuckets);
+  std::uint32_t* hist = scratch.histogram.data();
+  T* src = data.data();
+  T* dst = tmp.data();
+  bool in_tmp = false;
+  for (int shift = 0; shift < key_bits; shift += kDigitBits) {
+    const std::uint64_t mask = kBuckets - 1;
+    par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b) {
+        std::uint32_t* h = hist + b * kBuckets;
+        std::fill(h, h + kBuckets, 0u);
+        const std::size_t e = std::min(n, (b + 1) * kBlock);
+        for (std::size_t x = b * kBlock; x < e; ++x) ++h[(key(src[x]) >> shift) & mask];
+      }
+    });
+    // Offsets, digit-major then block: stable. A digit holding every element skips the pass.
+    std::uint32_t run = 0;
+    bool trivial = false;
+    for (std::size_t d = 0; d < kBuckets; ++d) {
+      std::uint32_t digit_total = 0;
+      for (std::size_t b = 0; b < blocks; ++b) {
+        const std::uint32_t c = hist[b * kBuckets + d];
+        hist[b * kBuckets + d] = run;
+        run += c;
+        digit_total += c;
+      }
+      if (digit_total == n) trivial = true;
+    }
+    if (trivial) continue;
+    par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b) {
+        std::uint32_t* h = hist + b * kBuckets;
+        const std::size_t e = std::min(n, (b + 1) * kBlock);
+        for (std::size_t x = b * kBlock; x < e; ++x) dst[h[(key(src[x]) >> shift) & mask]++] = src[x];
+      }
+    });
+    std::swap(src, dst);
+    in_tmp = !in_tmp;
+  }
+  if (in_tmp) data.swap(tmp);
+}
+
+}  // namespace mgcd

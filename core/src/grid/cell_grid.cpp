@@ -1,0 +1,75 @@
+#include "grid/cell_grid.hpp"
+
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::detail {
+
+namespace {
+constexpr std::size_t kGrain = 8192;
+constexpr std::size_t kBlock = 32768;
+
+template <class V>
+std::size_t cap_bytes(const V& v) {
+  return v.capacity() * sizeof(typename V::value_type);
+}
+}  // namespace
+
+void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
+                     const std::uint32_t* ids, std::size_t count) {
+  items_.resize(count);
+  par::parallel_for(0, count, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
+      Item& it = items_[k];
+      it.id = i;
+      it.key = member_key(g, boxes[i], it.wrap);
+    }
+  });
+  radix_sort(items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
+
+  const bool periodic = g.ax[0].periodic || g.ax[1].periodic || g.ax[2].periodic;
+  box.resize(count);
+  id.resize(count);
+  wrap.resize(periodic ? count : 0);
+  const std::size_t blocks = (count + kBlock - 1) / kBlock;
+  block_heads_.assign(blocks + 1, 0);
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t e = std::min(count, (b + 1) * kBlock);
+      std::uint32_t heads = 0;
+      for (std::size_t s = b * kBlock; s < e; ++s) {
+        const Item& it = items_[s];
+        id[s] = it.id;
+        box[s] = boxes[it.id];
+        if (periodic) wrap[s] = it.wrap;
+        heads += (s == 0 || items_[s - 1].key != it.key) ? 1u : 0u;
+      }
+      block_heads_[b] = heads;
+    }
+  });
+  const std::uint32_t cells = par::exclusive_scan(block_heads_);
+  cell_key.resize(cells);
+  cell_start.resize(static_cast<std::size_t>(cells) + 1);
+  cell_start[cells] = static_cast<std::uint32_t>(count);
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t e = std::min(count, (b + 1) * kBlock);
+      std::uint32_t c = block_heads_[b];
+      for (std::size_t s = b * kBlock; s < e; ++s) {
+        if (s == 0 || items_[s - 1].key != items_[s].key) {
+          cell_key[c] = items_[s].key;
+          cell_start[c] = static_cast<std::uint32_t>(s);
+          ++c;
+        }
+      }
+    }
+  });
+}
+
+std::size_t CellGrid::bytes() const noexcept {
+  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(box) + cap_bytes(id) +
+         cap_bytes(wrap) + cap_bytes(items_) + cap_bytes(items_tmp_) + cap_bytes(block_heads_) +
+         radix_.bytes();
+}
+
+}  // namespace mgcd::detail

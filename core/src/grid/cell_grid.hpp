@@ -1,0 +1,61 @@
+#pragma once
+// The cells of one object set on one grid level, NBS-style: objects radix-sorted by cell key,
+// non-empty cells in CSR (key, start). Boxes are copied into cell order so a cell's objects sit
+// side by side for the pair tests. Buffers are kept between builds (no allocation when warm).
+// Internal to mgcd::core.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "grid/grid_geometry.hpp"
+#include "mgcd/core/geometry.hpp"
+#include "mgcd/core/radix_sort.hpp"
+
+namespace mgcd::detail {
+
+struct CellGrid {
+  // CSR over the non-empty cells, in increasing key order.
+  std::vector<std::uint64_t> cell_key;
+  std::vector<std::uint32_t> cell_start;  // size cells() + 1
+  // Per slot (object in cell order).
+  std::vector<Aabb> box;
+  std::vector<std::uint32_t> id;
+  std::vector<std::array<std::int8_t, 4>> wrap;  // periodic wrap of each centre (periodic only)
+
+  // Builds the cells of `count` objects: ids[k] if ids is not null, else k.
+  void build(const GridGeometry& g, std::span<const Aabb> boxes, const std::uint32_t* ids,
+             std::size_t count);
+
+  [[nodiscard]] std::size_t cells() const noexcept { return cell_key.size(); }
+  [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
+  [[nodiscard]] std::size_t bytes() const noexcept;
+
+ private:
+  struct Item {
+    std::uint64_t key;
+    std::uint32_t id;
+    std::array<std::int8_t, 4> wrap;
+  };
+  static_assert(sizeof(Item) == 16);
+  std::vector<Item> items_, items_tmp_;
+  std::vector<std::uint32_t> block_heads_;
+  RadixScratch radix_;
+};
+
+// Cell of a member box (clamped) and its wrap, per axis.
+inline std::uint64_t member_key(const GridGeometry& g, const Aabb& b,
+                                std::array<std::int8_t, 4>& wrap) noexcept {
+  std::int64_t c[3];
+  for (int k = 0; k < 3; ++k) {
+    int w = 0;
+    const double xw = g.wrapped(k, center(b, k), w);
+    wrap[k] = static_cast<std::int8_t>(w);
+    c[k] = g.member_coord(k, xw);
+  }
+  wrap[3] = 0;
+  return g.key(c[0], c[1], c[2]);
+}
+
+}  // namespace mgcd::detail

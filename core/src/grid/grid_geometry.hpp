@@ -1,0 +1,109 @@
+#pragma once
+// One grid level's geometry: cell edges, counts and keys, and how a box centre maps to a cell.
+// Internal to mgcd::core.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "mgcd/core/domain.hpp"
+#include "mgcd/core/geometry.hpp"
+
+namespace mgcd::detail {
+
+struct AxisCells {
+  std::int64_t n = 1;       // cells along the axis
+  double origin = 0.0;      // lower face of cell 0
+  double edge = 1.0;        // cell edge
+  double inv_edge = 1.0;
+  double period = 0.0;      // > 0 on periodic axes
+  bool periodic = false;
+};
+
+// Integer floor division and modulo for a possibly negative cell coordinate.
+[[nodiscard]] inline std::int64_t floor_div(std::int64_t a, std::int64_t n) noexcept {
+  const std::int64_t q = a / n;
+  return (a % n != 0 && (a < 0) != (n < 0)) ? q - 1 : q;
+}
+
+struct GridGeometry {
+  std::array<AxisCells, 3> ax{};
+  double cell_size = 0.0;   // requested edge (the largest native side, with margin)
+  int key_bits = 1;         // bits of the largest key
+
+  [[nodiscard]] std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const noexcept {
+    return (static_cast<std::uint64_t>(x) * static_cast<std::uint64_t>(ax[1].n) +
+            static_cast<std::uint64_t>(y)) *
+               static_cast<std::uint64_t>(ax[2].n) +
+           static_cast<std::uint64_t>(z);
+  }
+  void decode(std::uint64_t k, std::int64_t& x, std::int64_t& y, std::int64_t& z) const noexcept {
+    const auto nz = static_cast<std::uint64_t>(ax[2].n);
+    const auto ny = static_cast<std::uint64_t>(ax[1].n);
+    const std::uint64_t col = k / nz;
+    z = static_cast<std::int64_t>(k - col * nz);
+    const std::uint64_t row = col / ny;
+    y = static_cast<std::int64_t>(col - row * ny);
+    x = static_cast<std::int64_t>(row);
+  }
+  [[nodiscard]] Vec3 edges() const noexcept { return {ax[0].edge, ax[1].edge, ax[2].edge}; }
+
+  // Position relative to the grid in the wrapped frame: on a periodic axis the centre is moved
+  // by whole periods into [origin, origin + period); `wrap` receives the number of periods.
+  [[nodiscard]] double wrapped(int k, double x, int& wrap) const noexcept {
+    const AxisCells& a = ax[k];
+    if (!a.periodic) {
+      wrap = 0;
+      return x;
+    }
+    const double w = std::floor((x - a.origin) / a.period);
+    wrap = static_cast<int>(w);
+    return x - w * a.period;
+  }
+  // Cell coordinate of a wrapped position, not clamped (may lie outside [0, n)).
+  [[nodiscard]] std::int64_t coord(int k, double xw) const noexcept {
+    const double c = std::floor((xw - ax[k].origin) * ax[k].inv_edge);
+    // Far outside the grid: saturate (callers only compare against [-1, n]).
+    if (c < -2.0) return -2;
+    if (c > static_cast<double>(ax[k].n) + 1.0) return ax[k].n + 1;
+    return static_cast<std::int64_t>(c);
+  }
+  // Cell coordinate of a member's wrapped centre, clamped into [0, n) against rounding.
+  [[nodiscard]] std::int64_t member_coord(int k, double xw) const noexcept {
+    const std::int64_t c = coord(k, xw);
+    return c < 0 ? 0 : (c >= ax[k].n ? ax[k].n - 1 : c);
+  }
+};
+
+// Geometry for cells of edge >= cell over centres in [cmin, cmax] (open axes; periodic axes
+// use the domain). The edge is doubled until the key space fits in 62 bits, so a huge sparse
+// domain costs a coarser grid, never memory proportional to the domain.
+[[nodiscard]] GridGeometry make_geometry(double cell, const Vec3& cmin, const Vec3& cmax,
+                                         const Domain& domain);
+
+// Cell edge for a level whose largest native side is s_max: strictly larger than s_max, with a
+// margin that absorbs the rounding of centres and cell coordinates at coordinates up to
+// max_abs; positive even when every native box is a point (extent: of the centres).
+[[nodiscard]] double cell_size_for(double s_max, double max_abs, double extent) noexcept;
+
+// Images of the cell coordinates clo..chi along an axis: the cell each maps to and the periodic
+// shift of that image (in periods). Open axes drop coordinates outside [0, n).
+struct AxisImage {
+  std::int64_t c;
+  int shift;
+  int slot;  // clo + slot == the unwrapped coordinate
+};
+inline int axis_images(const AxisCells& a, std::int64_t clo, std::int64_t chi, AxisImage* out) {
+  int m = 0;
+  for (std::int64_t c = clo; c <= chi; ++c) {
+    if (a.periodic) {
+      const std::int64_t s = floor_div(c, a.n);
+      out[m++] = AxisImage{c - s * a.n, static_cast<int>(s), static_cast<int>(c - clo)};
+    } else if (c >= 0 && c < a.n) {
+      out[m++] = AxisImage{c, 0, static_cast<int>(c - clo)};
+    }
+  }
+  return m;
+}
+
+}  // namespace mgcd::detail

@@ -1,0 +1,137 @@
+#include "grid/levels.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::detail {
+
+namespace {
+
+constexpr std::size_t kGrain = 16384;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct SizeRange {
+  double s_min_pos = kInf, s_max = 0.0, max_abs = 0.0;
+};
+
+struct PerLevel {
+  std::array<LevelInfo, kMaxLevels> lv;
+  int used = 0;
+  PerLevel() {
+    for (auto& l : lv) {
+      l.cmin = {kInf, kInf, kInf};
+      l.cmax = {-kInf, -kInf, -kInf};
+    }
+  }
+};
+
+}  // namespace
+
+std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlanOptions& options,
+                                    bool single_level) {
+  if (!single_level) {
+    if (std::string err = check_level_plan_options(options); !err.empty()) return err;
+  }
+  const std::size_t n = boxes.size();
+  const SizeRange range = par::reduce(
+      std::size_t{0}, n, kGrain, SizeRange{},
+      [&](std::size_t b, std::size_t e, SizeRange r) {
+        for (std::size_t i = b; i < e; ++i) {
+          const double s = longest_side(boxes[i]);
+          if (s > 0.0 && s < r.s_min_pos) r.s_min_pos = s;
+          if (s > r.s_max) r.s_max = s;
+          for (int k = 0; k < 3; ++k)
+            r.max_abs = std::max({r.max_abs, std::fabs(boxes[i].lo[k]), std::fabs(boxes[i].hi[k])});
+        }
+        return r;
+      },
+      [](SizeRange a, const SizeRange& b) {
+        a.s_min_pos = std::min(a.s_min_pos, b.s_min_pos);
+        a.s_max = std::max(a.s_max, b.s_max);
+        a.max_abs = std::max(a.max_abs, b.max_abs);
+        return a;
+      });
+  max_abs_ = range.max_abs;
+  plan_ = single_level ? LevelPlan{} : make_level_plan(range.s_min_pos, range.s_max, options);
+  const int M = plan_.levels();
+
+  level_.resize(n);
+  const PerLevel per = par::reduce(
+      std::size_t{0}, n, kGrain, PerLevel{},
+      [&](std::size_t b, std::size_t e, PerLevel acc) {
+        for (std::size_t i = b; i < e; ++i) {
+          const Aabb& box = boxes[i];
+          const int m = plan_.level_of(longest_side(box));
+          level_[i] = static_cast<std::uint8_t>(m);
+          LevelInfo& l = acc.lv[static_cast<std::size_t>(m)];
+          ++l.count;
+          l.s_max = std::max(l.s_max, longest_side(box));
+          for (int k = 0; k < 3; ++k) {
+            const double c = center(box, k);
+            l.cmin[k] = std::min(l.cmin[k], c);
+            l.cmax[k] = std::max(l.cmax[k], c);
+          }
+        }
+        return acc;
+      },
+      [M](PerLevel a, const PerLevel& b) {
+        for (int m = 0; m < M; ++m) {
+          LevelInfo& x = a.lv[static_cast<std::size_t>(m)];
+          const LevelInfo& y = b.lv[static_cast<std::size_t>(m)];
+          x.count += y.count;
+          x.s_max = std::max(x.s_max, y.s_max);
+          for (int k = 0; k < 3; ++k) {
+            x.cmin[k] = std::min(x.cmin[k], y.cmin[k]);
+            x.cmax[k] = std::max(x.cmax[k], y.cmax[k]);
+          }
+        }
+        return a;
+      });
+  info_.assign(per.lv.begin(), per.lv.begin() + M);
+
+  order_.resize(n);
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) order_[i] = static_cast<std::uint32_t>(i);
+  });
+  if (M > 1)
+    radix_sort(order_, order_tmp_, bits_for(static_cast<std::uint64_t>(M)),
+               [this](std::uint32_t i) { return std::uint64_t{level_[i]}; }, radix_);
+  begin_.assign(static_cast<std::size_t>(M) + 1, 0);
+  for (int m = 0; m < M; ++m)
+    begin_[static_cast<std::size_t>(m) + 1] = begin_[static_cast<std::size_t>(m)] + info_[static_cast<std::size_t>(m)].count;
+
+  suffix_min_.assign(static_cast<std::size_t>(M), Vec3{kInf, kInf, kInf});
+  suffix_max_.assign(static_cast<std::size_t>(M), Vec3{-kInf, -kInf, -kInf});
+  Vec3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+  for (int m = M - 1; m >= 0; --m) {
+    const LevelInfo& l = info_[static_cast<std::size_t>(m)];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], l.cmin[k]);
+      hi[k] = std::max(hi[k], l.cmax[k]);
+    }
+    suffix_min_[static_cast<std::size_t>(m)] = lo;
+    suffix_max_[static_cast<std::size_t>(m)] = hi;
+  }
+  return {};
+}
+
+std::vector<std::size_t> LevelAssignment::pairs_per_level(const PairList& pairs,
+                                                          bool finer_side) const {
+  std::vector<std::size_t> counts(info_.size(), 0);
+  for (const Pair& p : pairs) {
+    const int a = level_[p.i], b = level_[p.j];
+    ++counts[static_cast<std::size_t>(finer_side ? std::max(a, b) : std::min(a, b))];
+  }
+  return counts;
+}
+
+std::size_t LevelAssignment::bytes() const noexcept {
+  return level_.capacity() + (order_.capacity() + order_tmp_.capacity()) * sizeof(std::uint32_t) +
+         radix_.bytes();
+}
+
+}  // namespace mgcd::detail

@@ -1,0 +1,58 @@
+#pragma once
+// Assigns every object its native level and sorts the ids by level, so that a level's natives
+// and its finer targets are contiguous: natives(m) = order[begin[m], begin[m+1]) and the finer
+// targets of m are the suffix from begin[m+1]. Internal to mgcd::core.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mgcd/core/detector.hpp"
+#include "mgcd/core/level_plan.hpp"
+#include "mgcd/core/radix_sort.hpp"
+
+namespace mgcd::detail {
+
+struct LevelInfo {
+  std::size_t count = 0;
+  double s_max = 0.0;  // longest side among the natives
+  Vec3 cmin{0, 0, 0}, cmax{0, 0, 0};  // centre range of the natives
+};
+
+class LevelAssignment {
+ public:
+  // Plans the levels for `boxes` and assigns them (all to one level when single_level).
+  // Returns an error message if the options are bad, else an empty string.
+  std::string assign(std::span<const Aabb> boxes, const LevelPlanOptions& options,
+                     bool single_level = false);
+
+  [[nodiscard]] int levels() const noexcept { return static_cast<int>(info_.size()); }
+  [[nodiscard]] const LevelInfo& info(int m) const { return info_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] const std::uint32_t* order() const noexcept { return order_.data(); }
+  [[nodiscard]] std::size_t begin(int m) const { return begin_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] std::size_t end(int m) const { return begin_[static_cast<std::size_t>(m) + 1]; }
+  [[nodiscard]] std::size_t total() const noexcept { return order_.size(); }
+  // Centre range of every object native to m or finer.
+  [[nodiscard]] Vec3 suffix_cmin(int m) const { return suffix_min_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] Vec3 suffix_cmax(int m) const { return suffix_max_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] double max_abs() const noexcept { return max_abs_; }
+  [[nodiscard]] int level_of_object(std::uint32_t i) const { return level_[i]; }
+  // Pairs per level, a pair counted on the coarser (or, with finer_side, the finer) level of
+  // its two objects: where the detectors find it.
+  [[nodiscard]] std::vector<std::size_t> pairs_per_level(const PairList& pairs,
+                                                         bool finer_side) const;
+  [[nodiscard]] const LevelPlan& plan() const noexcept { return plan_; }
+  [[nodiscard]] std::size_t bytes() const noexcept;
+
+ private:
+  LevelPlan plan_;
+  std::vector<LevelInfo> info_;
+  std::vector<std::uint8_t> level_;
+  std::vector<std::uint32_t> order_, order_tmp_;
+  std::vector<std::size_t> begin_;
+  std::vector<Vec3> suffix_min_, suffix_max_;
+  double max_abs_ = 0.0;
+  RadixScratch radix_;
+};
+
+}  // namespace mgcd::detail

@@ -1,0 +1,28 @@
+#pragma once
+// The one box-box test of the library. Every detector, the brute-force oracle included, calls
+// this with the same expressions, so that touching boxes (closed intervals) are decided the
+// same way bit for bit. Internal to mgcd::core.
+
+#include <array>
+#include <cstdint>
+
+#include "mgcd/core/geometry.hpp"
+
+namespace mgcd::detail {
+
+[[nodiscard]] inline bool overlap_open(const Aabb& a, const Aabb& b) noexcept {
+  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
+         a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
+}
+
+// Does b translated by shift * period overlap a? (period is 0 on open axes, shift 0 there.)
+[[nodiscard]] inline bool overlap_shifted(const Aabb& a, const Aabb& b, const int* shift,
+                                          const double* period) noexcept {
+  for (int k = 0; k < 3; ++k) {
+    const double off = static_cast<double>(shift[k]) * period[k];
+    if (!(a.lo[k] <= b.hi[k] + off && b.lo[k] + off <= a.hi[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace mgcd::detail

@@ -1,0 +1,7 @@
+add_executable(mgcd_core_tests
+  test_parallel.cpp
+  test_radix_sort.cpp
+  test_detectors.cpp
+)
+target_link_libraries(mgcd_core_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
+gtest_discover_tests(mgcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")

@@ -1,0 +1,53 @@
+#include "mgcd/core/radix_sort.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "mgcd/core/workloads.hpp"
+
+namespace mgcd {
+namespace {
+
+struct Item {
+  std::uint64_t key;
+  std::uint32_t tag;
+};
+
+class RadixSortTest : public ::testing::TestWithParam<std::tuple<std::size_t, int>> {};
+
+TEST_P(RadixSortTest, EqualsStableSort) {
+  const auto [n, bits] = GetParam();
+  workloads::Rng rng(n * 31 + static_cast<std::size_t>(bits));
+  std::vector<Item> v(n);
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)), static_cast<std::uint32_t>(i)};
+  std::vector<Item> expect = v;
+  std::stable_sort(expect.begin(), expect.end(),
+                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  std::vector<Item> tmp;
+  RadixScratch scratch;
+  radix_sort(v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+  ASSERT_EQ(v.size(), expect.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(v[i].key, expect[i].key) << i;
+    ASSERT_EQ(v[i].tag, expect[i].tag) << i;  // stability
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTest,
+                         ::testing::Combine(::testing::Values(0, 1, 50, 1000, 100000, 300001),
+                                            ::testing::Values(1, 5, 11, 23, 40, 64)));
+
+TEST(RadixSort, BitsFor) {
+  EXPECT_EQ(bits_for(0), 1);
+  EXPECT_EQ(bits_for(2), 1);
+  EXPECT_EQ(bits_for(3), 2);
+  EXPECT_EQ(bits_for(1024), 10);
+  EXPECT_EQ(bits_for(1025), 11);
+}
+
+}  // namespace
+}  // namespace mgcd
