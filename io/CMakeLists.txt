@@ -1,0 +1,33 @@
+# mgcd::io — files in and out: boxes and pairs as CSV or .npy, atomic writes, the stats JSON of
+# mgcd-detect. (Scenarios, VTK output and checkpoints join it with the DEM.)
+find_package(nlohmann_json 3.2 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+
+add_library(mgcd_io
+  src/atomic_file.cpp
+  src/csv.cpp
+  src/csv_rows.cpp
+  src/detect_report.cpp
+  src/domain_text.cpp
+  src/file_read.cpp
+  src/files.cpp
+  src/npy.cpp
+  src/npy_header.cpp
+  src/pair_order.cpp
+)
+add_library(mgcd::io ALIAS mgcd_io)
+set_target_properties(mgcd_io PROPERTIES EXPORT_NAME io OUTPUT_NAME mgcd_io)
+target_include_directories(mgcd_io
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(mgcd_io PUBLIC cxx_std_20)
+# nlohmann_json is header-only and used only inside detect_report.cpp: wrapping it in
+# BUILD_INTERFACE keeps it out of the exported link interface, so consumers of the installed
+# mgcd::io need not find it.
+target_link_libraries(mgcd_io
+  PUBLIC mgcd::core
+  PRIVATE mgcd_warnings mgcd_fp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+install(TARGETS mgcd_io EXPORT mgcdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/mgcd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
