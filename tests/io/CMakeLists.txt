@@ -1,0 +1,12 @@
+find_package(nlohmann_json 3.2 CONFIG REQUIRED)
+add_executable(mgcd_io_tests
+  test_atomic_file.cpp
+  test_csv.cpp
+  test_detect_report.cpp
+  test_domain_text.cpp
+  test_files.cpp
+  test_npy.cpp
+)
+target_link_libraries(mgcd_io_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+gtest_discover_tests(mgcd_io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "io")
