@@ -23,6 +23,21 @@ int max_threads() noexcept {
   return static_cast<int>(limit) < arena ? static_cast<int>(limit) : arena;
 }
 bool serial_backend() noexcept { return false; }
+#elif MGCD_PARALLEL_THREADS
+namespace detail {
+std::atomic<int>& thread_cap() {
+  static std::atomic<int> cap{0};
+  return cap;
+}
+int effective_threads() {
+  const int cap = thread_cap().load();
+  return cap > 0 ? cap : hardware_threads();
+}
+}  // namespace detail
+ThreadLimit::ThreadLimit(int n) : previous_(detail::thread_cap().exchange(n > 0 ? n : 0)) {}
+ThreadLimit::~ThreadLimit() { detail::thread_cap().store(previous_); }
+int max_threads() noexcept { return detail::effective_threads(); }
+bool serial_backend() noexcept { return false; }
 #else
 ThreadLimit::ThreadLimit(int) {}
 ThreadLimit::~ThreadLimit() = default;

@@ -6,6 +6,9 @@
 /// Determinism: parallel_for with a grain splits [begin, end) the same way for any thread count
 /// (simple partitioning: halving until a piece is at most `grain` long), and reduce() joins the
 /// pieces in a fixed tree, so a floating-point sum does not depend on the number of threads.
+///
+/// Backends (CMake MGCD_PARALLEL): tbb (production), serial (reference runs), threads (plain
+/// std::thread, for ThreadSanitizer, which cannot see inside Debian's uninstrumented libtbb).
 
 #include <cstddef>
 #include <functional>
@@ -21,6 +24,8 @@
 #include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/task_arena.h>
 #include <oneapi/tbb/task_group.h>
+#elif MGCD_PARALLEL_THREADS
+#include "mgcd/core/detail/parallel_threads.hpp"
 #endif
 
 namespace mgcd::par {
@@ -37,6 +42,8 @@ class ThreadLimit {
  private:
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::global_control control_;
+#elif MGCD_PARALLEL_THREADS
+  int previous_;
 #endif
 };
 
@@ -58,6 +65,10 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) 
       oneapi::tbb::blocked_range<std::size_t>(begin, end, grain),
       [&](const oneapi::tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); },
       oneapi::tbb::simple_partitioner{});
+#elif MGCD_PARALLEL_THREADS
+  std::vector<std::pair<std::size_t, std::size_t>> pieces;
+  detail::split_pieces(begin, end, grain, pieces);
+  detail::run_indexed(pieces.size(), [&](std::size_t k) { f(pieces[k].first, pieces[k].second); });
 #else
   // Same pieces as the simple partitioner would make, run in order.
   struct Splitter {
@@ -91,6 +102,31 @@ template <class T, class Body, class Join>
         return body(r.begin(), r.end(), std::move(acc));
       },
       join, oneapi::tbb::simple_partitioner{});
+#elif MGCD_PARALLEL_THREADS
+  std::vector<std::pair<std::size_t, std::size_t>> pieces;
+  detail::split_pieces(begin, end, grain, pieces);
+  std::vector<std::optional<T>> leaves(pieces.size());
+  detail::run_indexed(pieces.size(), [&](std::size_t k) {
+    leaves[k].emplace(body(pieces[k].first, pieces[k].second, T(identity)));
+  });
+  // Join in the tree the splitting made: leaves come out of it left to right.
+  std::size_t next = 0;
+  struct Joiner {
+    std::size_t grain;
+    std::vector<std::optional<T>>& leaves;
+    std::size_t& next;
+    Join& j;
+    T run(std::size_t lo, std::size_t hi) {
+      if (hi - lo > grain) {
+        const std::size_t m = lo + (hi - lo) / 2;
+        T left = run(lo, m);
+        T right = run(m, hi);
+        return j(std::move(left), std::move(right));
+      }
+      return std::move(*leaves[next++]);
+    }
+  } joiner{grain, leaves, next, join};
+  return joiner.run(begin, end);
 #else
   struct Splitter {
     std::size_t grain;
@@ -116,6 +152,10 @@ template <class... F>
 void invoke(F&&... fs) {
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::parallel_invoke(std::forward<F>(fs)...);
+#elif MGCD_PARALLEL_THREADS
+  detail::ThreadGroup g;
+  (g.run(std::forward<F>(fs)), ...);
+  g.wait();
 #else
   (fs(), ...);
 #endif
@@ -127,14 +167,14 @@ class TaskGroup {
  public:
   template <class F>
   void run(F&& f) {
-#if MGCD_PARALLEL_TBB
+#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
     group_.run(std::forward<F>(f));
 #else
     f();
 #endif
   }
   void wait() {
-#if MGCD_PARALLEL_TBB
+#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
     group_.wait();
 #endif
   }
@@ -142,6 +182,8 @@ class TaskGroup {
  private:
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::task_group group_;
+#elif MGCD_PARALLEL_THREADS
+  detail::ThreadGroup group_;
 #endif
 };
 
@@ -152,7 +194,7 @@ template <class T>
 class WorkerLocal {
  public:
   T& local() {
-#if MGCD_PARALLEL_TBB
+#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
     return ets_.local();
 #else
     return one_;
@@ -162,6 +204,8 @@ class WorkerLocal {
   void for_each(F&& f) {
 #if MGCD_PARALLEL_TBB
     for (T& t : ets_) f(t);
+#elif MGCD_PARALLEL_THREADS
+    ets_.for_each(f);
 #else
     f(one_);
 #endif
@@ -170,6 +214,8 @@ class WorkerLocal {
   void for_each(F&& f) const {
 #if MGCD_PARALLEL_TBB
     for (const T& t : ets_) f(t);
+#elif MGCD_PARALLEL_THREADS
+    ets_.for_each(f);
 #else
     f(one_);
 #endif
@@ -178,6 +224,8 @@ class WorkerLocal {
  private:
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::enumerable_thread_specific<T> ets_;
+#elif MGCD_PARALLEL_THREADS
+  detail::ThreadMap<T> ets_;
 #else
   T one_;
 #endif
