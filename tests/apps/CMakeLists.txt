@@ -1,0 +1,20 @@
+# End-to-end tests of the command-line programs: they run the built binaries, whose paths come
+# in as compile definitions, each test in a fresh temporary folder.
+if(NOT TARGET mgcd-detect OR NOT TARGET mgcd-boxes)
+  return()  # apps not built (MGCD_BUILD_APPS=OFF)
+endif()
+find_package(nlohmann_json 3.2 CONFIG REQUIRED)
+add_executable(mgcd_apps_tests
+  test_mgcd_boxes.cpp
+  test_mgcd_detect.cpp
+  test_mgcd_detect_errors.cpp
+)
+target_include_directories(mgcd_apps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
+target_link_libraries(mgcd_apps_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(mgcd_apps_tests PRIVATE
+  MGCD_DETECT_EXE="$<TARGET_FILE:mgcd-detect>"
+  MGCD_BOXES_EXE="$<TARGET_FILE:mgcd-boxes>"
+  MGCD_VERSION="${PROJECT_VERSION}")
+add_dependencies(mgcd_apps_tests mgcd-detect mgcd-boxes)
+gtest_discover_tests(mgcd_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "apps")
