@@ -38,9 +38,7 @@ Status BruteForce::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
   detail::CallTimer timer;
   out.clear();
   if (Status st = validate_input(boxes, domain); !st.ok()) return st;
-  stats_ = DetectStats{};
-  stats_.method = std::string(name());
-  stats_.n = boxes.size();
+  reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();
   impl_->sink.clear();
   const std::size_t n = boxes.size();

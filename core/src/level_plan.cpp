@@ -29,18 +29,24 @@ std::string check_level_plan_options(const LevelPlanOptions& o) {
 
 LevelPlan make_level_plan(double s_min_positive, double s_max, const LevelPlanOptions& o) {
   LevelPlan plan;
+  make_level_plan(s_min_positive, s_max, o, plan);
+  return plan;
+}
+
+void make_level_plan(double s_min_positive, double s_max, const LevelPlanOptions& o,
+                     LevelPlan& plan) {
+  plan.thresholds.clear();
   if (!o.thresholds.empty()) {
-    plan.thresholds = o.thresholds;
-    return plan;
+    plan.thresholds.assign(o.thresholds.begin(), o.thresholds.end());
+    return;
   }
-  if (!(s_max > 0.0) || !(s_min_positive > 0.0)) return plan;  // all points: one level
+  if (!(s_max > 0.0) || !(s_min_positive > 0.0)) return;  // all points: one level
   double t = s_max / o.ratio;
   while (t > s_min_positive && static_cast<int>(plan.thresholds.size()) < kMaxLevels - 1) {
     plan.thresholds.push_back(t);
     t /= o.ratio;
   }
   // The finest level takes every object below the last threshold, zero-size boxes included.
-  return plan;
 }
 
 }  // namespace mgcd

@@ -38,6 +38,8 @@ struct Multigrid::Impl {
   detail::LevelAssignment levels;
   std::vector<LevelWork> work;  // one per level (only work[0] in sequential rebin mode)
   std::vector<LevelStats> level_stats;  // one per level, each written by its own level's task
+  std::vector<int> active;              // levels with natives, coarse to fine
+  std::vector<std::size_t> level_pairs;
   detail::PairSink sink;
 
   void record(int m, const LevelWork& w, bool with_finer) {
@@ -59,9 +61,10 @@ struct Multigrid::Impl {
     const double cell = detail::cell_size_for(info.s_max, levels.max_abs(), max_extent(lo, hi));
     w.geometry = detail::make_geometry(cell, lo, hi, domain);
     const std::uint32_t* order = levels.order();
-    w.native.build(w.geometry, boxes, order + levels.begin(m), info.count);
-    w.finer.build(w.geometry, boxes, order + levels.end(m), levels.total() - levels.end(m));
     const bool hashed = options.storage == CellStorage::kHash;
+    w.native.build(w.geometry, boxes, order + levels.begin(m), info.count, hashed);
+    w.finer.build(w.geometry, boxes, order + levels.end(m), levels.total() - levels.end(m),
+                  hashed);
     if (hashed) {
       w.native_hash.build(w.native.cell_key);
       w.finer_hash.build(w.finer.cell_key);
@@ -80,8 +83,9 @@ struct Multigrid::Impl {
     const double cell =
         detail::cell_size_for(info.s_max, levels.max_abs(), max_extent(info.cmin, info.cmax));
     w.geometry = detail::make_geometry(cell, info.cmin, info.cmax, domain);
-    w.native.build(w.geometry, boxes, levels.order() + levels.begin(m), info.count);
-    if (options.storage == CellStorage::kHash) w.native_hash.build(w.native.cell_key);
+    const bool hashed = options.storage == CellStorage::kHash;
+    w.native.build(w.geometry, boxes, levels.order() + levels.begin(m), info.count, hashed);
+    if (hashed) w.native_hash.build(w.native.cell_key);
     record(m, w, false);
     w.seconds_bin += t.lap();
   }
@@ -105,13 +109,12 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   Impl& im = *impl_;
   if (std::string err = im.levels.assign(boxes, im.options.plan); !err.empty())
     return Status::Error(StatusCode::kInvalidOptions, err);
-  stats_ = DetectStats{};
-  stats_.method = std::string(name());
-  stats_.n = boxes.size();
+  reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();
   im.sink.clear();
   const int M = boxes.empty() ? 0 : im.levels.levels();
-  std::vector<int> active;
+  std::vector<int>& active = im.active;
+  active.clear();
   for (int m = 0; m < M; ++m)
     if (im.levels.info(m).count > 0) active.push_back(m);
 
@@ -161,8 +164,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   stats_.pairs = out.size();
   stats_.seconds.merge = timer.lap();
 
-  const std::vector<std::size_t> per_level =
-      M > 0 ? im.levels.pairs_per_level(out, /*finer_side=*/false) : std::vector<std::size_t>{};
+  if (M > 0) im.levels.pairs_per_level(out, /*finer_side=*/false, im.level_pairs);
+  const std::vector<std::size_t>& per_level = im.level_pairs;
   for (int m : active) {
     LevelStats ls = im.level_stats[static_cast<std::size_t>(m)];
     ls.pairs = per_level[static_cast<std::size_t>(m)];

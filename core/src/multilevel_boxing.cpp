@@ -57,6 +57,7 @@ struct MultilevelBoxing::Impl {
   std::vector<std::uint32_t> entry_start;
   RadixScratch radix;
   detail::PairSink sink;
+  std::vector<std::size_t> level_pairs;
 
   std::size_t bytes() const {
     return levels.bytes() + fine.bytes() + counts.capacity() * 8 +
@@ -141,13 +142,13 @@ struct MultilevelBoxing::Impl {
           for (std::uint32_t s = fine.cell_start[c]; s < fine.cell_start[c + 1]; ++s) {
             ++out.candidates;
             if (periodic) {
-              const auto& w = fine.wrap[s];
+              const auto& w = fine.slot[s].wrap;
               const int sh[3] = {en.shift[0] + w[0], en.shift[1] + w[1], en.shift[2] + w[2]};
-              if (detail::overlap_shifted(fine.box[s], big, sh, period))
-                out.emit(fine.id[s], en.id, sh);
-            } else if (detail::overlap_open(fine.box[s], big)) {
+              if (detail::overlap_shifted(fine.slot[s].box, big, sh, period))
+                out.emit(fine.slot[s].id, en.id, sh);
+            } else if (detail::overlap_open(fine.slot[s].box, big)) {
               static constexpr int zero[3] = {0, 0, 0};
-              out.emit(fine.id[s], en.id, zero);
+              out.emit(fine.slot[s].id, en.id, zero);
             }
           }
         }
@@ -170,9 +171,7 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
   Impl& im = *impl_;
   if (std::string err = im.levels.assign(boxes, im.options.plan); !err.empty())
     return Status::Error(StatusCode::kInvalidOptions, err);
-  stats_ = DetectStats{};
-  stats_.method = std::string(name());
-  stats_.n = boxes.size();
+  reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();
   im.sink.clear();
   const int M = boxes.empty() ? 0 : im.levels.levels();
@@ -185,7 +184,7 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
         {info.cmax[0] - info.cmin[0], info.cmax[1] - info.cmin[1], info.cmax[2] - info.cmin[2]});
     const double cell = detail::cell_size_for(info.s_max, im.levels.max_abs(), extent);
     const detail::GridGeometry g = detail::make_geometry(cell, info.cmin, info.cmax, domain);
-    im.fine.build(g, boxes, im.levels.order() + im.levels.begin(m), info.count);
+    im.fine.build(g, boxes, im.levels.order() + im.levels.begin(m), info.count, true);
     std::uint64_t registered = 0;
     if (!im.register_coarse(g, boxes, im.levels.order(), im.levels.begin(m), registered)) {
       out.clear();
@@ -215,7 +214,8 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
   stats_.pairs = out.size();
   stats_.seconds.merge = timer.lap();
   if (M > 0) {
-    const std::vector<std::size_t> per = im.levels.pairs_per_level(out, /*finer_side=*/true);
+    std::vector<std::size_t>& per = im.level_pairs;
+    im.levels.pairs_per_level(out, /*finer_side=*/true, per);
     std::size_t at = 0;
     for (int m = 0; m < M; ++m)
       if (im.levels.info(m).count > 0) stats_.levels[at++].pairs = per[static_cast<std::size_t>(m)];

@@ -28,9 +28,7 @@ Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
   detail::CallTimer timer;
   out.clear();
   if (Status st = validate_input(boxes, domain); !st.ok()) return st;
-  stats_ = DetectStats{};
-  stats_.method = std::string(name());
-  stats_.n = boxes.size();
+  reset_stats(boxes.size());
   Impl& im = *impl_;
   im.sink.clear();
   if (!boxes.empty()) {
@@ -42,7 +40,7 @@ Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
     const double cell = detail::cell_size_for(info.s_max, im.levels.max_abs(),
                                               std::max({extent[0], extent[1], extent[2]}));
     const detail::GridGeometry g = detail::make_geometry(cell, info.cmin, info.cmax, domain);
-    im.grid.build(g, boxes, nullptr, boxes.size());
+    im.grid.build(g, boxes, nullptr, boxes.size(), im.storage == CellStorage::kHash);
     const detail::CellHash* hash = nullptr;
     if (im.storage == CellStorage::kHash) {
       im.hash.build(im.grid.cell_key);

@@ -15,7 +15,7 @@ std::size_t cap_bytes(const V& v) {
 }  // namespace
 
 void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
-                     const std::uint32_t* ids, std::size_t count) {
+                     const std::uint32_t* ids, std::size_t count, bool with_cells) {
   items_.resize(count);
   par::parallel_for(0, count, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
@@ -27,10 +27,7 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
   });
   radix_sort(items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
 
-  const bool periodic = g.ax[0].periodic || g.ax[1].periodic || g.ax[2].periodic;
-  box.resize(count);
-  id.resize(count);
-  wrap.resize(periodic ? count : 0);
+  slot.resize(count);
   const std::size_t blocks = (count + kBlock - 1) / kBlock;
   block_heads_.assign(blocks + 1, 0);
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
@@ -39,15 +36,19 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
       std::uint32_t heads = 0;
       for (std::size_t s = b * kBlock; s < e; ++s) {
         const Item& it = items_[s];
-        id[s] = it.id;
-        box[s] = boxes[it.id];
-        if (periodic) wrap[s] = it.wrap;
+        slot[s] = Slot{it.key, boxes[it.id], it.id, it.wrap};
         heads += (s == 0 || items_[s - 1].key != it.key) ? 1u : 0u;
       }
       block_heads_[b] = heads;
     }
   });
   const std::uint32_t cells = par::exclusive_scan(block_heads_);
+  cell_count_ = cells;
+  if (!with_cells) {
+    cell_key.clear();
+    cell_start.clear();
+    return;
+  }
   cell_key.resize(cells);
   cell_start.resize(static_cast<std::size_t>(cells) + 1);
   cell_start[cells] = static_cast<std::uint32_t>(count);
@@ -67,8 +68,7 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
 }
 
 std::size_t CellGrid::bytes() const noexcept {
-  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(box) + cap_bytes(id) +
-         cap_bytes(wrap) + cap_bytes(items_) + cap_bytes(items_tmp_) + cap_bytes(block_heads_) +
+  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(slot) + cap_bytes(items_) + cap_bytes(items_tmp_) + cap_bytes(block_heads_) +
          radix_.bytes();
 }
 

@@ -1,8 +1,9 @@
 #pragma once
-// The cells of one object set on one grid level, NBS-style: objects radix-sorted by cell key,
-// non-empty cells in CSR (key, start). Boxes are copied into cell order so a cell's objects sit
-// side by side for the pair tests. Buffers are kept between builds (no allocation when warm).
-// Internal to mgcd::core.
+// The cells of one object set on one grid level, NBS-style: objects radix-sorted by cell key
+// into slots, boxes copied into slot order so neighbours sit side by side for the pair tests.
+// The sorted scans walk the slot keys directly; the CSR of non-empty cells (key, start) is built
+// only for the hash lookups and for boxing. Buffers are kept between builds (no allocation when
+// warm). Internal to mgcd::core.
 
 #include <array>
 #include <cstdint>
@@ -15,21 +16,29 @@
 
 namespace mgcd::detail {
 
+// One object in cell order: its key, box, id and periodic wrap in one cache line, so a pair
+// test touches one line per candidate.
+struct alignas(64) Slot {
+  std::uint64_t key;
+  Aabb box;
+  std::uint32_t id;
+  std::array<std::int8_t, 4> wrap;  // periodic wrap of the centre, per axis (0 when open)
+};
+static_assert(sizeof(Slot) == 64);
+
 struct CellGrid {
-  // CSR over the non-empty cells, in increasing key order.
+  // CSR over the non-empty cells, in increasing key order (only when built with_cells).
   std::vector<std::uint64_t> cell_key;
   std::vector<std::uint32_t> cell_start;  // size cells() + 1
-  // Per slot (object in cell order).
-  std::vector<Aabb> box;
-  std::vector<std::uint32_t> id;
-  std::vector<std::array<std::int8_t, 4>> wrap;  // periodic wrap of each centre (periodic only)
+  std::vector<Slot> slot;  // objects in key order
 
   // Builds the cells of `count` objects: ids[k] if ids is not null, else k.
   void build(const GridGeometry& g, std::span<const Aabb> boxes, const std::uint32_t* ids,
-             std::size_t count);
+             std::size_t count, bool with_cells);
 
-  [[nodiscard]] std::size_t cells() const noexcept { return cell_key.size(); }
-  [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
+  // Non-empty cells (counted on every build; the CSR arrays exist only with_cells).
+  [[nodiscard]] std::size_t cells() const noexcept { return cell_count_; }
+  [[nodiscard]] std::size_t size() const noexcept { return slot.size(); }
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
@@ -41,6 +50,7 @@ struct CellGrid {
   static_assert(sizeof(Item) == 16);
   std::vector<Item> items_, items_tmp_;
   std::vector<std::uint32_t> block_heads_;
+  std::size_t cell_count_ = 0;
   RadixScratch radix_;
 };
 

@@ -1,7 +1,6 @@
 #pragma once
-// How a pair scan finds the target cells of a key range: by cursors over the sorted keys (NBS:
-// consecutive anchors ask for nearly consecutive keys, so a cursor per stencil column moves
-// forward by O(1) on average, no binary search), or by hashing each key. Internal.
+// How a scan finds target keys: a galloping cursor over sorted keys (the sorted storage), or a
+// hash lookup of each non-empty cell (the hash storage). Internal to mgcd::core.
 
 #include <algorithm>
 #include <cstdint>
@@ -11,55 +10,41 @@
 
 namespace mgcd::detail {
 
-class SortedLookup {
- public:
-  explicit SortedLookup(const CellGrid& g) : keys_(g.cell_key.data()), n_(g.cells()) {}
-
-  // Calls f(cell) for every non-empty cell with key in [klo, khi], in key order.
-  template <class F>
-  void for_range(int slot, std::uint64_t klo, std::uint64_t khi, F&& f) {
-    std::size_t p = seek(pos_[slot], klo);
-    for (; p < n_ && keys_[p] <= khi; ++p) f(p);
-  }
-
- private:
-  // First index with key >= k, galloping from the slot's last position either way.
-  std::size_t seek(std::size_t& pos, std::uint64_t k) {
-    std::size_t p = pos;
-    if (p < n_ && keys_[p] < k) {
-      std::size_t lo = p + 1, hi = p + 1, step = 1;
-      while (hi < n_ && keys_[hi] < k) {
-        lo = hi + 1;
-        hi = lo + step;
-        step <<= 1;
-      }
-      hi = std::min(hi, n_);
-      p = static_cast<std::size_t>(std::lower_bound(keys_ + lo, keys_ + hi, k) - keys_);
-    } else if (p > 0 && keys_[p - 1] >= k) {
-      std::size_t hi = p - 1, lo = 0, step = 1;
-      for (;;) {
-        if (hi < step) {
-          lo = 0;
-          break;
-        }
-        lo = hi - step;
-        if (keys_[lo] < k) {
-          ++lo;
-          break;
-        }
-        hi = lo;
-        step <<= 1;
-      }
-      p = static_cast<std::size_t>(std::lower_bound(keys_ + lo, keys_ + hi, k) - keys_);
+// First index p >= 0 with keys[p] >= k, galloping from the caller's last position `pos` in
+// either direction (consecutive anchors ask for nearly consecutive keys: O(1) amortised, no
+// binary search over the whole array — the NBS idea). Updates pos.
+inline std::size_t seek_key(const Slot* keys, std::size_t n, std::size_t& pos,
+                            std::uint64_t k) {
+  std::size_t p = pos;
+  if (p < n && keys[p].key < k) {
+    std::size_t lo = p + 1, hi = p + 1, step = 1;
+    while (hi < n && keys[hi].key < k) {
+      lo = hi + 1;
+      hi = lo + step;
+      step <<= 1;
     }
-    pos = p;
-    return p;
+    hi = std::min(hi, n);
+    p = static_cast<std::size_t>(std::lower_bound(keys + lo, keys + hi, k, [](const Slot& a, std::uint64_t v) { return a.key < v; }) - keys);
+  } else if (p > 0 && keys[p - 1].key >= k) {
+    std::size_t hi = p - 1, lo = 0, step = 1;
+    for (;;) {
+      if (hi < step) {
+        lo = 0;
+        break;
+      }
+      lo = hi - step;
+      if (keys[lo].key < k) {
+        ++lo;
+        break;
+      }
+      hi = lo;
+      step <<= 1;
+    }
+    p = static_cast<std::size_t>(std::lower_bound(keys + lo, keys + hi, k, [](const Slot& a, std::uint64_t v) { return a.key < v; }) - keys);
   }
-
-  const std::uint64_t* keys_;
-  std::size_t n_;
-  std::size_t pos_[9] = {};
-};
+  pos = p;
+  return p;
+}
 
 class HashedLookup {
  public:

@@ -19,7 +19,7 @@ GridGeometry make_geometry(double cell, const Vec3& cmin, const Vec3& cmax, cons
   GridGeometry g;
   constexpr double kMaxCells = 0x1p61;
   for (;;) {
-    double total = 1.0;
+    int bits = 0;
     for (int k = 0; k < 3; ++k) {
       AxisCells& a = g.ax[k];
       a.periodic = d.periodic[k];
@@ -36,16 +36,15 @@ GridGeometry make_geometry(double cell, const Vec3& cmin, const Vec3& cmax, cons
         a.edge = cell;
       }
       a.inv_edge = 1.0 / a.edge;
-      total *= static_cast<double>(a.n);
+      bits += bits_for(static_cast<std::uint64_t>(a.n));
     }
-    if (total <= kMaxCells) break;
+    if (bits <= 62) break;
     cell *= 2.0;
   }
   g.cell_size = cell;
-  const std::uint64_t cells = static_cast<std::uint64_t>(g.ax[0].n) *
-                              static_cast<std::uint64_t>(g.ax[1].n) *
-                              static_cast<std::uint64_t>(g.ax[2].n);
-  g.key_bits = bits_for(cells);
+  g.bits_y = bits_for(static_cast<std::uint64_t>(g.ax[1].n));
+  g.bits_z = bits_for(static_cast<std::uint64_t>(g.ax[2].n));
+  g.key_bits = bits_for(static_cast<std::uint64_t>(g.ax[0].n)) + g.bits_y + g.bits_z;
   return g;
 }
 

@@ -26,25 +26,29 @@ struct AxisCells {
   return (a % n != 0 && (a < 0) != (n < 0)) ? q - 1 : q;
 }
 
+// Cell keys are bit fields x | y | z (z lowest), each field wide enough for its axis, so that
+// a column (x, y) is one contiguous key range and decoding is shifts, not divisions.
 struct GridGeometry {
   std::array<AxisCells, 3> ax{};
   double cell_size = 0.0;   // requested edge (the largest native side, with margin)
-  int key_bits = 1;         // bits of the largest key
+  int bits_y = 1, bits_z = 1;
+  int key_bits = 3;         // bits of the largest key
 
+  [[nodiscard]] std::uint64_t column(std::int64_t x, std::int64_t y) const noexcept {
+    return (static_cast<std::uint64_t>(x) << (bits_y + bits_z)) |
+           (static_cast<std::uint64_t>(y) << bits_z);
+  }
   [[nodiscard]] std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const noexcept {
-    return (static_cast<std::uint64_t>(x) * static_cast<std::uint64_t>(ax[1].n) +
-            static_cast<std::uint64_t>(y)) *
-               static_cast<std::uint64_t>(ax[2].n) +
-           static_cast<std::uint64_t>(z);
+    return column(x, y) | static_cast<std::uint64_t>(z);
   }
   void decode(std::uint64_t k, std::int64_t& x, std::int64_t& y, std::int64_t& z) const noexcept {
-    const auto nz = static_cast<std::uint64_t>(ax[2].n);
-    const auto ny = static_cast<std::uint64_t>(ax[1].n);
-    const std::uint64_t col = k / nz;
-    z = static_cast<std::int64_t>(k - col * nz);
-    const std::uint64_t row = col / ny;
-    y = static_cast<std::int64_t>(col - row * ny);
-    x = static_cast<std::int64_t>(row);
+    z = static_cast<std::int64_t>(k & ((std::uint64_t{1} << bits_z) - 1));
+    y = static_cast<std::int64_t>((k >> bits_z) & ((std::uint64_t{1} << bits_y) - 1));
+    x = static_cast<std::int64_t>(k >> (bits_y + bits_z));
+  }
+  // Largest z key offset of a column.
+  [[nodiscard]] std::uint64_t z_max() const noexcept {
+    return static_cast<std::uint64_t>(ax[2].n - 1);
   }
   [[nodiscard]] Vec3 edges() const noexcept { return {ax[0].edge, ax[1].edge, ax[2].edge}; }
 

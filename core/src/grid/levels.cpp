@@ -56,7 +56,10 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlan
         return a;
       });
   max_abs_ = range.max_abs;
-  plan_ = single_level ? LevelPlan{} : make_level_plan(range.s_min_pos, range.s_max, options);
+  if (single_level)
+    plan_.thresholds.clear();
+  else
+    make_level_plan(range.s_min_pos, range.s_max, options, plan_);
   const int M = plan_.levels();
 
   level_.resize(n);
@@ -119,14 +122,13 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlan
   return {};
 }
 
-std::vector<std::size_t> LevelAssignment::pairs_per_level(const PairList& pairs,
-                                                          bool finer_side) const {
-  std::vector<std::size_t> counts(info_.size(), 0);
+void LevelAssignment::pairs_per_level(const PairList& pairs, bool finer_side,
+                                      std::vector<std::size_t>& counts) const {
+  counts.assign(info_.size(), 0);
   for (const Pair& p : pairs) {
     const int a = level_[p.i], b = level_[p.j];
     ++counts[static_cast<std::size_t>(finer_side ? std::max(a, b) : std::min(a, b))];
   }
-  return counts;
 }
 
 std::size_t LevelAssignment::bytes() const noexcept {

@@ -39,8 +39,8 @@ class LevelAssignment {
   [[nodiscard]] int level_of_object(std::uint32_t i) const { return level_[i]; }
   // Pairs per level, a pair counted on the coarser (or, with finer_side, the finer) level of
   // its two objects: where the detectors find it.
-  [[nodiscard]] std::vector<std::size_t> pairs_per_level(const PairList& pairs,
-                                                         bool finer_side) const;
+  void pairs_per_level(const PairList& pairs, bool finer_side,
+                       std::vector<std::size_t>& counts) const;
   [[nodiscard]] const LevelPlan& plan() const noexcept { return plan_; }
   [[nodiscard]] std::size_t bytes() const noexcept;
 

@@ -1,6 +1,8 @@
 #pragma once
-// The pair scans over grid cells (paper Sec. II, lines 4-8 of the pseudocode), as templates
-// over the cell lookup (sorted/hash) and periodicity. Internal to mgcd::core.
+// The pair scans over grid cells (paper Sec. II, lines 4-8 of the pseudocode) for the hash
+// storage: each neighbour cell is looked up in the hash of non-empty cells. Templates over the
+// lookup and periodicity. The sorted storage uses the slot scans of scan_slots.hpp instead.
+// Internal to mgcd::core.
 //
 //  scan_cells<Self=true>:  natives of a level against themselves. Each unordered pair of cells
 //      is visited once, from the lower key (the half stencil, also correct when a periodic axis
@@ -55,21 +57,21 @@ struct PairTester {
   void test(std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, const int* s,
             int mode) {
     for (std::uint32_t sa = a0; sa < a1; ++sa) {
-      const Aabb& a = A.box[sa];
+      const Aabb& a = A.slot[sa].box;
       std::uint32_t sb = mode == 1 ? sa + 1 : b0;
       for (; sb < b1; ++sb) {
         if (mode == 2 && sb == sa) continue;
-        const Aabb& b = B.box[sb];
+        const Aabb& b = B.slot[sb].box;
         ++out.candidates;
         if constexpr (Periodic) {
-          const auto& wa = A.wrap[sa];
-          const auto& wb = B.wrap[sb];
+          const auto& wa = A.slot[sa].wrap;
+          const auto& wb = B.slot[sb].wrap;
           const int sh[3] = {s[0] + wa[0] - wb[0], s[1] + wa[1] - wb[1], s[2] + wa[2] - wb[2]};
-          if (overlap_shifted(a, b, sh, period)) out.emit(A.id[sa], B.id[sb], sh);
+          if (overlap_shifted(a, b, sh, period)) out.emit(A.slot[sa].id, B.slot[sb].id, sh);
         } else {
           if (overlap_open(a, b)) {
             static constexpr int zero[3] = {0, 0, 0};
-            out.emit(A.id[sa], B.id[sb], zero);
+            out.emit(A.slot[sa].id, B.slot[sb].id, zero);
           }
         }
       }
@@ -88,7 +90,7 @@ template <bool Self, bool Periodic, class Lookup>
 void scan_cells(const GridGeometry& g, const CellGrid& A, const CellGrid& B, Lookup& lookup,
                 std::size_t c0, std::size_t c1, WorkerPairs& out) {
   auto tester = make_tester<Periodic>(g, A, B, out);
-  const std::uint64_t nz = static_cast<std::uint64_t>(g.ax[2].n);
+  const std::uint64_t zmax = g.z_max();
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   for (std::size_t ca = c0; ca < c1; ++ca) {
@@ -102,9 +104,9 @@ void scan_cells(const GridGeometry& g, const CellGrid& A, const CellGrid& B, Loo
     const std::uint32_t a0 = A.cell_start[ca], a1 = A.cell_start[ca + 1];
     for (int xi = 0; xi < nxs; ++xi) {
       for (int yi = 0; yi < nys; ++yi) {
-        const std::uint64_t base = g.key(xs[xi].c, ys[yi].c, 0);
+        const std::uint64_t base = g.column(xs[xi].c, ys[yi].c);
         if constexpr (Self) {
-          if (base + nz - 1 < ka) continue;  // the whole column lies below the anchor
+          if (base + zmax < ka) continue;  // the whole column lies below the anchor
         }
         const int slot = xs[xi].slot * 3 + ys[yi].slot;
         for (int r = 0; r < nr; ++r) {
@@ -144,14 +146,14 @@ void scan_queries(const GridGeometry& gc, const CellGrid& C, double reach, const
   AxisImage img[3][4];
   ZRun runs[4];
   for (std::size_t sq = q0; sq < q1; ++sq) {
-    const Aabb& q = F.box[sq];
+    const Aabb& q = F.slot[sq].box;
     int counts[3];
     bool empty = false;
     for (int k = 0; k < 3; ++k) {
       double lo = q.lo[k], hi = q.hi[k];
       if constexpr (Periodic) {
         if (gc.ax[k].periodic) {
-          const double w = static_cast<double>(F.wrap[sq][k]) * gc.ax[k].period;
+          const double w = static_cast<double>(F.slot[sq].wrap[k]) * gc.ax[k].period;
           lo -= w;
           hi -= w;
         }
@@ -165,7 +167,7 @@ void scan_queries(const GridGeometry& gc, const CellGrid& C, double reach, const
     const int nr = z_runs(img[2], counts[2], runs);
     for (int xi = 0; xi < counts[0]; ++xi) {
       for (int yi = 0; yi < counts[1]; ++yi) {
-        const std::uint64_t base = gc.key(img[0][xi].c, img[1][yi].c, 0);
+        const std::uint64_t base = gc.column(img[0][xi].c, img[1][yi].c);
         const int slot = std::min(img[0][xi].slot, 2) * 3 + std::min(img[1][yi].slot, 2);
         for (int r = 0; r < nr; ++r) {
           const int s[3] = {img[0][xi].shift, img[1][yi].shift, runs[r].shift};

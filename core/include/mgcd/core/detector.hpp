@@ -71,6 +71,14 @@ class Detector {
   [[nodiscard]] const DetectStats& stats() const noexcept { return stats_; }
 
  protected:
+  /// Clears the statistics for a new call, keeping their buffers (no allocation when warm).
+  void reset_stats(std::size_t n) {
+    stats_.method.assign(name());
+    stats_.n = n;
+    stats_.pairs = stats_.candidates = stats_.peak_bytes = 0;
+    stats_.levels.clear();
+    stats_.seconds = PhaseSeconds{};
+  }
   DetectStats stats_;
 };
 

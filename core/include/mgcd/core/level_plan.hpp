@@ -37,6 +37,9 @@ inline constexpr int kMaxLevels = 64;
 /// Levels left without natives are not removed here (see compact_levels).
 [[nodiscard]] LevelPlan make_level_plan(double s_min_positive, double s_max,
                                         const LevelPlanOptions& options);
+/// The same, into `out` (reusing its buffer).
+void make_level_plan(double s_min_positive, double s_max, const LevelPlanOptions& options,
+                     LevelPlan& out);
 
 /// Checks explicit options: ratio > 1, thresholds positive, finite, strictly decreasing, at
 /// most kMaxLevels - 1 of them. Returns an empty string when fine, else the problem.

@@ -1,0 +1,154 @@
+#pragma once
+// The sorted-storage pair scans: anchors walk their grid's slots in key order; for each stencil
+// column a cursor walks the target slots of the key window [z-1, z+1] of that column. Slots,
+// not cells: no cell table is read, and at the low occupancies of real inputs (about one object
+// per non-empty cell) this halves the memory traffic of the cell-based scan. Internal.
+//
+//  scan_slots<Self=true>:  natives against natives of the same grid; a pair is tested from the
+//      anchor with the lower key (same key: the lower slot), the half stencil.
+//  scan_slots<Self=false>: natives against the finer targets binned on the same cells.
+//  scan_slot_queries:      finer objects against a coarser grid (single insert, HGrid).
+
+#include <cstdint>
+
+#include "grid/cell_grid.hpp"
+#include "grid/cell_lookup.hpp"
+#include "grid/grid_geometry.hpp"
+#include "grid/overlap.hpp"
+#include "grid/pair_sink.hpp"
+#include "grid/scan.hpp"
+
+namespace mgcd::detail {
+
+template <bool Periodic>
+inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, std::size_t b,
+                           const int* s, const double* period, WorkerPairs& out) {
+  ++out.candidates;
+  if constexpr (Periodic) {
+    const auto& wa = A.slot[a].wrap;
+    const auto& wb = B.slot[b].wrap;
+    const int sh[3] = {s[0] + wa[0] - wb[0], s[1] + wa[1] - wb[1], s[2] + wa[2] - wb[2]};
+    if (overlap_shifted(A.slot[a].box, B.slot[b].box, sh, period)) out.emit(A.slot[a].id, B.slot[b].id, sh);
+  } else {
+    if (overlap_open(A.slot[a].box, B.slot[b].box)) {
+      static constexpr int zero[3] = {0, 0, 0};
+      out.emit(A.slot[a].id, B.slot[b].id, zero);
+    }
+  }
+}
+
+template <bool Self, bool Periodic>
+void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a0,
+                std::size_t a1, WorkerPairs& out) {
+  const Slot* kb = B.slot.data();
+  const std::size_t nb = B.size();
+  const double period[3] = {g.ax[0].period, g.ax[1].period, g.ax[2].period};
+  const std::uint64_t zmax = g.z_max();
+  std::size_t cursor[9] = {};
+  AxisImage xs[3], ys[3], zs[3];
+  ZRun runs[3];
+  std::uint64_t prev_key = ~std::uint64_t{0};
+  int nxs = 0, nys = 0, nr = 0;
+  for (std::size_t a = a0; a < a1; ++a) {
+    const std::uint64_t ka = A.slot[a].key;
+    if (ka != prev_key) {  // neighbours of a new cell
+      prev_key = ka;
+      std::int64_t x, y, z;
+      g.decode(ka, x, y, z);
+      nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
+      nys = axis_images(g.ax[1], y - 1, y + 1, ys);
+      const int nzs = axis_images(g.ax[2], z - 1, z + 1, zs);
+      nr = z_runs(zs, nzs, runs);
+    }
+    for (int xi = 0; xi < nxs; ++xi) {
+      for (int yi = 0; yi < nys; ++yi) {
+        const std::uint64_t base = g.column(xs[xi].c, ys[yi].c);
+        if constexpr (Self) {
+          if (base + zmax < ka) continue;  // the whole column lies below the anchor
+        }
+        std::size_t& cur = cursor[xs[xi].slot * 3 + ys[yi].slot];
+        for (int r = 0; r < nr; ++r) {
+          const std::uint64_t klo = base + static_cast<std::uint64_t>(runs[r].lo);
+          const std::uint64_t khi = base + static_cast<std::uint64_t>(runs[r].hi);
+          if constexpr (Self) {
+            if (khi < ka) continue;
+          }
+          const int s[3] = {xs[xi].shift, ys[yi].shift, runs[r].shift};
+          bool zero = true;
+          int lead = 0;
+          if constexpr (Self) {
+            zero = s[0] == 0 && s[1] == 0 && s[2] == 0;
+            lead = s[0] != 0 ? s[0] : (s[1] != 0 ? s[1] : s[2]);
+          }
+          std::size_t b = seek_key(kb, nb, cur, klo);
+          if constexpr (Self) {
+            // Same key, no shift: only the slots after the anchor.
+            if (zero && klo <= ka && ka <= khi && b <= a) {
+              while (b < nb && kb[b].key < ka) ++b;
+              if (b <= a) b = a + 1;
+            }
+          }
+          for (; b < nb && kb[b].key <= khi; ++b) {
+            if constexpr (Self) {
+              const std::uint64_t k = kb[b].key;
+              if (k < ka) continue;
+              if (k == ka) {
+                if (zero ? b <= a : (lead < 0 || b == a)) continue;
+              }
+            }
+            test_slot_pair<Periodic>(A, a, B, b, s, period, out);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Slots [q0, q1) of the finer grid F against the coarse grid C (geometry gc); `reach` bounds
+// half the longest side of C's natives.
+template <bool Periodic>
+void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach,
+                       const CellGrid& F, std::size_t q0, std::size_t q1, WorkerPairs& out) {
+  const Slot* kc = C.slot.data();
+  const std::size_t nc = C.size();
+  const double period[3] = {gc.ax[0].period, gc.ax[1].period, gc.ax[2].period};
+  std::size_t cursor[9] = {};
+  AxisImage img[3][4];
+  ZRun runs[4];
+  for (std::size_t q = q0; q < q1; ++q) {
+    const Aabb& box = F.slot[q].box;
+    int counts[3];
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      double lo = box.lo[k], hi = box.hi[k];
+      if constexpr (Periodic) {
+        if (gc.ax[k].periodic) {
+          const double w = static_cast<double>(F.slot[q].wrap[k]) * gc.ax[k].period;
+          lo -= w;
+          hi -= w;
+        }
+      }
+      const std::int64_t clo = gc.coord(k, lo - reach);
+      const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
+      counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
+      if (counts[k] == 0) empty = true;
+    }
+    if (empty) continue;
+    const int nr = z_runs(img[2], counts[2], runs);
+    for (int xi = 0; xi < counts[0]; ++xi) {
+      for (int yi = 0; yi < counts[1]; ++yi) {
+        const std::uint64_t base = gc.column(img[0][xi].c, img[1][yi].c);
+        std::size_t& cur = cursor[std::min(img[0][xi].slot, 2) * 3 + std::min(img[1][yi].slot, 2)];
+        for (int r = 0; r < nr; ++r) {
+          const int s[3] = {img[0][xi].shift, img[1][yi].shift, runs[r].shift};
+          const std::uint64_t khi = base + static_cast<std::uint64_t>(runs[r].hi);
+          for (std::size_t b = seek_key(kc, nc, cur, base + static_cast<std::uint64_t>(runs[r].lo));
+               b < nc && kc[b].key <= khi; ++b)
+            test_slot_pair<Periodic>(F, q, C, b, s, period, out);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace mgcd::detail

@@ -1,0 +1,51 @@
+// Warm calls allocate nothing: every scratch buffer of a detector is reused (DESIGN.md, core).
+// Counts global operator new calls, so this test is an executable of its own.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "mgcd/core/detector.hpp"
+#include "mgcd/core/parallel.hpp"
+#include "mgcd/core/workloads.hpp"
+
+namespace {
+std::atomic<long> g_news{0};
+}
+
+void* operator new(std::size_t n) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mgcd {
+namespace {
+
+TEST(WarmCalls, AllocateNothing) {
+  // One thread: with more, a worker that joins late would create its buffer on a later call.
+  par::ThreadLimit one(1);
+  auto w = workloads::scatter(workloads::power_law(30000, 1.0, 30.0, 3.0, 4), 0.2, 4,
+                              {true, true, false});
+  for (Method m : {Method::kMultigrid, Method::kMultigridSingleInsert, Method::kSingleGrid,
+                   Method::kMultilevelBoxing}) {
+    for (CellStorage storage : {CellStorage::kSorted, CellStorage::kHash}) {
+      DetectorOptions opt;
+      opt.storage = storage;
+      auto det = make_detector(m, opt);
+      PairList out;
+      ASSERT_TRUE(det->detect(w.boxes, w.domain, out).ok());
+      ASSERT_TRUE(det->detect(w.boxes, w.domain, out).ok());
+      const long before = g_news.load();
+      ASSERT_TRUE(det->detect(w.boxes, w.domain, out).ok());
+      EXPECT_EQ(g_news.load() - before, 0) << method_name(m) << " allocated on a warm call";
+      EXPECT_GT(out.size(), 0u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mgcd
