@@ -5,7 +5,8 @@ find_package(fmt CONFIG REQUIRED)
 # Shared by the apps: the error convention and option helpers (apps/common/app_main.hpp).
 add_library(mgcd_app_common INTERFACE)
 target_include_directories(mgcd_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(mgcd_app_common INTERFACE mgcd::io CLI11::CLI11 fmt::fmt mgcd_warnings mgcd_fp)
+target_link_libraries(mgcd_app_common INTERFACE
+  mgcd::io CLI11::CLI11 fmt::fmt mgcd_warnings mgcd_fp)
 target_compile_definitions(mgcd_app_common INTERFACE MGCD_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(mgcd-detect)

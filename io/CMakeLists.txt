@@ -18,7 +18,8 @@ add_library(mgcd_io
 add_library(mgcd::io ALIAS mgcd_io)
 set_target_properties(mgcd_io PROPERTIES EXPORT_NAME io OUTPUT_NAME mgcd_io)
 target_include_directories(mgcd_io
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(mgcd_io PUBLIC cxx_std_20)
 # nlohmann_json is header-only and used only inside detect_report.cpp: wrapping it in

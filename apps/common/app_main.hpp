@@ -3,6 +3,9 @@
 // "<program>: error: <message>", exit code 2, for a bad command line as for a failed run), the
 // thread-count rule (--threads, else MGCD_THREADS, else all cores) and the --force check.
 
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -10,9 +13,6 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 namespace mgcd::apps {
 
@@ -56,8 +56,7 @@ int run_main(std::string_view program, CLI::App& app, int argc, char** argv, Bod
 /// Throws AppError on a value that is not a positive integer.
 inline int thread_count(bool given, int cli) {
   if (given) {
-    if (cli < 1)
-      throw AppError(fmt::format("--threads must be a positive integer (got {})", cli));
+    if (cli < 1) throw AppError(fmt::format("--threads must be a positive integer (got {})", cli));
     return cli;
   }
   const char* env = std::getenv("MGCD_THREADS");

@@ -4,6 +4,8 @@
 //
 // Sizes are cube sides in [1, ratio] (length unit arbitrary); the domain is the cube [0, L)^3
 // with L chosen so that the volume density sum(s^3) / L^3 equals --density.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,8 +14,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "app_main.hpp"
 #include "mgcd/core/validate.hpp"
@@ -46,8 +46,7 @@ struct Args {
 };
 
 void add_options(CLI::App& app, Args& a) {
-  app.add_option("--workload", a.workload,
-                 "monosize | bimodal | uniform | powerlaw | clustered")
+  app.add_option("--workload", a.workload, "monosize | bimodal | uniform | powerlaw | clustered")
       ->required();
   app.add_option("--n", a.n, "Number of boxes (>= 1)")->required();
   app.add_option("--ratio", a.ratio, "Size ratio: sides in [1, R] (bimodal: big side R, small 1)")
@@ -73,15 +72,17 @@ bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
 wl::Workload generate(const CLI::App& app, const Args& a, std::array<bool, 3> periodic) {
   const std::uint64_t size_seed = a.seed ^ kSizeStream;
-  if (a.workload == "monosize") return wl::scatter(wl::monosize(a.n, 1.0), a.density, a.seed, periodic);
+  if (a.workload == "monosize")
+    return wl::scatter(wl::monosize(a.n, 1.0), a.density, a.seed, periodic);
   if (a.workload == "bimodal") {
-    const std::size_t n_big = app.count("--n-big") > 0 ? a.n_big : std::max<std::size_t>(1, a.n / 100);
-    if (n_big > a.n)
-      throw AppError(fmt::format("--n-big {} is larger than --n {}", n_big, a.n));
+    const std::size_t n_big =
+        app.count("--n-big") > 0 ? a.n_big : std::max<std::size_t>(1, a.n / 100);
+    if (n_big > a.n) throw AppError(fmt::format("--n-big {} is larger than --n {}", n_big, a.n));
     return wl::scatter(wl::bimodal(n_big, a.ratio, a.n - n_big, 1.0), a.density, a.seed, periodic);
   }
   if (a.workload == "uniform")
-    return wl::scatter(wl::uniform_sizes(a.n, 1.0, a.ratio, size_seed), a.density, a.seed, periodic);
+    return wl::scatter(wl::uniform_sizes(a.n, 1.0, a.ratio, size_seed), a.density, a.seed,
+                       periodic);
   if (a.workload == "powerlaw" || a.workload == "clustered") {
     if (!std::isfinite(a.exponent) || a.exponent == 1.0)
       throw AppError(fmt::format("--exponent must be finite and not 1 (got {})", a.exponent));
@@ -118,9 +119,10 @@ int run(const CLI::App& app, const Args& a) {
     // Refuse inputs the detectors would refuse: boxes must be shorter than half the period.
     const mgcd::Status s = mgcd::validate_input(w.boxes, w.domain);
     if (!s.ok())
-      throw AppError(fmt::format("the boxes do not fit the periodic domain: {} (use a larger "
-                                 "--n, a smaller --ratio or a lower --density)",
-                                 s.message));
+      throw AppError(
+          fmt::format("the boxes do not fit the periodic domain: {} (use a larger "
+                      "--n, a smaller --ratio or a lower --density)",
+                      s.message));
   }
   const std::string line = mgcd::io::domain_bounds_string(w.domain);
   std::optional<mgcd::io::AtomicFile> domain_file;
@@ -142,9 +144,10 @@ int run(const CLI::App& app, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes a seeded set of cubes for mgcd-detect and prints the domain it used "
-               "(xmin,ymin,zmin,xmax,ymax,zmax).",
-               kProgram};
+  CLI::App app{
+      "Writes a seeded set of cubes for mgcd-detect and prints the domain it used "
+      "(xmin,ymin,zmin,xmax,ymax,zmax).",
+      kProgram};
   Args args;
   add_options(app, args);
   return mgcd::apps::run_main(kProgram, app, argc, argv, [&] { return run(app, args); });

@@ -1,11 +1,11 @@
 #include "detect_options.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "app_main.hpp"
 #include "mgcd/core/level_plan.hpp"
@@ -42,8 +42,9 @@ bool same_file(const std::string& a, const std::string& b) {
 }  // namespace
 
 void add_detect_options(CLI::App& app, DetectArgs& a) {
-  app.add_option("--boxes", a.boxes, "Input boxes: .csv (header xmin,ymin,zmin,xmax,ymax,zmax) "
-                                     "or .npy (float64, shape (N, 6))")
+  app.add_option("--boxes", a.boxes,
+                 "Input boxes: .csv (header xmin,ymin,zmin,xmax,ymax,zmax) "
+                 "or .npy (float64, shape (N, 6))")
       ->required();
   app.add_option("--pairs", a.pairs, "Output pairs: .csv (header i,j) or .npy (int64, (P, 2))")
       ->required();
@@ -54,8 +55,7 @@ void add_detect_options(CLI::App& app, DetectArgs& a) {
   app.add_option("--domain", a.domain,
                  "xmin,ymin,zmin,xmax,ymax,zmax (default: the boxes' bounding box, open)");
   app.add_option("--periodic", a.periodic, "Periodic axes, e.g. xy (needs --domain)");
-  app.add_option("--level-ratio", a.level_ratio,
-                 "Geometric ratio of automatic level sizes (> 1)")
+  app.add_option("--level-ratio", a.level_ratio, "Geometric ratio of automatic level sizes (> 1)")
       ->capture_default_str();
   app.add_option("--levels", a.levels,
                  "Explicit level thresholds T1,T2,... (decreasing; overrides --level-ratio)");
@@ -77,9 +77,10 @@ DetectOptions check_detect_options(const CLI::App& app, const DetectArgs& a) {
   o.force = a.force;
   o.quiet = a.quiet;
   if (!parse_method(a.method, o.method))
-    throw AppError(fmt::format("--method '{}' is unknown (expected mgcd, mgcd-single-insert, "
-                               "nbs, boxing or brute)",
-                               a.method));
+    throw AppError(
+        fmt::format("--method '{}' is unknown (expected mgcd, mgcd-single-insert, "
+                    "nbs, boxing or brute)",
+                    a.method));
   if (a.storage == "sorted")
     o.detector.storage = CellStorage::kSorted;
   else if (a.storage == "hash")
@@ -106,8 +107,8 @@ DetectOptions check_detect_options(const CLI::App& app, const DetectArgs& a) {
     o.domain.periodic = io::parse_axes(a.periodic);
     for (int k = 0; k < 3; ++k)
       if (o.domain.periodic[k] && !(o.domain.hi[k] > o.domain.lo[k]))
-        throw AppError(fmt::format("--domain '{}': periodic axis {} needs min < max", a.domain,
-                                   "xyz"[k]));
+        throw AppError(
+            fmt::format("--domain '{}': periodic axis {} needs min < max", a.domain, "xyz"[k]));
   }
   // File names: known extensions, distinct files, nothing overwritten without --force.
   (void)io::format_of(o.boxes);

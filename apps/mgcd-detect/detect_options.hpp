@@ -2,11 +2,10 @@
 // The command line of mgcd-detect: the raw values CLI11 fills in, and their checked form.
 // Every value is checked here, before any file is read, so that a typo costs no time.
 
+#include <CLI/CLI.hpp>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "mgcd/core/detector.hpp"
 #include "mgcd/core/domain.hpp"
@@ -32,9 +31,9 @@ struct DetectOptions {
   std::string boxes, pairs, stats;  ///< stats empty: no --stats.
   Method method = Method::kMultigrid;
   DetectorOptions detector;
-  int threads = 0;                   ///< 0: all cores.
+  int threads = 0;  ///< 0: all cores.
   bool have_domain = false;
-  Domain domain;                     ///< Bounds and periodic axes, when have_domain.
+  Domain domain;  ///< Bounds and periodic axes, when have_domain.
   int repeat = 1;
   bool force = false;
   bool quiet = false;

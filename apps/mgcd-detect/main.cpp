@@ -4,14 +4,14 @@
 // Order of work: every option is checked before the input is read, the input is read before
 // the detector runs, and the outputs are written to temporary files and moved into place only
 // when everything succeeded, so a failed run leaves no OUT or stats file behind.
+#include <fmt/format.h>
+
 #include <cstdio>
-#include <optional>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "app_main.hpp"
 #include "detect_options.hpp"
@@ -79,7 +79,8 @@ int run(const mgcd::apps::DetectOptions& o) {
   info.repeat = o.repeat;
   if (!warm.empty()) info.warm = mgcd::io::median_phases(warm);
 
-  write_outputs(o, pairs, o.stats.empty() ? std::string() : mgcd::io::detect_stats_json(stats, info));
+  write_outputs(o, pairs,
+                o.stats.empty() ? std::string() : mgcd::io::detect_stats_json(stats, info));
   if (!o.quiet)
     std::fprintf(stderr, "%s: %s\n", kProgram, mgcd::io::detect_summary(stats, info).c_str());
   return 0;

@@ -1,6 +1,7 @@
 #include "mgcd/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -8,8 +9,6 @@
 #include <cstring>
 #include <string>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/error.hpp"
 
@@ -66,7 +65,8 @@ void AtomicFile::write(const void* data, std::size_t bytes) {
 }
 
 void AtomicFile::finish() {
-  if (done_) throw Error(fmt::format("write to {} was already committed or discarded", quoted(path_)));
+  if (done_)
+    throw Error(fmt::format("write to {} was already committed or discarded", quoted(path_)));
   if (finished_) return;
   out_.flush();
   const bool ok = static_cast<bool>(out_);

@@ -1,9 +1,9 @@
 #include "csv_rows.hpp"
 
+#include <fmt/format.h>
+
 #include <limits>
 #include <system_error>
-
-#include <fmt/format.h>
 
 namespace mgcd::io::detail {
 
@@ -39,8 +39,8 @@ double parse_double_field(std::string_view field, std::string_view source, std::
   return v;
 }
 
-std::uint32_t parse_index_field(std::string_view field, std::string_view source,
-                                std::size_t line, std::string_view name) {
+std::uint32_t parse_index_field(std::string_view field, std::string_view source, std::size_t line,
+                                std::string_view name) {
   const std::string_view s = trim(field);
   if (s.empty()) bad_field(source, line, name, field, "is empty");
   std::uint64_t v = 0;

@@ -2,14 +2,14 @@
 // Internal: the line/field walker shared by the CSV readers, and number fields that convert
 // with messages naming the file, the line and the field.
 
+#include <fmt/format.h>
+
 #include <array>
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/error.hpp"
 
@@ -66,13 +66,11 @@ void for_each_csv_row(std::string_view text, std::string_view source, std::strin
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
-    if (count != N)
-      throw_at(source, line, fmt::format("expected {} fields, found {}", N, count));
+    if (count != N) throw_at(source, line, fmt::format("expected {} fields, found {}", N, count));
     on_row(line, row, fields);
     ++row;
   }
-  if (line == 0)
-    throw_at(source, 1, fmt::format("empty file (expected the header '{}')", header));
+  if (line == 0) throw_at(source, 1, fmt::format("empty file (expected the header '{}')", header));
 }
 
 /// Appends the shortest text that reads back as exactly `v` (std::to_chars round trip).

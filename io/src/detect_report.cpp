@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 namespace mgcd::io {
 namespace {
@@ -19,8 +18,11 @@ double median(std::vector<double> v) {
 }
 
 json phases_json(const PhaseSeconds& s) {
-  return json{{"validate", s.validate}, {"bin", s.bin},     {"scan", s.scan},
-              {"merge", s.merge},       {"total", s.total}};
+  return json{{"validate", s.validate},
+              {"bin", s.bin},
+              {"scan", s.scan},
+              {"merge", s.merge},
+              {"total", s.total}};
 }
 
 json vec_json(const Vec3& v) { return json::array({v[0], v[1], v[2]}); }

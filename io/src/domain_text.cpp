@@ -1,10 +1,10 @@
 #include "mgcd/io/domain_text.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "csv_rows.hpp"
 #include "mgcd/io/error.hpp"
@@ -28,8 +28,8 @@ Domain parse_domain_bounds(std::string_view text) {
     if (!f.empty() && f.front() == '+') f.remove_prefix(1);
     const auto r = std::from_chars(f.data(), f.data() + f.size(), v[k]);
     if (f.empty() || r.ec != std::errc{} || r.ptr != f.data() + f.size() || !std::isfinite(v[k]))
-      throw Error(fmt::format("domain '{}': {} '{}' is not a finite number{}", text, kNames[k], f,
-                              kForm));
+      throw Error(
+          fmt::format("domain '{}': {} '{}' is not a finite number{}", text, kNames[k], f, kForm));
     start = comma + 1;
   }
   Domain d;
@@ -56,10 +56,8 @@ std::array<bool, 3> parse_axes(std::string_view text) {
   if (text.empty()) throw Error("periodic axes must be a non-empty subset of 'xyz' (e.g. 'xy')");
   for (const char c : text) {
     const int k = c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1;
-    if (k < 0)
-      throw Error(fmt::format("periodic axes '{}': '{}' is not one of x, y, z", text, c));
-    if (axes[k])
-      throw Error(fmt::format("periodic axes '{}': '{}' is given twice", text, c));
+    if (k < 0) throw Error(fmt::format("periodic axes '{}': '{}' is not one of x, y, z", text, c));
+    if (axes[k]) throw Error(fmt::format("periodic axes '{}': '{}' is given twice", text, c));
     axes[k] = true;
   }
   return axes;

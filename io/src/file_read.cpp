@@ -1,10 +1,10 @@
 #include "file_read.hpp"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cstring>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/error.hpp"
 

@@ -18,7 +18,7 @@ namespace mgcd::io::detail {
 [[nodiscard]] std::string read_all(const std::filesystem::path& path);
 
 /// Reads exactly `bytes` bytes or throws Error ("truncated", naming the file and `what`).
-void read_exact(std::ifstream& in, void* dst, std::size_t bytes,
-                const std::filesystem::path& path, const char* what);
+void read_exact(std::ifstream& in, void* dst, std::size_t bytes, const std::filesystem::path& path,
+                const char* what);
 
 }  // namespace mgcd::io::detail

@@ -1,10 +1,10 @@
 #include "mgcd/io/files.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/csv.hpp"
 #include "mgcd/io/error.hpp"

@@ -1,13 +1,13 @@
 #include "mgcd/io/npy.hpp"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <system_error>
 #include <type_traits>
-
-#include <fmt/format.h>
 
 #include "file_read.hpp"
 #include "mgcd/io/atomic_file.hpp"
@@ -35,14 +35,15 @@ std::string found(const NpyHeader& h) {
 std::uint64_t check_table(const fs::path& path, const NpyHeader& h, const char* descr,
                           const char* dtype_name, std::uint64_t columns) {
   if (h.descr != descr || h.fortran_order || h.shape.size() != 2 || h.shape[1] != columns)
-    throw Error(fmt::format("{}: expected a {} array ('{}') of shape (N, {}) in C order "
-                            "(fortran_order False); found {}",
-                            detail::quoted(path), dtype_name, descr, columns, found(h)));
+    throw Error(
+        fmt::format("{}: expected a {} array ('{}') of shape (N, {}) in C order "
+                    "(fortran_order False); found {}",
+                    detail::quoted(path), dtype_name, descr, columns, found(h)));
   const std::uint64_t rows = h.shape[0];
   const std::uint64_t row_bytes = columns * 8;
   if (rows > std::numeric_limits<std::size_t>::max() / row_bytes)
-    throw Error(fmt::format("{}: shape {} is too large", detail::quoted(path),
-                            shape_string(h.shape)));
+    throw Error(
+        fmt::format("{}: shape {} is too large", detail::quoted(path), shape_string(h.shape)));
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw Error(fmt::format("cannot stat {}: {}", detail::quoted(path), ec.message()));
@@ -68,10 +69,11 @@ NpyHeader read_header(std::ifstream& in, const fs::path& path) {
   }
   if (major >= 1 && major <= 3) {
     std::size_t len = 0;
-    for (std::size_t k = head.size(); k-- > 8;) len = (len << 8) | static_cast<unsigned char>(head[k]);
+    for (std::size_t k = head.size(); k-- > 8;)
+      len = (len << 8) | static_cast<unsigned char>(head[k]);
     if (len > (std::size_t{1} << 24))
-      throw Error(fmt::format("{}: .npy header length {} is implausibly large",
-                              detail::quoted(path), len));
+      throw Error(
+          fmt::format("{}: .npy header length {} is implausibly large", detail::quoted(path), len));
     const std::size_t pre = head.size();
     head.resize(pre + len);
     detail::read_exact(in, head.data() + pre, len, path, ".npy header");

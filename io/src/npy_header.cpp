@@ -1,11 +1,11 @@
 // The .npy header: a preamble and a Python dict literal. Only the literal forms np.save writes
 // are accepted: string values in single or double quotes, True/False, tuples of integers
 // (with Python 2's "L" suffix tolerated), optional trailing commas.
+#include <fmt/format.h>
+
 #include <cctype>
 #include <cstring>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/error.hpp"
 #include "mgcd/io/npy.hpp"
@@ -44,8 +44,10 @@ class DictParser {
         fail(fmt::format("unexpected key '{}' in the header", key));
       }
       skip_ws();
-      if (peek() == ',') ++pos_;
-      else if (peek() != '}') fail("expected ',' or '}' in the header dict");
+      if (peek() == ',')
+        ++pos_;
+      else if (peek() != '}')
+        fail("expected ',' or '}' in the header dict");
     }
     ++pos_;
     skip_ws();
@@ -61,8 +63,8 @@ class DictParser {
   }
   char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
   void skip_ws() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\n' || s_[pos_] == '\t' ||
-                                s_[pos_] == '\r'))
+    while (pos_ < s_.size() &&
+           (s_[pos_] == ' ' || s_[pos_] == '\n' || s_[pos_] == '\t' || s_[pos_] == '\r'))
       ++pos_;
   }
   void expect(char c) {
@@ -110,8 +112,10 @@ class DictParser {
       if (peek() == 'L') ++pos_;
       out.push_back(v);
       skip_ws();
-      if (peek() == ',') ++pos_;
-      else if (peek() != ')') fail("expected ',' or ')' in 'shape'");
+      if (peek() == ',')
+        ++pos_;
+      else if (peek() != ')')
+        fail("expected ',' or ')' in 'shape'");
     }
     ++pos_;
     return out;
@@ -135,9 +139,10 @@ NpyHeader parse_npy_header(std::string_view bytes, std::string_view source) {
   const int major = static_cast<unsigned char>(bytes[6]);
   const int minor = static_cast<unsigned char>(bytes[7]);
   if (major < 1 || major > 3 || minor != 0)
-    throw Error(fmt::format("'{}': unsupported .npy format version {}.{} (1.0, 2.0 and 3.0 are "
-                            "read)",
-                            source, major, minor));
+    throw Error(
+        fmt::format("'{}': unsupported .npy format version {}.{} (1.0, 2.0 and 3.0 are "
+                    "read)",
+                    source, major, minor));
   std::size_t len = 0, pre = 0;
   if (major == 1) {
     len = static_cast<unsigned char>(bytes[8]) |
@@ -169,8 +174,8 @@ std::string shape_string(std::span<const std::uint64_t> shape) {
 }
 
 std::string format_npy_header(std::string_view descr, std::span<const std::uint64_t> shape) {
-  std::string dict = fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': {}, }}",
-                                 descr, shape_string(shape));
+  std::string dict = fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': {}, }}", descr,
+                                 shape_string(shape));
   // Pad with spaces and end with a newline so the data starts on a 64-byte boundary, as
   // NumPy does (it lets readers memory-map the array aligned).
   const std::size_t unpadded = 10 + dict.size() + 1;

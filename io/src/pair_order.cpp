@@ -1,9 +1,9 @@
 #include "pair_order.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "mgcd/io/error.hpp"
 
@@ -37,9 +37,10 @@ void check_pairs_read(std::span<const Pair> pairs, std::string_view source) {
     if (pairs[k].i >= pairs[k].j)
       throw Error(fmt::format("'{}': {} does not have i < j", source, describe(k, pairs[k])));
     if (k > 0 && pair_key(pairs[k]) <= pair_key(pairs[k - 1]))
-      throw Error(fmt::format("'{}': {} is out of order or repeated (pairs are sorted by i, "
-                              "then j)",
-                              source, describe(k, pairs[k])));
+      throw Error(
+          fmt::format("'{}': {} is out of order or repeated (pairs are sorted by i, "
+                      "then j)",
+                      source, describe(k, pairs[k])));
   }
 }
 

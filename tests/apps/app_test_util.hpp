@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <initializer_list>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 

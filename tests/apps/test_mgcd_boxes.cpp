@@ -26,8 +26,8 @@ TEST(MgcdBoxes, EveryWorkloadInBothFormats) {
   for (const char* workload : {"monosize", "bimodal", "uniform", "powerlaw", "clustered"}) {
     for (const char* ext : {".csv", ".npy"}) {
       const std::string out = (dir / (std::string(workload) + ext)).string();
-      const auto r = boxes(dir, {"--workload", workload, "--n", "1000", "--ratio", "8", "--out",
-                                 out, "--quiet"});
+      const auto r = boxes(
+          dir, {"--workload", workload, "--n", "1000", "--ratio", "8", "--out", out, "--quiet"});
       ASSERT_EQ(r.exit_code, 0) << r.err;
       EXPECT_EQ(r.err, "");
       const mgcd::Domain d = mgcd::io::parse_domain_bounds(r.out.substr(0, r.out.find('\n')));
@@ -57,9 +57,9 @@ TEST(MgcdBoxes, EveryWorkloadInBothFormats) {
 TEST(MgcdBoxes, SameSeedSameFileOtherSeedOtherFile) {
   mgcd::test::ScratchDir dir;
   auto make = [&](const std::string& name, const std::string& seed) {
-    const auto r = boxes(dir, {"--workload", "powerlaw", "--n", "500", "--seed", seed, "--out",
-                               (dir / name).string(), "--domain-out",
-                               (dir / (name + ".txt")).string()});
+    const auto r =
+        boxes(dir, {"--workload", "powerlaw", "--n", "500", "--seed", seed, "--out",
+                    (dir / name).string(), "--domain-out", (dir / (name + ".txt")).string()});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("mgcd-boxes: wrote 500 powerlaw boxes"), std::string::npos) << r.err;
     EXPECT_EQ(mgcd::test::read_file(dir / (name + ".txt")), r.out);  // --domain-out = stdout
@@ -73,8 +73,8 @@ TEST(MgcdBoxes, SameSeedSameFileOtherSeedOtherFile) {
 TEST(MgcdBoxes, PeriodicWorkloadPassesValidation) {
   mgcd::test::ScratchDir dir;
   const std::string out = (dir / "b.npy").string();
-  const auto r = boxes(dir, {"--workload", "uniform", "--n", "2000", "--ratio", "3",
-                             "--periodic", "xyz", "--out", out, "--quiet"});
+  const auto r = boxes(dir, {"--workload", "uniform", "--n", "2000", "--ratio", "3", "--periodic",
+                             "xyz", "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   mgcd::Domain d = mgcd::io::parse_domain_bounds(r.out.substr(0, r.out.find('\n')));
   d.periodic = {true, true, true};
@@ -99,8 +99,7 @@ TEST(MgcdBoxes, ErrorsAreOneLineAndLeaveNoFile) {
       {{"--workload", "powerlaw", "--n", "10", "--exponent", "1", "--out", out}, "--exponent"},
       {{"--workload", "bimodal", "--n", "10", "--n-big", "11", "--out", out}, "--n-big 11"},
       // One cube at density 0.5 sits in a cube of side 1.26 s: longer than half the period.
-      {{"--workload", "monosize", "--n", "1", "--density", "0.5", "--periodic", "xy", "--out",
-        out},
+      {{"--workload", "monosize", "--n", "1", "--density", "0.5", "--periodic", "xy", "--out", out},
        "do not fit the periodic domain"},
       {{"--workload", "monosize", "--n", "10", "--periodic", "xyw", "--out", out}, "'w'"},
       {{"--workload", "monosize", "--out", out}, "--n is required"},

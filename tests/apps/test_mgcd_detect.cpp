@@ -4,11 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "app_test_util.hpp"
 #include "mgcd/core/workloads.hpp"
@@ -133,9 +132,9 @@ TEST(MgcdDetect, PairsFileIsSortedWithIBelowJ) {
   const Input in = open_inputs()[1];
   const std::string boxes = (dir / "b.csv").string(), pairs = (dir / "p.csv").string();
   mgcd::io::write_boxes(boxes, in.w.boxes, false);
-  ASSERT_EQ(run_program(kDetect, {"--boxes", boxes, "--pairs", pairs, "--quiet"}, dir.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_program(kDetect, {"--boxes", boxes, "--pairs", pairs, "--quiet"}, dir.path()).exit_code,
+      0);
   const std::string text = mgcd::test::read_file(pairs);
   ASSERT_EQ(text.substr(0, 4), "i,j\n");
   std::istringstream rows(text.substr(4));
@@ -164,9 +163,9 @@ TEST(MgcdDetect, StatsJsonHasTheKeysAndAgreesWithThePairs) {
                              dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(mgcd::test::read_file(stats));
-  for (const char* key : {"version", "input", "output", "n", "pairs", "candidates", "method",
-                          "storage", "threads", "repeat", "domain", "levels", "seconds",
-                          "peak_bytes", "bytes_per_object"})
+  for (const char* key :
+       {"version", "input", "output", "n", "pairs", "candidates", "method", "storage", "threads",
+        "repeat", "domain", "levels", "seconds", "peak_bytes", "bytes_per_object"})
     EXPECT_TRUE(j.contains(key)) << key;
   const std::size_t n_pairs = mgcd::io::read_pairs(pairs).size();
   EXPECT_EQ(j["pairs"].get<std::size_t>(), n_pairs);
@@ -190,7 +189,7 @@ TEST(MgcdDetect, StatsJsonHasTheKeysAndAgreesWithThePairs) {
     level_pairs += l["pairs"].get<std::size_t>();
     natives += l["native"].get<std::size_t>();
   }
-  EXPECT_EQ(level_pairs, n_pairs);       // each pair is found on exactly one level
+  EXPECT_EQ(level_pairs, n_pairs);        // each pair is found on exactly one level
   EXPECT_EQ(natives, in.w.boxes.size());  // each box is native to exactly one level
   for (const char* phase : {"validate", "bin", "scan", "merge", "total"})
     EXPECT_GE(j["seconds"]["cold"][phase].get<double>(), 0.0) << phase;

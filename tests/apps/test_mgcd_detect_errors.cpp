@@ -40,7 +40,8 @@ class MgcdDetectErrors : public ::testing::Test {
 }  // namespace
 
 TEST_F(MgcdDetectErrors, MissingInputFile) {
-  expect_failure({"--boxes", in("nope.csv")}, mgcd::test::cat({"cannot open '", in("nope.csv"), "'"}));
+  expect_failure({"--boxes", in("nope.csv")},
+                 mgcd::test::cat({"cannot open '", in("nope.csv"), "'"}));
 }
 
 TEST_F(MgcdDetectErrors, MalformedRowNamesItsLine) {
@@ -49,9 +50,11 @@ TEST_F(MgcdDetectErrors, MalformedRowNamesItsLine) {
   std::size_t pos = 0;
   for (int k = 0; k < 5; ++k) pos = text.find('\n', pos) + 1;
   const std::size_t at = text.find(',', pos) + 1;
-  text = mgcd::test::cat({std::string_view(text).substr(0, at), "x", std::string_view(text).substr(at)});
+  text = mgcd::test::cat(
+      {std::string_view(text).substr(0, at), "x", std::string_view(text).substr(at)});
   mgcd::test::write_file(dir_ / "bad.csv", text);
-  expect_failure({"--boxes", in("bad.csv")}, mgcd::test::cat({"'", in("bad.csv"), "' line 6: field 'ymin'"}),
+  expect_failure({"--boxes", in("bad.csv")},
+                 mgcd::test::cat({"'", in("bad.csv"), "' line 6: field 'ymin'"}),
                  {"b.csv", "b.npy", "bad.csv"});
   // A short row.
   mgcd::test::write_file(dir_ / "bad.csv", "xmin,ymin,zmin,xmax,ymax,zmax\n0,0,0,1,1,1\n0,0,0\n");
@@ -78,8 +81,8 @@ TEST_F(MgcdDetectErrors, BadOptionValues) {
   expect_failure({"--boxes", in(), "--levels", "2,x"}, "--levels '2,x': 'x' is not a number");
   expect_failure({"--boxes", in(), "--no-such-option"}, "no-such-option");
   expect_failure({"--boxes", in("b.txt")}, "unknown file type '.txt'");
-  const auto r = run_program(kDetect, {"--boxes", in(), "--pairs", (dir_ / "p.txt").string()},
-                             dir_.path());
+  const auto r =
+      run_program(kDetect, {"--boxes", in(), "--pairs", (dir_ / "p.txt").string()}, dir_.path());
   mgcd::test::expect_clean_failure(r, "mgcd-detect", "unknown file type '.txt'");
   const auto missing = run_program(kDetect, {"--pairs", out()}, dir_.path());
   mgcd::test::expect_clean_failure(missing, "mgcd-detect", "--boxes is required");
@@ -127,7 +130,8 @@ TEST_F(MgcdDetectErrors, BoxTooLargeForThePeriod) {
 
 TEST_F(MgcdDetectErrors, ExistingOutputIsKeptWithoutForce) {
   mgcd::test::write_file(out(), "precious");
-  expect_failure({"--boxes", in()}, mgcd::test::cat({"'", out(), "' (--pairs) already exists; pass --force"}),
+  expect_failure({"--boxes", in()},
+                 mgcd::test::cat({"'", out(), "' (--pairs) already exists; pass --force"}),
                  {"b.csv", "b.npy", "p.csv"});
   EXPECT_EQ(mgcd::test::read_file(out()), "precious");
   mgcd::test::write_file(dir_ / "s.json", "{}");
@@ -155,8 +159,8 @@ TEST_F(MgcdDetectErrors, OutputMayNotBeTheInput) {
 TEST_F(MgcdDetectErrors, FailedRunWithForceLeavesTheOldOutputAlone) {
   mgcd::test::write_file(out(), "old");
   mgcd::test::write_file(dir_ / "bad.csv", "xmin,ymin,zmin,xmax,ymax,zmax\n0,0,0,1,1\n");
-  const auto r = run_program(kDetect, {"--boxes", in("bad.csv"), "--pairs", out(), "--force"},
-                             dir_.path());
+  const auto r =
+      run_program(kDetect, {"--boxes", in("bad.csv"), "--pairs", out(), "--force"}, dir_.path());
   mgcd::test::expect_clean_failure(r, "mgcd-detect", "line 2");
   EXPECT_EQ(mgcd::test::read_file(out()), "old");
   EXPECT_EQ(dir_.entries(), (Names{"b.csv", "b.npy", "bad.csv", "p.csv"}));

@@ -73,7 +73,8 @@ TEST(CsvBoxes, AcceptsCrlfBomBlanksAndTrailingBlankLines) {
   EXPECT_EQ(b[0].hi, (mgcd::Vec3{4, 5, 6}));
   EXPECT_EQ(b[1].hi[2], 0.5);
   // No newline at the end of the last row, and a header-only file (no boxes).
-  EXPECT_EQ(mgcd::io::parse_boxes_csv("xmin,ymin,zmin,xmax,ymax,zmax\n0,0,0,1,1,1", "x").size(), 1u);
+  EXPECT_EQ(mgcd::io::parse_boxes_csv("xmin,ymin,zmin,xmax,ymax,zmax\n0,0,0,1,1,1", "x").size(),
+            1u);
   EXPECT_TRUE(mgcd::io::parse_boxes_csv("xmin,ymin,zmin,xmax,ymax,zmax\r\n", "x").empty());
 }
 
@@ -97,8 +98,7 @@ TEST(CsvBoxes, WrongFieldCountNamesTheLine) {
 TEST(CsvBoxes, NonNumberNamesLineFieldAndValue) {
   const std::string h = "xmin,ymin,zmin,xmax,ymax,zmax\n";
   std::string e = parse_error(h + "0,0,0,1,1,1\n0,0,0,1,1,1\n0,0,abc,1,1,1\n");
-  EXPECT_NE(e.find("'in.csv' line 4: field 'zmin': 'abc' is not a number"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("'in.csv' line 4: field 'zmin': 'abc' is not a number"), std::string::npos) << e;
   e = parse_error(h + "0,0,0,1,1e999,1\n");
   EXPECT_NE(e.find("line 2: field 'ymax'"), std::string::npos) << e;
   EXPECT_NE(e.find("out of the range"), std::string::npos) << e;
@@ -126,8 +126,10 @@ TEST(CsvBoxes, MissingFileNamesTheFile) {
 
 TEST(CsvPairs, RoundTripSortsAndChecks) {
   mgcd::test::ScratchDir dir;
-  const mgcd::PairList unsorted = {{5, 9, {0, 0, 0}, 0}, {0, 7, {1, 0, 0}, 0},
-                                   {0, 3, {0, 0, 0}, 0}, {4294967293u, 4294967294u, {}, 0}};
+  const mgcd::PairList unsorted = {{5, 9, {0, 0, 0}, 0},
+                                   {0, 7, {1, 0, 0}, 0},
+                                   {0, 3, {0, 0, 0}, 0},
+                                   {4294967293u, 4294967294u, {}, 0}};
   mgcd::io::write_pairs_csv(dir / "p.csv", unsorted, false);
   EXPECT_EQ(mgcd::test::read_file(dir / "p.csv"), "i,j\n0,3\n0,7\n5,9\n4294967293,4294967294\n");
   const mgcd::PairList back = mgcd::io::read_pairs_csv(dir / "p.csv");
@@ -141,9 +143,9 @@ TEST(CsvPairs, RejectsBadPairs) {
   mgcd::test::ScratchDir dir;
   EXPECT_THROW(mgcd::io::write_pairs_csv(dir / "p.csv", mgcd::PairList{{3, 3, {}, 0}}, false),
                Error);
-  EXPECT_THROW(mgcd::io::write_pairs_csv(dir / "p.csv",
-                                         mgcd::PairList{{1, 3, {}, 0}, {1, 3, {}, 0}}, false),
-               Error);
+  EXPECT_THROW(
+      mgcd::io::write_pairs_csv(dir / "p.csv", mgcd::PairList{{1, 3, {}, 0}, {1, 3, {}, 0}}, false),
+      Error);
   EXPECT_TRUE(dir.entries().empty());
   auto msg = [](const std::string& text) {
     try {

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mgcd/io/detect_report.hpp"
 
@@ -58,9 +57,9 @@ TEST(DetectReport, StatsJsonHasEveryKey) {
   run.cold = phases(1);
   run.warm = phases(0.5);
   const auto j = nlohmann::json::parse(mgcd::io::detect_stats_json(example_stats(), run));
-  for (const char* key : {"version", "input", "output", "n", "pairs", "candidates", "method",
-                          "storage", "threads", "repeat", "domain", "levels", "seconds",
-                          "ns_per_object", "peak_bytes", "bytes_per_object"})
+  for (const char* key :
+       {"version", "input", "output", "n", "pairs", "candidates", "method", "storage", "threads",
+        "repeat", "domain", "levels", "seconds", "ns_per_object", "peak_bytes", "bytes_per_object"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["version"], "9.9.9");
   EXPECT_EQ(j["n"], 1000);

@@ -74,14 +74,15 @@ TEST(NpyBoxes, RoundTripIsBitwiseExactAndLaidOutAsNumPyDoes) {
   EXPECT_TRUE(mgcd::io::read_boxes_npy([&] {
                 mgcd::io::write_boxes_npy(dir / "empty.npy", {}, false);
                 return dir / "empty.npy";
-              }()).empty());
+              }())
+                  .empty());
 }
 
 TEST(NpyBoxes, ReadsVersion2AndOtherLiteralSpellings) {
   mgcd::test::ScratchDir dir;
-  mgcd::test::write_file(dir / "v2.npy",
-                         npy_file("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 6), }",
-                                  box_bytes(2), 2));
+  mgcd::test::write_file(
+      dir / "v2.npy",
+      npy_file("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 6), }", box_bytes(2), 2));
   EXPECT_EQ(mgcd::io::read_boxes_npy(dir / "v2.npy").size(), 2u);
   // Python 2 era long suffixes, double quotes, keys in another order, no trailing comma.
   mgcd::test::write_file(dir / "py2.npy",

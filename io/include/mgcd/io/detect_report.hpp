@@ -19,15 +19,15 @@ namespace mgcd::io {
 
 /// The context of a run, beyond what the detector's stats hold.
 struct DetectRunInfo {
-  std::string version;   ///< mgcd version.
-  std::string input;     ///< Boxes file, as given on the command line.
-  std::string output;    ///< Pairs file, as given.
-  std::string storage;   ///< Cell storage: "sorted" or "hash".
-  int threads = 1;       ///< Threads the detector was allowed.
+  std::string version;  ///< mgcd version.
+  std::string input;    ///< Boxes file, as given on the command line.
+  std::string output;   ///< Pairs file, as given.
+  std::string storage;  ///< Cell storage: "sorted" or "hash".
+  int threads = 1;      ///< Threads the detector was allowed.
   Domain domain;
-  int repeat = 1;                     ///< Runs made on the same detector (K).
-  PhaseSeconds cold;                  ///< Phase split of the first run (fresh buffers).
-  std::optional<PhaseSeconds> warm;   ///< Median of runs 2..K per phase; empty when K = 1.
+  int repeat = 1;                    ///< Runs made on the same detector (K).
+  PhaseSeconds cold;                 ///< Phase split of the first run (fresh buffers).
+  std::optional<PhaseSeconds> warm;  ///< Median of runs 2..K per phase; empty when K = 1.
 };
 
 /// Per-phase median (the mean of the two middle values for an even count); zeros when empty.

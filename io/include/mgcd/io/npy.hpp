@@ -24,10 +24,10 @@ namespace mgcd::io {
 struct NpyHeader {
   int major = 1;
   int minor = 0;
-  std::string descr;                  ///< e.g. "<f8"; structured dtypes are rejected.
+  std::string descr;  ///< e.g. "<f8"; structured dtypes are rejected.
   bool fortran_order = false;
   std::vector<std::uint64_t> shape;
-  std::size_t data_offset = 0;        ///< Bytes from the start of the file to the array.
+  std::size_t data_offset = 0;  ///< Bytes from the start of the file to the array.
 };
 
 /// Parses the header at the start of `bytes` (which must hold at least the whole header).
