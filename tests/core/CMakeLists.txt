@@ -2,6 +2,8 @@ add_executable(mgcd_core_tests
   test_parallel.cpp
   test_radix_sort.cpp
   test_detectors.cpp
+  test_level_plan.cpp
+  test_validate.cpp
 )
 target_link_libraries(mgcd_core_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
 gtest_discover_tests(mgcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
