@@ -127,6 +127,29 @@ TEST(MgcdDetect, PipelineFromMgcdBoxesWithItsPrintedDomain) {
             want);
 }
 
+TEST(MgcdDetect, EmptyInputGivesEmptyOutputs) {
+  mgcd::test::ScratchDir dir;
+  mgcd::test::write_file(dir / "b.csv", "xmin,ymin,zmin,xmax,ymax,zmax\n");
+  for (const std::string& m : kMethods) {
+    const auto r = run_program(kDetect,
+                               {"--boxes", (dir / "b.csv").string(), "--pairs",
+                                (dir / "p.csv").string(), "--method", m, "--force", "--quiet"},
+                               dir.path());
+    EXPECT_EQ(r.exit_code, 0) << m << ": " << r.err;
+    EXPECT_EQ(mgcd::test::read_file(dir / "p.csv"), "i,j\n") << m;
+  }
+  const auto r = run_program(kDetect,
+                             {"--boxes", (dir / "b.csv").string(), "--pairs",
+                              (dir / "p.npy").string(), "--stats", (dir / "s.json").string()},
+                             dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(mgcd::io::read_pairs(dir / "p.npy").empty());
+  const auto j = nlohmann::json::parse(mgcd::test::read_file(dir / "s.json"));
+  EXPECT_EQ(j["n"], 0);
+  EXPECT_EQ(j["pairs"], 0);
+  EXPECT_TRUE(j["bytes_per_object"].is_null());
+}
+
 TEST(MgcdDetect, PairsFileIsSortedWithIBelowJ) {
   mgcd::test::ScratchDir dir;
   const Input in = open_inputs()[1];
