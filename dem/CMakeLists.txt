@@ -1,0 +1,26 @@
+# mgcd::dem — particles, contact model, wall, integrator, neighbour lists with history, packing
+# measures. Depends on mgcd::core (the detector, the parallel layer); knows no files.
+find_package(Eigen3 CONFIG REQUIRED)
+add_library(mgcd_dem
+  src/forces.cpp
+  src/initial_state.cpp
+  src/integrator.cpp
+  src/measures.cpp
+  src/neighbor_list.cpp
+  src/params.cpp
+  src/particle_store.cpp
+  src/simulation.cpp
+  src/stability.cpp
+  src/state_hash.cpp
+)
+add_library(mgcd::dem ALIAS mgcd_dem)
+set_target_properties(mgcd_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME mgcd_dem)
+target_include_directories(mgcd_dem
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(mgcd_dem PUBLIC cxx_std_20)
+target_link_libraries(mgcd_dem PUBLIC mgcd::core Eigen3::Eigen PRIVATE mgcd_warnings mgcd_fp)
+
+install(TARGETS mgcd_dem EXPORT mgcdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/mgcd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

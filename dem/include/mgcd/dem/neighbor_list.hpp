@@ -1,0 +1,90 @@
+#pragma once
+/// Verlet neighbour list over the core multigrid detector, with the tangential history of every
+/// listed pair and the CSR incidence the force gather walks.
+///
+/// A build grows each sphere's box by skin/2 per side, so the detector reports every pair
+/// whose spheres are within R_i + R_j + skin (and some more, which the build drops). The list
+/// stays valid while every particle's displacement plus radius growth since the build is at
+/// most skin/2. History is carried from the old list to the new one by merging the two
+/// (i, j)-sorted lists (O(P), parallel over fixed blocks).
+///
+/// Threading contract: one caller at a time; the work inside runs on the caller's arena through
+/// mgcd::par, and every result is the same for any thread count.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mgcd/core/detector.hpp"
+#include "mgcd/core/pair.hpp"
+#include "mgcd/core/radix_sort.hpp"
+#include "mgcd/dem/initial_state.hpp"
+#include "mgcd/dem/particle_store.hpp"
+
+namespace mgcd::dem {
+
+/// The list's part of a run's state: plain vectors, what a checkpoint must store.
+struct NeighborState {
+  PairList pairs;                  ///< Sorted by (i, j), i < j; shift = periodic image of j.
+  std::vector<Vec3d> history;      ///< Tangential spring xi_s per pair (m); 0 when not touching.
+  std::vector<Vec3d> ref_position; ///< Positions at the last build (after wrapping).
+  std::vector<double> ref_radius;  ///< Radii at the last build.
+  std::uint64_t builds = 0;        ///< Builds so far (the first one included).
+  std::uint64_t detector_pairs = 0;  ///< Box pairs the detector reported at the last build.
+};
+
+/// For each particle k, entries[offsets[k] .. offsets[k+1]) are (pair << 1) | (k is the pair's j),
+/// in increasing pair order: the fixed order in which its pair forces are summed.
+struct Incidence {
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> entries;
+};
+
+class NeighborList {
+ public:
+  explicit NeighborList(const DetectorOptions& options = {});
+  ~NeighborList();
+  NeighborList(NeighborList&&) noexcept;
+  NeighborList& operator=(NeighborList&&) noexcept;
+
+  /// Wraps x, y of every particle into the box, detects the candidate pairs of the current
+  /// positions and radii, keeps those within R_i + R_j + skin, carries the history of pairs
+  /// that were listed before, and rebuilds the incidence. On a detector error the state is left
+  /// as it was and the message says why.
+  [[nodiscard]] std::string rebuild(ParticleStore& particles, const PackingBox& box, double skin,
+                                    NeighborState& state);
+
+  /// Rebuilds only the incidence of state.pairs (after a checkpoint is loaded).
+  void rebuild_incidence(const NeighborState& state, std::size_t n);
+
+  [[nodiscard]] const Incidence& incidence() const noexcept { return incidence_; }
+  /// Statistics of the last detector call (levels, cell sizes, seconds).
+  [[nodiscard]] const DetectStats& detect_stats() const noexcept;
+
+  /// Grid level of each particle at the last build (0 = coarsest non-empty level, the index into
+  /// detect_stats().levels), recomputed from the build's boxes with core's public level plan.
+  [[nodiscard]] std::vector<std::uint8_t> grid_levels(const NeighborState& state, double skin) const;
+
+ private:
+  void build_incidence(const PairList& pairs, std::size_t n);
+
+  std::unique_ptr<Detector> detector_;
+  DetectorOptions options_;
+  std::vector<Aabb> boxes_;
+  PairList candidates_;
+  std::vector<std::uint8_t> keep_;
+  std::vector<std::uint32_t> block_count_;
+  PairList new_pairs_;
+  std::vector<Vec3d> new_history_;
+  std::vector<std::uint32_t> by_j_, by_j_tmp_, start_i_, start_j_;
+  RadixScratch radix_;
+  Incidence incidence_;
+};
+
+/// True when some particle's displacement plus radius growth since the last build exceeds
+/// skin/2 (parallel, any thread count gives the same answer).
+[[nodiscard]] bool needs_rebuild(const ParticleStore& particles, const NeighborState& state,
+                                 double skin);
+
+}  // namespace mgcd::dem

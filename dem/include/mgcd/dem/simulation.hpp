@@ -1,0 +1,181 @@
+#pragma once
+/// A DEM run: the paper's packing protocol (growing stage, then settling under gravity) on the
+/// particles of an InitialState, stepped through a fixed pipeline of named stages.
+///
+/// One step (velocity Verlet; DESIGN.md "Data flow of one DEM step"):
+///   integrate  first half kick v += dt/2 F/m, w += dt/2 T/I, drift x += dt v; radius ramp
+///   detect     if some particle moved (+ grew) more than skin/2: wrap x, y into the box,
+///              rebuild the neighbour list with the multigrid detector, carry the histories
+///   forces     per listed pair, in parallel: normal, damping, tangential spring (history)
+///   gather     per particle, in CSR incidence order: pair forces and torques, the bottom wall
+///              (own history), gravity (off while growing)
+///   integrate  second half kick; energies; the speed guard
+/// Every stage is parallel through mgcd::par with fixed pieces, so the state after any number
+/// of steps is bitwise the same for any thread count.
+///
+/// Errors are values: a run that blows up (a NaN, a particle faster than max_speed, an overlap
+/// beyond max_overlap_ratio) stops with RunEnd::kError and a message naming the step and the
+/// particle; every later step() returns the same status. Construction throws
+/// std::invalid_argument on bad parameters or a bad initial state (the message names the field).
+///
+/// Threading contract: one caller at a time; the thread count is whatever the caller's
+/// mgcd::par::ThreadLimit allows.
+
+#include <array>
+#include <memory>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mgcd/core/detector.hpp"
+#include "mgcd/dem/contact_model.hpp"
+#include "mgcd/dem/initial_state.hpp"
+#include "mgcd/dem/neighbor_list.hpp"
+#include "mgcd/dem/params.hpp"
+#include "mgcd/dem/particle_store.hpp"
+
+namespace mgcd::dem {
+
+namespace detail {
+struct PairForces;
+}
+
+enum class Stage : std::uint8_t {
+  kGrowing,   ///< Radii ramp 0 -> target, gravity off.
+  kSettling,  ///< Target radii, gravity on.
+};
+
+/// Why a run ended (kNone: it has not).
+enum class RunEnd : std::uint8_t { kNone, kStepLimit, kSettled, kError };
+[[nodiscard]] std::string_view run_end_name(RunEnd e) noexcept;
+
+struct [[nodiscard]] RunStatus {
+  RunEnd end = RunEnd::kNone;
+  std::string message;  ///< kError: what, at which step, which particle. Otherwise a summary.
+  [[nodiscard]] bool ok() const noexcept { return end != RunEnd::kError; }
+  [[nodiscard]] bool finished() const noexcept { return end != RunEnd::kNone; }
+};
+
+/// What the last step saw (cheap: gathered by the stages' own reductions).
+struct StepStats {
+  std::uint64_t contacts = 0;       ///< Touching particle pairs.
+  std::uint64_t wall_contacts = 0;  ///< Particles touching the bottom wall.
+  std::uint64_t listed_pairs = 0;   ///< Pairs in the neighbour list.
+  double max_overlap = 0.0;         ///< (m), pairs and wall.
+  double mean_overlap = 0.0;        ///< (m), over pair and wall contacts.
+  double max_overlap_ratio = 0.0;   ///< Overlap / smaller target radius.
+  double kinetic_translational = 0.0;  ///< (J)
+  double kinetic_rotational = 0.0;     ///< (J)
+  /// Spring energy 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 of all contacts (J): with kinetic and
+  /// gravitational energy, the total that an elastic frictionless run conserves.
+  double elastic_energy = 0.0;
+  double max_speed = 0.0;           ///< (m/s)
+  bool rebuilt = false;             ///< The neighbour list was rebuilt in this step.
+};
+
+/// Wall seconds per stage, summed over the steps since the last reset.
+struct StageSeconds {
+  double detect = 0.0;     ///< Rebuild check, wrap, multigrid detection, merge, incidence.
+  double forces = 0.0;     ///< Pair forces.
+  double gather = 0.0;     ///< Per-particle sums, wall, gravity.
+  double integrate = 0.0;  ///< Both half kicks and the drift.
+  std::uint64_t steps = 0;
+  [[nodiscard]] double total() const noexcept { return detect + forces + gather + integrate; }
+};
+
+/// Everything a resumed run needs to continue bitwise as if never stopped: plain vectors and
+/// numbers, no pointers (io serializes it). Derived data (the CSR incidence, per-pair force
+/// scratch, the detector's buffers) is rebuilt from it.
+struct SimulationState {
+  std::uint64_t step = 0;  ///< Steps done.
+  PackingBox box;
+  ParticleStore particles;  ///< force/torque: of the last evaluation (the next kick needs them).
+  NeighborState neighbors;
+  std::vector<Vec3d> wall_history;  ///< Tangential spring with the wall, per particle (m).
+};
+
+struct SimulationOptions {
+  DetectorOptions detector;  ///< Level plan and cell storage of the multigrid.
+};
+
+/// One touching contact, for output (contact network).
+struct ContactRecord {
+  static constexpr std::uint32_t kWall = 0xFFFFFFFFu;
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;                   ///< kWall: contact with the bottom wall.
+  std::array<std::int8_t, 3> shift{};    ///< Periodic image of j (as in mgcd::Pair).
+  double overlap = 0.0;                  ///< (m)
+  double normal_force = 0.0;             ///< Signed, > 0 repulsive (N), as applied last step.
+};
+
+class Simulation {
+ public:
+  /// Starts a run. While growing_steps > 0 the radii start at 0 (the growing protocol);
+  /// otherwise at their targets, with gravity on (e.g. a peer's state).
+  Simulation(const DemParams& params, const InitialState& initial,
+             const SimulationOptions& options = {});
+  /// Resumes a run from its state (a checkpoint).
+  Simulation(const DemParams& params, SimulationState state, const SimulationOptions& options = {});
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  /// One step. Returns the run's status after it (kNone while the run goes on).
+  RunStatus step();
+  /// Up to n steps; stops early when the run ends.
+  RunStatus run(std::uint64_t n);
+  /// Steps until total_steps, the settled criterion, or an error.
+  RunStatus run_to_end();
+  /// Rebuilds the neighbour list now (histories carried), e.g. to test or before a checkpoint.
+  [[nodiscard]] std::string rebuild_neighbors();
+
+  [[nodiscard]] const DemParams& params() const noexcept { return params_; }
+  [[nodiscard]] const ContactLaw& law() const noexcept { return law_; }
+  [[nodiscard]] const SimulationState& state() const noexcept { return state_; }
+  [[nodiscard]] const ParticleStore& particles() const noexcept { return state_.particles; }
+  [[nodiscard]] const PackingBox& box() const noexcept { return state_.box; }
+  [[nodiscard]] std::uint64_t step_count() const noexcept { return state_.step; }
+  [[nodiscard]] double time() const noexcept { return static_cast<double>(state_.step) * params_.dt; }
+  [[nodiscard]] Stage stage() const noexcept;
+  [[nodiscard]] const RunStatus& status() const noexcept { return status_; }
+  [[nodiscard]] const StepStats& last_step() const noexcept { return last_; }
+  [[nodiscard]] const StageSeconds& seconds() const noexcept { return seconds_; }
+  void reset_seconds() noexcept { seconds_ = StageSeconds{}; }
+  /// Warnings found at construction (time step); one line each. The app logs them.
+  [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+  /// Neighbour-list builds so far, and the last detector call's statistics.
+  [[nodiscard]] std::uint64_t rebuilds() const noexcept { return state_.neighbors.builds; }
+  [[nodiscard]] const DetectStats& detect_stats() const noexcept { return neighbors_.detect_stats(); }
+
+  /// Touching contacts (pairs and wall) with the normal force applied in the last step.
+  [[nodiscard]] std::vector<ContactRecord> contacts() const;
+  /// Contacts per particle (pairs, plus 1 when touching the wall).
+  [[nodiscard]] std::vector<std::uint32_t> coordination() const;
+  /// Grid level of each particle at the last neighbour build (index into detect_stats().levels).
+  [[nodiscard]] std::vector<std::uint8_t> grid_levels() const;
+
+ private:
+  void init_derived();
+  void evaluate_forces(bool growing);
+  RunStatus check_guards();
+
+  DemParams params_;
+  ContactLaw law_;
+  SimulationState state_;
+  NeighborList neighbors_;
+  std::unique_ptr<detail::PairForces> pair_forces_;
+  std::vector<double> wall_normal_force_;
+  StepStats last_;
+  StageSeconds seconds_;
+  RunStatus status_;
+  std::vector<std::string> warnings_;
+};
+
+/// FNV-1a over the bytes of positions, velocities, angular velocities, radii, forces and torques:
+/// equal hashes mean bitwise-equal particle states (determinism tests, --validate-hash).
+[[nodiscard]] std::uint64_t state_hash(const ParticleStore& p) noexcept;
+/// As state_hash, plus the pair list, the tangential histories and the wall histories.
+[[nodiscard]] std::uint64_t state_hash(const SimulationState& s) noexcept;
+
+}  // namespace mgcd::dem

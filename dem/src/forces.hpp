@@ -1,0 +1,67 @@
+#pragma once
+// The force stages of one step (internal): per-pair forces in parallel, written per pair; then
+// the per-particle gather through the CSR incidence in a fixed order, with the bottom wall and
+// gravity. Both are bitwise the same for any thread count.
+
+#include <cstdint>
+#include <vector>
+
+#include "mgcd/dem/contact_model.hpp"
+#include "mgcd/dem/initial_state.hpp"
+#include "mgcd/dem/neighbor_list.hpp"
+#include "mgcd/dem/particle_store.hpp"
+
+namespace mgcd::dem::detail {
+
+/// Per-pair results of the forces stage, indexed like NeighborState::pairs.
+struct PairForces {
+  std::vector<Vec3d> force;       ///< On i (N); zero for pairs that do not touch.
+  std::vector<Vec3d> n_cross_ft;  ///< n x F_t (N); zero for pairs that do not touch.
+};
+
+/// What a force stage saw: contacts and overlaps (pairs or wall).
+struct ContactTally {
+  std::uint64_t contacts = 0;
+  double max_overlap = 0.0;        ///< (m)
+  double sum_overlap = 0.0;        ///< (m)
+  double max_overlap_ratio = 0.0;  ///< overlap / smaller target radius
+  double elastic_energy = 0.0;     ///< 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 (J)
+  std::uint32_t worst = 0;         ///< Particle (i of the pair) with the largest overlap ratio.
+
+  void add(double overlap, double ratio, double energy, std::uint32_t who) noexcept {
+    ++contacts;
+    sum_overlap += overlap;
+    elastic_energy += energy;
+    if (overlap > max_overlap) max_overlap = overlap;
+    if (ratio > max_overlap_ratio) {
+      max_overlap_ratio = ratio;
+      worst = who;
+    }
+  }
+  static ContactTally join(ContactTally a, const ContactTally& b) noexcept {
+    a.contacts += b.contacts;
+    a.sum_overlap += b.sum_overlap;
+    a.elastic_energy += b.elastic_energy;
+    if (b.max_overlap > a.max_overlap) a.max_overlap = b.max_overlap;
+    if (b.max_overlap_ratio > a.max_overlap_ratio) {
+      a.max_overlap_ratio = b.max_overlap_ratio;
+      a.worst = b.worst;
+    }
+    return a;
+  }
+};
+
+/// Forces stage: every listed pair, in parallel; updates the pairs' tangential history.
+/// grow_rate (1/s): dR/dt = grow_rate * R_target (1 / (growing_steps dt) while growing, else 0).
+ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_rate,
+                                 const ParticleStore& p,
+                                 const PackingBox& box, NeighborState& nb, PairForces& out);
+
+/// Gather stage: per particle, the sum of its pair forces in incidence order, then the wall
+/// contact (own history per particle), then gravity (m g, along -z). Writes p.force, p.torque,
+/// and the wall's normal force per particle (0 when not touching) into wall_normal.
+ContactTally gather_forces(const ContactLaw& law, double mu_wall, double grow_rate, double gravity,
+                           const Incidence& inc, const PairForces& pf, ParticleStore& p,
+                           std::vector<Vec3d>& wall_history, std::vector<double>& wall_normal);
+
+}  // namespace mgcd::dem::detail

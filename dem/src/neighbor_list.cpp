@@ -1,0 +1,205 @@
+#include "mgcd/dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mgcd/core/level_plan.hpp"
+#include "mgcd/core/multigrid.hpp"
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::dem {
+
+namespace {
+
+constexpr std::size_t kGrain = 4096;        // particles per parallel piece
+constexpr std::size_t kPairBlock = 8192;    // candidate pairs per filter/merge block
+
+Aabb skin_box(const Vec3d& x, double r, double half_skin) {
+  const double h = r + half_skin;
+  return Aabb{{x.x() - h, x.y() - h, x.z() - h}, {x.x() + h, x.y() + h, x.z() + h}};
+}
+
+double wrap(double x, double l) {
+  if (x >= 0.0 && x < l) return x;
+  double w = x - l * std::floor(x / l);
+  if (w >= l) w = 0.0;  // x a hair below 0: x - l * (-1) rounds to l
+  return w;
+}
+
+}  // namespace
+
+NeighborList::NeighborList(const DetectorOptions& options)
+    : detector_(std::make_unique<Multigrid>(options)), options_(options) {}
+NeighborList::~NeighborList() = default;
+NeighborList::NeighborList(NeighborList&&) noexcept = default;
+NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
+
+const DetectStats& NeighborList::detect_stats() const noexcept { return detector_->stats(); }
+
+std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, double skin,
+                                  NeighborState& state) {
+  const std::size_t n = p.size();
+  const double half_skin = 0.5 * skin;
+  boxes_.resize(n);
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      Vec3d& x = p.position[i];
+      x.x() = wrap(x.x(), box.lx);
+      x.y() = wrap(x.y(), box.ly);
+      boxes_[i] = skin_box(x, p.radius[i], half_skin);
+    }
+  });
+  Domain domain;
+  domain.lo = {0.0, 0.0, 0.0};
+  domain.hi = {box.lx, box.ly, box.height};
+  domain.periodic = {true, true, false};
+  if (Status st = detector_->detect(boxes_, domain, candidates_); !st.ok())
+    return "neighbour list: contact detection failed: " + st.message;
+
+  // Keep the candidates whose spheres are within R_i + R_j + skin; carry their history.
+  const std::size_t c = candidates_.size();
+  const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
+  keep_.resize(c);
+  block_count_.assign(blocks + 1, 0);
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t kept = 0;
+      const std::size_t e = std::min(c, (b + 1) * kPairBlock);
+      for (std::size_t q = b * kPairBlock; q < e; ++q) {
+        const Pair& pr = candidates_[q];
+        const Vec3d d = p.position[pr.i] - p.position[pr.j] -
+                        Vec3d(pr.shift[0] * box.lx, pr.shift[1] * box.ly, 0.0);
+        const double reach = p.radius[pr.i] + p.radius[pr.j] + skin;
+        const bool k = d.squaredNorm() <= reach * reach;
+        keep_[q] = k ? 1 : 0;
+        kept += k ? 1u : 0u;
+      }
+      block_count_[b] = kept;
+    }
+  });
+  const std::uint32_t total = par::exclusive_scan(block_count_);
+  if (total > (std::numeric_limits<std::uint32_t>::max() >> 1))
+    return "neighbour list: more than 2^31 - 1 pairs (reduce the skin or the particle count)";
+  new_pairs_.resize(total);
+  new_history_.resize(total);
+  const PairList& old = state.pairs;
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t s = b * kPairBlock, e = std::min(c, (b + 1) * kPairBlock);
+      std::size_t out = block_count_[b];
+      auto it = std::lower_bound(old.begin(), old.end(), pair_key(candidates_[s]),
+                                 [](const Pair& a, std::uint64_t k) { return pair_key(a) < k; });
+      std::size_t o = static_cast<std::size_t>(it - old.begin());
+      for (std::size_t q = s; q < e; ++q) {
+        if (!keep_[q]) continue;
+        const std::uint64_t key = pair_key(candidates_[q]);
+        while (o < old.size() && pair_key(old[o]) < key) ++o;
+        new_pairs_[out] = candidates_[q];
+        new_history_[out] =
+            (o < old.size() && pair_key(old[o]) == key) ? state.history[o] : Vec3d::Zero();
+        ++out;
+      }
+    }
+  });
+  state.pairs.swap(new_pairs_);
+  state.history.swap(new_history_);
+  state.ref_position = p.position;
+  state.ref_radius = p.radius;
+  ++state.builds;
+  state.detector_pairs = c;
+  build_incidence(state.pairs, n);
+  return {};
+}
+
+void NeighborList::rebuild_incidence(const NeighborState& state, std::size_t n) {
+  build_incidence(state.pairs, n);
+}
+
+void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
+  // Particle k's entries: the pairs where it is j (all of them have i < k, so they come
+  // first in pair order), then the pairs where it is i (a contiguous run of the sorted list).
+  const std::size_t np = pairs.size();
+  by_j_.resize(np);
+  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) by_j_[q] = static_cast<std::uint32_t>(q);
+  });
+  radix_sort(by_j_, by_j_tmp_, bits_for(n + 1),
+             [&pairs](std::uint32_t q) { return std::uint64_t{pairs[q].j}; }, radix_);
+  start_i_.resize(n + 1);
+  start_j_.resize(n + 1);
+  par::parallel_for(0, n + 1, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const auto key = static_cast<std::uint32_t>(k);
+      start_i_[k] = static_cast<std::uint32_t>(
+          std::lower_bound(pairs.begin(), pairs.end(), key,
+                           [](const Pair& a, std::uint32_t v) { return a.i < v; }) -
+          pairs.begin());
+      start_j_[k] = static_cast<std::uint32_t>(
+          std::lower_bound(by_j_.begin(), by_j_.end(), key,
+                           [&pairs](std::uint32_t q, std::uint32_t v) { return pairs[q].j < v; }) -
+          by_j_.begin());
+    }
+  });
+  incidence_.offsets.resize(n + 1);
+  incidence_.entries.resize(2 * np);
+  par::parallel_for(0, n + 1, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) incidence_.offsets[k] = start_i_[k] + start_j_[k];
+  });
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      std::uint32_t* out = incidence_.entries.data() + incidence_.offsets[k];
+      for (std::uint32_t x = start_j_[k]; x < start_j_[k + 1]; ++x) *out++ = (by_j_[x] << 1) | 1u;
+      for (std::uint32_t q = start_i_[k]; q < start_i_[k + 1]; ++q) *out++ = q << 1;
+    }
+  });
+}
+
+std::vector<std::uint8_t> NeighborList::grid_levels(const NeighborState& state,
+                                                    double skin) const {
+  const std::size_t n = state.ref_position.size();
+  std::vector<Aabb> boxes(n);
+  double s_min = std::numeric_limits<double>::infinity(), s_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    boxes[i] = skin_box(state.ref_position[i], state.ref_radius[i], 0.5 * skin);
+    const double s = longest_side(boxes[i]);
+    if (s > 0.0) s_min = std::min(s_min, s);
+    s_max = std::max(s_max, s);
+  }
+  const LevelPlan plan = make_level_plan(s_min, s_max, options_.plan);
+  std::vector<std::uint8_t> level(n);
+  std::vector<int> used(static_cast<std::size_t>(plan.levels()), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    level[i] = static_cast<std::uint8_t>(plan.level_of(longest_side(boxes[i])));
+    used[level[i]] = 1;
+  }
+  // Levels without natives are not run by the detector: number the rest 0, 1, ...
+  std::vector<std::uint8_t> rank(used.size(), 0);
+  std::uint8_t r = 0;
+  for (std::size_t m = 0; m < used.size(); ++m) {
+    rank[m] = r;
+    r = static_cast<std::uint8_t>(r + used[m]);
+  }
+  for (auto& l : level) l = rank[l];
+  return level;
+}
+
+bool needs_rebuild(const ParticleStore& p, const NeighborState& state, double skin) {
+  const std::size_t n = p.size();
+  if (state.ref_position.size() != n) return true;
+  const double half = 0.5 * skin;
+  const int moved = par::reduce(
+      std::size_t{0}, n, kGrain, 0,
+      [&](std::size_t b, std::size_t e, int acc) {
+        for (std::size_t i = b; i < e && !acc; ++i) {
+          const double room = half - (p.radius[i] - state.ref_radius[i]);
+          if (room < 0.0 || (p.position[i] - state.ref_position[i]).squaredNorm() > room * room)
+            acc = 1;
+        }
+        return acc;
+      },
+      [](int a, int b) { return a | b; });
+  return moved != 0;
+}
+
+}  // namespace mgcd::dem

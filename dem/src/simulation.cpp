@@ -1,0 +1,260 @@
+#include "mgcd/dem/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "mgcd/dem/measures.hpp"
+#include "mgcd/dem/stability.hpp"
+
+namespace mgcd::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point& t) {
+  const Clock::time_point now = Clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+
+std::string check_state(const SimulationState& s) {
+  const ParticleStore& p = s.particles;
+  const std::size_t n = p.size();
+  const bool sizes = p.velocity.size() == n && p.omega.size() == n && p.force.size() == n &&
+                     p.torque.size() == n && p.radius.size() == n && p.inv_mass.size() == n &&
+                     p.inv_inertia.size() == n && p.target_radius.size() == n &&
+                     p.mass.size() == n && p.inertia.size() == n && p.id.size() == n &&
+                     p.species.size() == n && s.wall_history.size() == n &&
+                     s.neighbors.history.size() == s.neighbors.pairs.size() &&
+                     s.neighbors.ref_position.size() == n && s.neighbors.ref_radius.size() == n;
+  if (!sizes) return "SimulationState: array sizes disagree (not a state this engine wrote)";
+  for (const Pair& pr : s.neighbors.pairs)
+    if (!(pr.i < pr.j && pr.j < n)) return "SimulationState: pair list names a particle out of range";
+  return {};
+}
+
+}  // namespace
+
+std::string_view run_end_name(RunEnd e) noexcept {
+  switch (e) {
+    case RunEnd::kNone: return "running";
+    case RunEnd::kStepLimit: return "step limit";
+    case RunEnd::kSettled: return "settled";
+    case RunEnd::kError: return "error";
+  }
+  return "?";
+}
+
+Simulation::Simulation(const DemParams& params, const InitialState& initial,
+                       const SimulationOptions& options)
+    : params_(params), neighbors_(options.detector),
+      pair_forces_(std::make_unique<detail::PairForces>()) {
+  if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
+  law_ = ContactLaw::from(params_);
+  state_.box = initial.box;
+  ParticleStore& p = state_.particles;
+  const std::size_t n = initial.position.size();
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.position[i] = initial.position[i];
+    if (!initial.velocity.empty()) p.velocity[i] = initial.velocity[i];
+    if (!initial.omega.empty()) p.omega[i] = initial.omega[i];
+    p.target_radius[i] = initial.radius[i];
+    p.radius[i] = params_.growing_steps > 0 ? 0.0 : initial.radius[i];
+    p.species[i] = initial.species.empty() ? 0u : initial.species[i];
+    p.id[i] = initial.id.empty() ? static_cast<std::uint64_t>(i) : initial.id[i];
+  }
+  p.set_mass_properties(params_.density);
+  state_.wall_history.assign(n, Vec3d::Zero());
+  warnings_ = time_step_warnings(p, params_);
+  // Prime the integrator: the first half kick needs the forces at t = 0.
+  if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors); !e.empty())
+    throw std::invalid_argument(e);
+  evaluate_forces(/*growing=*/params_.growing_steps > 0);
+}
+
+Simulation::Simulation(const DemParams& params, SimulationState state,
+                       const SimulationOptions& options)
+    : params_(params), state_(std::move(state)), neighbors_(options.detector),
+      pair_forces_(std::make_unique<detail::PairForces>()) {
+  if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = check_state(state_); !e.empty()) throw std::invalid_argument(e);
+  law_ = ContactLaw::from(params_);
+  warnings_ = time_step_warnings(state_.particles, params_);
+  neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Stage Simulation::stage() const noexcept {
+  return state_.step < params_.growing_steps ? Stage::kGrowing : Stage::kSettling;
+}
+
+void Simulation::evaluate_forces(bool growing) {
+  // While growing: radii ramp at dR/dt = R_target / (growing_steps dt), gravity is off.
+  const double grow_rate =
+      growing ? 1.0 / (static_cast<double>(params_.growing_steps) * params_.dt) : 0.0;
+  Clock::time_point t = Clock::now();
+  const detail::ContactTally pairs = detail::compute_pair_forces(
+      law_, params_.mu_pp, grow_rate, state_.particles, state_.box, state_.neighbors,
+      *pair_forces_);
+  seconds_.forces += seconds_since(t);
+  const detail::ContactTally wall = detail::gather_forces(
+      law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity, neighbors_.incidence(),
+      *pair_forces_, state_.particles, state_.wall_history, wall_normal_force_);
+  seconds_.gather += seconds_since(t);
+  const detail::ContactTally all = detail::ContactTally::join(pairs, wall);
+  last_.contacts = pairs.contacts;
+  last_.wall_contacts = wall.contacts;
+  last_.listed_pairs = state_.neighbors.pairs.size();
+  last_.max_overlap = all.max_overlap;
+  last_.mean_overlap = all.contacts > 0 ? all.sum_overlap / static_cast<double>(all.contacts) : 0.0;
+  last_.max_overlap_ratio = all.max_overlap_ratio;
+  last_.elastic_energy = all.elastic_energy;
+  if (all.max_overlap_ratio > params_.max_overlap_ratio) {
+    std::ostringstream s;
+    s.precision(6);
+    const std::uint32_t k = all.worst;
+    s << "overlap runaway at step " << state_.step << ": particle slot " << k << " (id "
+      << state_.particles.id[k] << ") overlaps by " << all.max_overlap_ratio
+      << " of the smaller target radius (max_overlap_ratio = " << params_.max_overlap_ratio
+      << "); reduce dt or check the initial state";
+    status_ = RunStatus{RunEnd::kError, s.str()};
+  }
+}
+
+RunStatus Simulation::step() {
+  if (status_.finished()) return status_;
+  if (state_.step >= params_.total_steps) {
+    status_ = RunStatus{RunEnd::kStepLimit, "reached total_steps"};
+    return status_;
+  }
+  const std::uint64_t k = state_.step;
+  const std::uint64_t grow = params_.growing_steps;
+  const double dt = params_.dt;
+  ParticleStore& p = state_.particles;
+
+  Clock::time_point t = Clock::now();
+  detail::kick_drift(p, dt,
+                     k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0);
+  seconds_.integrate += seconds_since(t);
+
+  last_.rebuilt = needs_rebuild(p, state_.neighbors, params_.skin);
+  if (last_.rebuilt) {
+    if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors);
+        !e.empty()) {
+      status_ = RunStatus{RunEnd::kError, "step " + std::to_string(k) + ": " + e};
+      return status_;
+    }
+  }
+  seconds_.detect += seconds_since(t);
+
+  evaluate_forces(/*growing=*/k < grow);
+  t = Clock::now();
+  const detail::KickTally kt = detail::kick(p, dt, params_.max_speed);
+  seconds_.integrate += seconds_since(t);
+  ++seconds_.steps;
+  ++state_.step;
+
+  last_.kinetic_translational = kt.kinetic_translational;
+  last_.kinetic_rotational = kt.kinetic_rotational;
+  last_.max_speed = std::sqrt(kt.max_speed2);
+  if (kt.first_bad < p.size()) {
+    const std::size_t b = kt.first_bad;
+    std::ostringstream s;
+    s.precision(6);
+    s << "speed runaway at step " << k << ": particle slot " << b << " (id " << p.id[b]
+      << ") has |v| = " << p.velocity[b].norm() << " m/s, |w| R = "
+      << p.omega[b].norm() * p.target_radius[b] << " m/s (max_speed = " << params_.max_speed
+      << ", or not a number); reduce dt or check the initial state";
+    status_ = RunStatus{RunEnd::kError, s.str()};
+  }
+  if (status_.finished()) return status_;
+
+  if (k >= grow && params_.settled_ke_per_particle > 0.0 && p.size() > 0 &&
+      state_.step - grow >= params_.settle_min_steps) {
+    const double ke = (kt.kinetic_translational + kt.kinetic_rotational) /
+                      static_cast<double>(p.size());
+    if (ke < params_.settled_ke_per_particle) {
+      std::ostringstream s;
+      s.precision(6);
+      s << "settled at step " << state_.step << ": kinetic energy per particle " << ke
+        << " J < settled_ke_per_particle = " << params_.settled_ke_per_particle << " J";
+      status_ = RunStatus{RunEnd::kSettled, s.str()};
+      return status_;
+    }
+  }
+  if (state_.step >= params_.total_steps)
+    status_ = RunStatus{RunEnd::kStepLimit,
+                        "reached total_steps = " + std::to_string(params_.total_steps)};
+  return status_;
+}
+
+RunStatus Simulation::run(std::uint64_t n) {
+  for (std::uint64_t s = 0; s < n && !status_.finished(); ++s) (void)step();
+  return status_;
+}
+
+RunStatus Simulation::run_to_end() {
+  while (!status_.finished()) (void)step();
+  return status_;
+}
+
+std::string Simulation::rebuild_neighbors() {
+  Clock::time_point t = Clock::now();
+  std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  seconds_.detect += seconds_since(t);
+  return e;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  std::vector<ContactRecord> out;
+  const ParticleStore& p = state_.particles;
+  const NeighborState& nb = state_.neighbors;
+  const bool have_forces = pair_forces_->force.size() == nb.pairs.size();
+  for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
+    const Pair& pr = nb.pairs[q];
+    const Vec3d d = branch(p, state_.box, pr);
+    const double sum = p.radius[pr.i] + p.radius[pr.j];
+    const double d2 = d.squaredNorm();
+    if (!(d2 < sum * sum)) continue;
+    const double dist = std::sqrt(d2);
+    const Vec3d n = dist > 0.0 ? Vec3d(d / dist) : Vec3d(0.0, 0.0, 1.0);
+    ContactRecord c;
+    c.i = pr.i;
+    c.j = pr.j;
+    c.shift = pr.shift;
+    c.overlap = sum - dist;
+    c.normal_force = have_forces ? pair_forces_->force[q].dot(n) : 0.0;
+    out.push_back(c);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.position[i].z() < p.radius[i])) continue;
+    ContactRecord c;
+    c.i = static_cast<std::uint32_t>(i);
+    c.j = ContactRecord::kWall;
+    c.overlap = p.radius[i] - p.position[i].z();
+    c.normal_force = i < wall_normal_force_.size() ? wall_normal_force_[i] : 0.0;
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> Simulation::coordination() const {
+  return coordination_numbers(state_.particles, state_.box, state_.neighbors.pairs, true);
+}
+
+std::vector<std::uint8_t> Simulation::grid_levels() const {
+  return neighbors_.grid_levels(state_.neighbors, params_.skin);
+}
+
+}  // namespace mgcd::dem

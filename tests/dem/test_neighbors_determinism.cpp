@@ -1,0 +1,156 @@
+// Neighbour list (completeness, validity between builds, history across builds) and
+// thread-count determinism, resume.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "fixtures.hpp"
+#include "mgcd/core/parallel.hpp"
+#include "mgcd/core/workloads.hpp"
+#include "mgcd/dem/measures.hpp"
+
+namespace mgcd::dem {
+namespace {
+
+// 400 spheres R = 2 cm and 100 of R = 4 cm grown in the paper's box over 8000 steps (dR/dt =
+// 0.5 and 0.25 m/s), with random initial velocities, then settling with friction.
+DemParams mixed_params() {
+  DemParams p;
+  p.mu_pp = 0.5;
+  p.mu_wall = 0.5;
+  p.growing_steps = 8000;
+  p.total_steps = 100000;
+  return p;
+}
+
+InitialState mixed_state() {
+  InitialState s = make_growing_state(binary_radii(100, 0.04, 400, 0.02), 11,
+                                      binary_species(100, 400));
+  workloads::Rng rng(5);
+  for (std::size_t i = 0; i < s.position.size(); ++i)
+    s.velocity.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
+  return s;
+}
+
+// Minimum-image branch vector on x, y.
+Vec3d min_image(const Vec3d& a, const Vec3d& b, const PackingBox& box) {
+  Vec3d d = a - b;
+  d.x() -= box.lx * std::round(d.x() / box.lx);
+  d.y() -= box.ly * std::round(d.y() / box.ly);
+  return d;
+}
+
+TEST(NeighborList, EqualsBruteForceAfterBuild) {
+  Simulation sim(mixed_params(), mixed_state());
+  testing::expect_ok(sim.run(7500));
+  ASSERT_TRUE(sim.rebuild_neighbors().empty());
+  const ParticleStore& p = sim.particles();
+  const double skin = sim.params().skin;
+  std::vector<Pair> expect;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      if (min_image(p.position[i], p.position[j], sim.box()).squaredNorm() <= reach * reach)
+        expect.push_back({i, j, {0, 0, 0}, 0});
+    }
+  const PairList& got = sim.state().neighbors.pairs;
+  ASSERT_EQ(got.size(), expect.size());
+  for (std::size_t q = 0; q < got.size(); ++q) {
+    ASSERT_EQ(got[q].i, expect[q].i);
+    ASSERT_EQ(got[q].j, expect[q].j);
+    const Vec3d d = branch(p, sim.box(), got[q]);
+    const Vec3d m = min_image(p.position[got[q].i], p.position[got[q].j], sim.box());
+    ASSERT_NEAR((d - m).norm(), 0.0, 1e-12) << "pair " << q << " has a wrong image shift";
+  }
+}
+
+TEST(NeighborList, EveryTouchingPairIsListedBetweenBuilds) {
+  DemParams prm = mixed_params();
+  prm.skin = 0.002;  // tight: many builds
+  Simulation sim(prm, mixed_state());
+  const std::uint64_t builds0 = sim.rebuilds();
+  std::uint64_t most = 0;
+  for (int s = 0; s < 8800; ++s) {
+    testing::expect_ok(sim.step());
+    if (s % 40 != 0) continue;
+    const ParticleStore& p = sim.particles();
+    std::map<std::uint64_t, int> listed;
+    for (const Pair& pr : sim.state().neighbors.pairs) listed[pair_key(pr)] = 1;
+    std::uint64_t touching = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        const double sum = p.radius[i] + p.radius[j];
+        if (min_image(p.position[i], p.position[j], sim.box()).squaredNorm() < sum * sum) {
+          ++touching;
+          ASSERT_TRUE(listed.count(pair_key(Pair{i, j, {0, 0, 0}, 0})))
+              << "step " << s << ": touching pair " << i << "," << j << " not listed";
+        }
+      }
+    ASSERT_EQ(touching, sim.last_step().contacts) << "step " << s;
+    most = std::max(most, touching);
+  }
+  EXPECT_GT(sim.rebuilds() - builds0, 20u);
+  EXPECT_GT(most, 100u);
+}
+
+TEST(NeighborList, HistorySurvivesRebuildUnchanged) {
+  Simulation a(mixed_params(), mixed_state());
+  Simulation b(mixed_params(), mixed_state());
+  testing::expect_ok(a.run(8600));
+  testing::expect_ok(b.run(8600));
+  ASSERT_EQ(state_hash(a.state()), state_hash(b.state()));
+  std::map<std::uint64_t, Vec3d> before;
+  const NeighborState& nb = a.state().neighbors;
+  for (std::size_t q = 0; q < nb.pairs.size(); ++q)
+    if (nb.history[q].squaredNorm() > 0.0) before[pair_key(nb.pairs[q])] = nb.history[q];
+  ASSERT_GT(before.size(), 50u) << "the scene should have frictional contacts";
+  const std::uint64_t builds = a.rebuilds();
+  ASSERT_TRUE(a.rebuild_neighbors().empty());
+  EXPECT_EQ(a.rebuilds(), builds + 1);
+  std::size_t found = 0;
+  for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
+    auto it = before.find(pair_key(nb.pairs[q]));
+    if (it == before.end()) {
+      EXPECT_EQ(nb.history[q].squaredNorm(), 0.0);
+      continue;
+    }
+    ++found;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(nb.history[q][k], it->second[k]);  // bitwise
+  }
+  EXPECT_EQ(found, before.size());
+  // And the run goes on as without the extra build (up to the rounding of wrapped positions).
+  testing::expect_ok(a.run(100));
+  testing::expect_ok(b.run(100));
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    ASSERT_NEAR((a.particles().velocity[i] - b.particles().velocity[i]).norm(), 0.0, 1e-9) << i;
+}
+
+TEST(Determinism, BitwiseForOneTwoFourThreads) {
+  std::vector<std::uint64_t> hashes;
+  for (int threads : {1, 2, 4}) {
+    par::ThreadLimit limit(threads);
+    Simulation sim(mixed_params(), mixed_state());
+    testing::expect_ok(sim.run(9000));
+    hashes.push_back(state_hash(sim.state()));
+    EXPECT_GT(sim.rebuilds(), 5u);
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+  EXPECT_EQ(hashes[0], hashes[2]);
+}
+
+TEST(Determinism, ResumedRunIsBitwiseIdentical) {
+  Simulation whole(mixed_params(), mixed_state());
+  testing::expect_ok(whole.run(9000));
+  Simulation first(mixed_params(), mixed_state());
+  testing::expect_ok(first.run(8300));  // in the settling stage, mid neighbour list
+  SimulationState saved = first.state();
+  Simulation resumed(mixed_params(), std::move(saved));
+  testing::expect_ok(resumed.run(700));
+  EXPECT_EQ(resumed.step_count(), 9000u);
+  EXPECT_EQ(state_hash(resumed.state()), state_hash(whole.state()));
+}
+
+}  // namespace
+}  // namespace mgcd::dem
