@@ -20,6 +20,9 @@ target_include_directories(mgcd_dem
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(mgcd_dem PUBLIC cxx_std_20)
 target_link_libraries(mgcd_dem PUBLIC mgcd::core Eigen3::Eigen PRIVATE mgcd_warnings mgcd_fp)
+# sqrt never sets errno here (arguments are squared norms): lets it compile to one instruction.
+# Values are unchanged, so determinism is not affected.
+target_compile_options(mgcd_dem PRIVATE -fno-math-errno)
 
 install(TARGETS mgcd_dem EXPORT mgcdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

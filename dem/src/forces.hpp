@@ -17,7 +17,14 @@ namespace mgcd::dem::detail {
 struct PairForces {
   std::vector<Vec3d> force;       ///< On i (N); zero for pairs that do not touch.
   std::vector<Vec3d> n_cross_ft;  ///< n x F_t (N); zero for pairs that do not touch.
+  /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
+  /// prepare_pairs after every neighbour build (empty under the hysteretic law).
+  std::vector<double> eta;
 };
+
+/// Sizes the per-pair arrays for nb.pairs and fills the dashpot coefficients.
+void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
+                   PairForces& out);
 
 /// What a force stage saw: contacts and overlaps (pairs or wall).
 struct ContactTally {
@@ -28,13 +35,15 @@ struct ContactTally {
   double elastic_energy = 0.0;     ///< 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 (J)
   std::uint32_t worst = 0;         ///< Particle (i of the pair) with the largest overlap ratio.
 
-  void add(double overlap, double ratio, double energy, std::uint32_t who) noexcept {
+  /// r_min: the smaller target radius of the contact. The ratio (a division) is only formed
+  /// when it can be a new maximum.
+  void add(double overlap, double r_min, double energy, std::uint32_t who) noexcept {
     ++contacts;
     sum_overlap += overlap;
     elastic_energy += energy;
     if (overlap > max_overlap) max_overlap = overlap;
-    if (ratio > max_overlap_ratio) {
-      max_overlap_ratio = ratio;
+    if (overlap > max_overlap_ratio * r_min) {
+      max_overlap_ratio = overlap / r_min;
       worst = who;
     }
   }

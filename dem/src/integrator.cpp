@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "mgcd/core/parallel.hpp"
+#include "mgcd/dem/detail/v3.hpp"
 
 namespace mgcd::dem::detail {
 
@@ -10,13 +11,19 @@ namespace {
 constexpr std::size_t kGrain = 4096;
 }  // namespace
 
+using detail::dot;
+using detail::load;
+using detail::store;
+using detail::V3;
+
 void kick_drift(ParticleStore& p, double dt, double grow_fraction) {
   const double half = 0.5 * dt;
   par::parallel_for(0, p.size(), kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      p.velocity[i] += (half * p.inv_mass[i]) * p.force[i];
-      p.omega[i] += (half * p.inv_inertia[i]) * p.torque[i];
-      p.position[i] += dt * p.velocity[i];
+      V3 v = load(p.velocity[i]) + (half * p.inv_mass[i]) * load(p.force[i]);
+      store(p.velocity[i], v);
+      store(p.omega[i], load(p.omega[i]) + (half * p.inv_inertia[i]) * load(p.torque[i]));
+      store(p.position[i], load(p.position[i]) + dt * v);
     }
     if (grow_fraction >= 0.0)
       for (std::size_t i = b; i < e; ++i) p.radius[i] = grow_fraction * p.target_radius[i];
@@ -31,12 +38,12 @@ KickTally kick(ParticleStore& p, double dt, double max_speed) {
       [&](std::size_t b, std::size_t e, KickTally acc) {
         double kt = 0.0, kr = 0.0;
         for (std::size_t i = b; i < e; ++i) {
-          Vec3d& v = p.velocity[i];
-          Vec3d& w = p.omega[i];
-          v += (half * p.inv_mass[i]) * p.force[i];
-          w += (half * p.inv_inertia[i]) * p.torque[i];
-          const double v2 = v.squaredNorm();
-          const double w2 = w.squaredNorm();
+          const V3 v = load(p.velocity[i]) + (half * p.inv_mass[i]) * load(p.force[i]);
+          const V3 w = load(p.omega[i]) + (half * p.inv_inertia[i]) * load(p.torque[i]);
+          store(p.velocity[i], v);
+          store(p.omega[i], w);
+          const double v2 = dot(v, v);
+          const double w2 = dot(w, w);
           kt += p.mass[i] * v2;
           kr += p.inertia[i] * w2;
           if (v2 > acc.max_speed2) acc.max_speed2 = v2;

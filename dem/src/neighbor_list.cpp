@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "mgcd/core/level_plan.hpp"
 #include "mgcd/core/multigrid.hpp"
 #include "mgcd/core/parallel.hpp"
 
@@ -30,7 +29,7 @@ double wrap(double x, double l) {
 }  // namespace
 
 NeighborList::NeighborList(const DetectorOptions& options)
-    : detector_(std::make_unique<Multigrid>(options)), options_(options) {}
+    : detector_(std::make_unique<Multigrid>(options)) {}
 NeighborList::~NeighborList() = default;
 NeighborList::NeighborList(NeighborList&&) noexcept = default;
 NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
@@ -153,35 +152,6 @@ void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
       for (std::uint32_t q = start_i_[k]; q < start_i_[k + 1]; ++q) *out++ = q << 1;
     }
   });
-}
-
-std::vector<std::uint8_t> NeighborList::grid_levels(const NeighborState& state,
-                                                    double skin) const {
-  const std::size_t n = state.ref_position.size();
-  std::vector<Aabb> boxes(n);
-  double s_min = std::numeric_limits<double>::infinity(), s_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    boxes[i] = skin_box(state.ref_position[i], state.ref_radius[i], 0.5 * skin);
-    const double s = longest_side(boxes[i]);
-    if (s > 0.0) s_min = std::min(s_min, s);
-    s_max = std::max(s_max, s);
-  }
-  const LevelPlan plan = make_level_plan(s_min, s_max, options_.plan);
-  std::vector<std::uint8_t> level(n);
-  std::vector<int> used(static_cast<std::size_t>(plan.levels()), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    level[i] = static_cast<std::uint8_t>(plan.level_of(longest_side(boxes[i])));
-    used[level[i]] = 1;
-  }
-  // Levels without natives are not run by the detector: number the rest 0, 1, ...
-  std::vector<std::uint8_t> rank(used.size(), 0);
-  std::uint8_t r = 0;
-  for (std::size_t m = 0; m < used.size(); ++m) {
-    rank[m] = r;
-    r = static_cast<std::uint8_t>(r + used[m]);
-  }
-  for (auto& l : level) l = rank[l];
-  return level;
 }
 
 bool needs_rebuild(const ParticleStore& p, const NeighborState& state, double skin) {

@@ -77,6 +77,7 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
   // Prime the integrator: the first half kick needs the forces at t = 0.
   if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors); !e.empty())
     throw std::invalid_argument(e);
+  detail::prepare_pairs(law_, p, state_.neighbors, *pair_forces_);
   evaluate_forces(/*growing=*/params_.growing_steps > 0);
 }
 
@@ -89,6 +90,7 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
   neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
+  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
 }
 
 Simulation::~Simulation() = default;
@@ -112,6 +114,7 @@ void Simulation::evaluate_forces(bool growing) {
       law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity, neighbors_.incidence(),
       *pair_forces_, state_.particles, state_.wall_history, wall_normal_force_);
   seconds_.gather += seconds_since(t);
+  pair_forces_valid_ = true;
   const detail::ContactTally all = detail::ContactTally::join(pairs, wall);
   last_.contacts = pairs.contacts;
   last_.wall_contacts = wall.contacts;
@@ -155,6 +158,7 @@ RunStatus Simulation::step() {
       status_ = RunStatus{RunEnd::kError, "step " + std::to_string(k) + ": " + e};
       return status_;
     }
+    detail::prepare_pairs(law_, p, state_.neighbors, *pair_forces_);
   }
   seconds_.detect += seconds_since(t);
 
@@ -212,6 +216,10 @@ RunStatus Simulation::run_to_end() {
 std::string Simulation::rebuild_neighbors() {
   Clock::time_point t = Clock::now();
   std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  if (e.empty()) {
+    detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+    pair_forces_valid_ = false;
+  }
   seconds_.detect += seconds_since(t);
   return e;
 }
@@ -220,7 +228,9 @@ std::vector<ContactRecord> Simulation::contacts() const {
   std::vector<ContactRecord> out;
   const ParticleStore& p = state_.particles;
   const NeighborState& nb = state_.neighbors;
-  const bool have_forces = pair_forces_->force.size() == nb.pairs.size();
+  // After rebuild_neighbors() the per-pair forces of the last step are indexed by the old
+  // list: recompute the normal force then (a pure function, on a copy of the history).
+  const bool have_forces = pair_forces_valid_;
   for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
     const Pair& pr = nb.pairs[q];
     const Vec3d d = branch(p, state_.box, pr);
@@ -234,7 +244,17 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.j = pr.j;
     c.shift = pr.shift;
     c.overlap = sum - dist;
-    c.normal_force = have_forces ? pair_forces_->force[q].dot(n) : 0.0;
+    if (have_forces) {
+      c.normal_force = pair_forces_->force[q].dot(n);
+    } else {
+      Vec3d h = nb.history[q];
+      ContactForce cf;
+      (void)pair_contact(law_, d, p.radius[pr.i], p.radius[pr.j], p.velocity[pr.i],
+                         p.velocity[pr.j], p.omega[pr.i], p.omega[pr.j],
+                         dashpot_eta(law_, p.inv_mass[pr.i] + p.inv_mass[pr.j]), params_.mu_pp,
+                         0.0, h, cf);
+      c.normal_force = cf.normal_force;
+    }
     out.push_back(c);
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -253,8 +273,5 @@ std::vector<std::uint32_t> Simulation::coordination() const {
   return coordination_numbers(state_.particles, state_.box, state_.neighbors.pairs, true);
 }
 
-std::vector<std::uint8_t> Simulation::grid_levels() const {
-  return neighbors_.grid_levels(state_.neighbors, params_.skin);
-}
 
 }  // namespace mgcd::dem

@@ -14,3 +14,7 @@ gtest_discover_tests(mgcd_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem"
 add_executable(mgcd_dem_slow_tests test_growing_slow.cpp)
 target_link_libraries(mgcd_dem_slow_tests PRIVATE mgcd::dem mgcd_warnings GTest::gtest_main)
 gtest_discover_tests(mgcd_dem_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem;slow" TIMEOUT 600)
+
+# Development benchmark (not a test): particle-steps/s per window and thread count.
+add_executable(mgcd_dem_throughput dem_throughput.cpp)
+target_link_libraries(mgcd_dem_throughput PRIVATE mgcd::dem mgcd_warnings)

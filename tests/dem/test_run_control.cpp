@@ -144,7 +144,7 @@ TEST(Protocol, SettledCriterionEndsTheRun) {
   EXPECT_LT(energies(sim.particles(), 0.0).kinetic(), 1e-9);
 }
 
-TEST(Output, ContactsCoordinationLevels) {
+TEST(Output, ContactsAndCoordination) {
   DemParams p = testing::test_params();
   p.gravity = 9.8;
   const double r = 0.05;
@@ -162,11 +162,7 @@ TEST(Output, ContactsCoordinationLevels) {
     EXPECT_NEAR(std::fabs(ratio) * (std::fabs(ratio) - p.gamma_n), 0.0, 1e-9) << ratio;
   }
   EXPECT_EQ(sim.coordination(), (std::vector<std::uint32_t>{2, 1, 0}));
-  const std::vector<std::uint8_t> lv = sim.grid_levels();
-  ASSERT_EQ(lv.size(), 3u);
-  EXPECT_EQ(lv[0], lv[1]);
-  EXPECT_GT(lv[2], lv[0]);  // the small sphere lives on a finer level
-  EXPECT_EQ(sim.detect_stats().levels.size(), static_cast<std::size_t>(lv[2]) + 1);
+  EXPECT_EQ(sim.detect_stats().n, 3u);
 }
 
 }  // namespace

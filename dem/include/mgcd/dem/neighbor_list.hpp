@@ -62,15 +62,10 @@ class NeighborList {
   /// Statistics of the last detector call (levels, cell sizes, seconds).
   [[nodiscard]] const DetectStats& detect_stats() const noexcept;
 
-  /// Grid level of each particle at the last build (0 = coarsest non-empty level, the index into
-  /// detect_stats().levels), recomputed from the build's boxes with core's public level plan.
-  [[nodiscard]] std::vector<std::uint8_t> grid_levels(const NeighborState& state, double skin) const;
-
  private:
   void build_incidence(const PairList& pairs, std::size_t n);
 
   std::unique_ptr<Detector> detector_;
-  DetectorOptions options_;
   std::vector<Aabb> boxes_;
   PairList candidates_;
   std::vector<std::uint8_t> keep_;

@@ -152,8 +152,6 @@ class Simulation {
   [[nodiscard]] std::vector<ContactRecord> contacts() const;
   /// Contacts per particle (pairs, plus 1 when touching the wall).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
-  /// Grid level of each particle at the last neighbour build (index into detect_stats().levels).
-  [[nodiscard]] std::vector<std::uint8_t> grid_levels() const;
 
  private:
   void init_derived();
@@ -166,6 +164,7 @@ class Simulation {
   NeighborList neighbors_;
   std::unique_ptr<detail::PairForces> pair_forces_;
   std::vector<double> wall_normal_force_;
+  bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;
   RunStatus status_;
