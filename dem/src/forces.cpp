@@ -7,7 +7,6 @@
 namespace mgcd::dem::detail {
 
 namespace {
-using detail::V3;
 constexpr std::size_t kPairGrain = 4096;
 constexpr std::size_t kParticleGrain = 2048;
 }  // namespace
@@ -17,25 +16,47 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   const std::size_t np = nb.pairs.size();
   out.force.resize(np);
   out.n_cross_ft.resize(np);
-  if (law.damping != DampingModel::kLinearDashpot) {
-    out.eta.clear();
-    return;
-  }
-  out.eta.resize(np);
+  out.touching.resize(np);
+  const bool dashpot = law.damping == DampingModel::kLinearDashpot;
+  out.eta.resize(dashpot ? np : 0);
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q)
-      out.eta[q] = dashpot_eta(law, p.inv_mass[nb.pairs[q].i] + p.inv_mass[nb.pairs[q].j]);
+    for (std::size_t q = b; q < e; ++q) {
+      out.force[q].setZero();
+      out.n_cross_ft[q].setZero();
+      const Vec3d& h = nb.history[q];
+      out.touching[q] = (h.x() != 0.0 || h.y() != 0.0 || h.z() != 0.0) ? 1 : 0;
+      if (dashpot)
+        out.eta[q] = dashpot_eta(law, p.inv_mass[nb.pairs[q].i] + p.inv_mass[nb.pairs[q].j]);
+    }
   });
+}
+
+void WallContacts::prepare(const std::vector<Vec3d>& history) {
+  normal_force.assign(history.size(), 0.0);
+  touching.resize(history.size());
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const Vec3d& h = history[k];
+    touching[k] = (h.x() != 0.0 || h.y() != 0.0 || h.z() != 0.0) ? 1 : 0;
+  }
 }
 
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
                                  PairForces& out) {
-  using detail::load;
-  using detail::store;
   const std::size_t np = nb.pairs.size();
   const bool dashpot = c.damping == DampingModel::kLinearDashpot;
   const double half_ks = 0.5 * c.k_s, half_kn = 0.5 * c.k_n;
+  const double* __restrict x = raw(p.position);
+  const double* __restrict v = raw(p.velocity);
+  const double* __restrict w = raw(p.omega);
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict target = p.target_radius.data();
+  const Pair* __restrict pairs = nb.pairs.data();
+  double* __restrict hist_all = raw(nb.history);
+  double* __restrict force = raw(out.force);
+  double* __restrict ncf = raw(out.n_cross_ft);
+  std::uint8_t* __restrict touching = out.touching.data();
+  const double* __restrict eta = out.eta.data();
   // Each piece runs in blocks of kBlock pairs through the law's steps (contact_model.hpp), one
   // pass per step: short independent iterations let the CPU overlap the square roots and
   // divisions of several contacts, which one long iteration per contact serializes.
@@ -46,35 +67,36 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
         std::uint32_t touch[kBlock], slide[kBlock];
         V3 normal[kBlock], tangential[kBlock], hist[kBlock];
         double overlap[kBlock], fn[kBlock], cap[kBlock], ft2[kBlock];
+        const V3 zero{0.0, 0.0, 0.0};
         for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
           const std::size_t b1 = std::min(e, b0 + kBlock);
           // Step 1: who touches, normals and overlaps.
           std::size_t nt = 0;
           for (std::size_t q = b0; q < b1; ++q) {
-            const Pair& pr = nb.pairs[q];
-            V3 d = load(p.position[pr.i]) - load(p.position[pr.j]);
+            const Pair pr = pairs[q];
+            V3 d = load(x, pr.i) - load(x, pr.j);
             if (pr.shift[0] != 0) d.x -= pr.shift[0] * box.lx;
             if (pr.shift[1] != 0) d.y -= pr.shift[1] * box.ly;
-            if (law::normal(d, p.radius[pr.i] + p.radius[pr.j], normal[nt], overlap[nt])) {
+            if (law::normal(d, rad[pr.i] + rad[pr.j], normal[nt], overlap[nt])) {
               touch[nt++] = static_cast<std::uint32_t>(q);
-            } else {
-              nb.history[q].setZero();  // the contact has opened
-              out.force[q].setZero();
-              out.n_cross_ft[q].setZero();
+            } else if (touching[q]) {  // the contact has opened
+              touching[q] = 0;
+              store(hist_all, q, zero);
+              store(force, q, zero);
+              store(ncf, q, zero);
             }
           }
           // Step 2: springs and damping.
           std::size_t ns = 0;
           for (std::size_t t = 0; t < nt; ++t) {
             const std::size_t q = touch[t];
-            const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
-            const V3 vc = law::contact_velocity(normal[t], p.radius[i], p.radius[j],
-                                                load(p.velocity[i]), load(p.velocity[j]),
-                                                load(p.omega[i]), load(p.omega[j]));
-            hist[t] = load(nb.history[q]);
-            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? out.eta[q] : 0.0, mu,
-                            grow_rate * (p.target_radius[i] + p.target_radius[j]), hist[t], fn[t],
-                            tangential[t], cap[t], ft2[t]))
+            const std::uint32_t i = pairs[q].i, j = pairs[q].j;
+            const V3 vc = law::contact_velocity(normal[t], rad[i], rad[j], load(v, i), load(v, j),
+                                                load(w, i), load(w, j));
+            hist[t] = load(hist_all, q);
+            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu,
+                            grow_rate * (target[i] + target[j]), hist[t], fn[t], tangential[t],
+                            cap[t], ft2[t]))
               slide[ns++] = static_cast<std::uint32_t>(t);
           }
           // Step 3: the sliding contacts' Coulomb cap.
@@ -86,13 +108,13 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
             const std::size_t q = touch[t];
             V3 f, nt_ft;
             law::output(normal[t], fn[t], tangential[t], f, nt_ft);
-            store(out.force[q], f);
-            store(out.n_cross_ft[q], nt_ft);
-            store(nb.history[q], hist[t]);
-            const Pair& pr = nb.pairs[q];
-            acc.add(overlap[t], std::min(p.target_radius[pr.i], p.target_radius[pr.j]),
-                    half_kn * overlap[t] * overlap[t] + half_ks * detail::dot(hist[t], hist[t]),
-                    pr.i);
+            store(force, q, f);
+            store(ncf, q, nt_ft);
+            store(hist_all, q, hist[t]);
+            touching[q] = 1;
+            const Pair& pr = pairs[q];
+            acc.add(overlap[t], std::min(target[pr.i], target[pr.j]),
+                    half_kn * overlap[t] * overlap[t] + half_ks * dot(hist[t], hist[t]), pr.i);
           }
         }
         return acc;
@@ -100,56 +122,74 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
       ContactTally::join);
 }
 
-ContactTally gather_forces(const ContactLaw& c, double mu_wall, double grow_rate, double gravity,
-                           const Incidence& inc, const PairForces& pf, ParticleStore& p,
-                           std::vector<Vec3d>& wall_history, std::vector<double>& wall_normal) {
-  using detail::load;
-  using detail::store;
+GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rate, double gravity,
+                            bool kick, double dt, double max_speed, const Incidence& inc,
+                            const PairForces& pf, ParticleStore& p,
+                            std::vector<Vec3d>& wall_history, WallContacts& wall) {
   const std::size_t n = p.size();
-  wall_normal.resize(n);
   const double half_ks = 0.5 * c.k_s, half_kn = 0.5 * c.k_n;
+  const double half_dt = 0.5 * dt, limit2 = max_speed * max_speed;
+  const std::uint32_t* __restrict offsets = inc.offsets.data();
+  const std::uint32_t* __restrict entries = inc.entries.data();
+  const std::uint8_t* __restrict touching = pf.touching.data();
+  const double* __restrict force = raw(pf.force);
+  const double* __restrict ncf = raw(pf.n_cross_ft);
+  const double* __restrict x = raw(p.position);
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict mass = p.mass.data();
   return par::reduce(
-      std::size_t{0}, n, kParticleGrain, ContactTally{},
-      [&](std::size_t b, std::size_t e, ContactTally acc) {
+      std::size_t{0}, n, kParticleGrain, GatherTally{},
+      [&](std::size_t b, std::size_t e, GatherTally acc) {
         ContactForce cf;
         for (std::size_t k = b; k < e; ++k) {
           V3 f{0.0, 0.0, 0.0}, t{0.0, 0.0, 0.0};
           // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once.
-          const std::uint32_t* it = inc.entries.data() + inc.offsets[k];
-          const std::uint32_t* end = inc.entries.data() + inc.offsets[k + 1];
-          for (; it != end; ++it) {
-            const std::uint32_t q = *it >> 1;
-            if (*it & 1u) {
-              f -= load(pf.force[q]);
+          // Pairs that do not touch hold zeros: skipping them changes no bit of the sums.
+          for (std::uint32_t a = offsets[k], a1 = offsets[k + 1]; a < a1; ++a) {
+            const std::uint32_t en = entries[a], q = en >> 1;
+            if (!touching[q]) continue;
+            if (en & 1u) {
+              f -= load(force, q);
             } else {
-              f += load(pf.force[q]);
+              f += load(force, q);
             }
-            t += load(pf.n_cross_ft[q]);
+            t += load(ncf, q);
           }
-          const double r = p.radius[k];
+          const double r = rad[k];
           t = -r * t;
-          double wn = 0.0;
-          if (p.position[k].z() < r &&
-              wall_contact(c, p.position[k].z(), r, p.velocity[k], p.omega[k],
-                           dashpot_eta(c, p.inv_mass[k]), mu_wall, grow_rate * p.target_radius[k],
-                           wall_history[k], cf)) {
+          const double z = x[3 * k + 2];
+          if (z < r) {
+            (void)wall_contact(c, z, r, p.velocity[k], p.omega[k],
+                               dashpot_eta(c, p.inv_mass[k]), mu_wall,
+                               grow_rate * p.target_radius[k], wall_history[k], cf);
             f += load(cf.force);
             t -= r * load(cf.n_cross_ft);
-            wn = cf.normal_force;
-            acc.add(cf.overlap, p.target_radius[k],
-                    half_kn * cf.overlap * cf.overlap + half_ks * wall_history[k].squaredNorm(),
-                    static_cast<std::uint32_t>(k));
-          } else {
+            wall.normal_force[k] = cf.normal_force;
+            wall.touching[k] = 1;
+            acc.wall.add(cf.overlap, p.target_radius[k],
+                         half_kn * cf.overlap * cf.overlap +
+                             half_ks * wall_history[k].squaredNorm(),
+                         static_cast<std::uint32_t>(k));
+          } else if (wall.touching[k]) {  // the wall contact has opened
+            wall.touching[k] = 0;
+            wall.normal_force[k] = 0.0;
             wall_history[k].setZero();
           }
-          wall_normal[k] = wn;
-          f.z -= gravity * p.mass[k];
-          store(p.force[k], f);
-          store(p.torque[k], t);
+          f.z -= gravity * mass[k];
+          if (kick) {
+            close_kick(p, k, f, t, half_dt, limit2, acc.kick);
+          } else {
+            store(p.force[k], f);
+            store(p.torque[k], t);
+          }
         }
         return acc;
       },
-      ContactTally::join);
+      [](GatherTally a, const GatherTally& b) {
+        a.wall = ContactTally::join(a.wall, b.wall);
+        a.kick = KickTally::join(a.kick, b.kick);
+        return a;
+      });
 }
 
 }  // namespace mgcd::dem::detail

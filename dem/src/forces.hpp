@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "integrator.hpp"
 #include "mgcd/dem/contact_model.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
@@ -20,9 +21,15 @@ struct PairForces {
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
+  /// 1 when the pair touched at the last evaluation. A pair that did not touch then and does
+  /// not now keeps its zero force and history: nothing is written for it (in a loose gas that
+  /// is nearly every listed pair), and the gather skips it.
+  std::vector<std::uint8_t> touching;
 };
 
-/// Sizes the per-pair arrays for nb.pairs and fills the dashpot coefficients.
+/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs, zeroes the
+/// forces, marks as touching every pair with a history (the rest have zero history already),
+/// and fills the dashpot coefficients.
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
 
@@ -66,11 +73,27 @@ ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_r
                                  const ParticleStore& p,
                                  const PackingBox& box, NeighborState& nb, PairForces& out);
 
+/// The bottom wall's per-particle contact data (derived, except the history in the state).
+struct WallContacts {
+  std::vector<double> normal_force;   ///< Applied at the last evaluation (N); 0 when apart.
+  std::vector<std::uint8_t> touching; ///< As PairForces::touching, per particle.
+  /// Sizes for n particles; a particle with a wall history is marked touching.
+  void prepare(const std::vector<Vec3d>& history);
+};
+
+struct GatherTally {
+  ContactTally wall;
+  KickTally kick;
+};
+
 /// Gather stage: per particle, the sum of its pair forces in incidence order, then the wall
-/// contact (own history per particle), then gravity (m g, along -z). Writes p.force, p.torque,
-/// and the wall's normal force per particle (0 when not touching) into wall_normal.
-ContactTally gather_forces(const ContactLaw& law, double mu_wall, double grow_rate, double gravity,
-                           const Incidence& inc, const PairForces& pf, ParticleStore& p,
-                           std::vector<Vec3d>& wall_history, std::vector<double>& wall_normal);
+/// contact (own history per particle), then gravity (m g, along -z); then, when `kick`, the
+/// closing half kick of the step (close_kick), so the particle is touched once. Without it
+/// (priming a run) only p.force and p.torque are written.
+GatherTally gather_and_kick(const ContactLaw& law, double mu_wall, double grow_rate,
+                            double gravity, bool kick, double dt, double max_speed,
+                            const Incidence& inc,
+                            const PairForces& pf, ParticleStore& p,
+                            std::vector<Vec3d>& wall_history, WallContacts& wall);
 
 }  // namespace mgcd::dem::detail

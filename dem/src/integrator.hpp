@@ -1,19 +1,28 @@
 #pragma once
 // Velocity Verlet, split around the force evaluation (internal):
-//   kick_drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v (and the growing stage's radius ramp);
+//   kick_drift:  v += dt/2 F/m, w += dt/2 T/I, x += dt v (and the growing stage's radius ramp),
+//                with the neighbour list's rebuild test on the fly;
 //   [forces at the new positions, with the half-step velocities]
-//   kick:       v += dt/2 F/m, w += dt/2 T/I, plus the energies and the speed guard.
+//   close_kick:  v += dt/2 F/m, w += dt/2 T/I, energies and the speed guard, per particle,
+//                called by the gather right after it has summed that particle's force (one
+//                pass over the particles instead of two).
 // Rotation only enters through w (spheres: orientation is not needed). Parallel per particle,
 // bitwise the same for any thread count.
 
+#include <algorithm>
 #include <cstdint>
 
+#include "mgcd/dem/detail/v3.hpp"
+#include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
 
 namespace mgcd::dem::detail {
 
-/// `grow_fraction` < 0 leaves the radii alone; otherwise radius = fraction * target_radius.
-void kick_drift(ParticleStore& p, double dt, double grow_fraction);
+/// First half step. `grow_fraction` < 0 leaves the radii alone; otherwise radius =
+/// fraction * target_radius. Returns true when some particle's displacement plus radius growth
+/// since the last neighbour build exceeds skin / 2 (the list must be rebuilt).
+bool kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                double skin);
 
 struct KickTally {
   double kinetic_translational = 0.0;  ///< (J)
@@ -22,8 +31,37 @@ struct KickTally {
   /// First particle (lowest slot) whose speed or spin surface speed is above the limit or not
   /// a number; all ones if none.
   std::uint64_t first_bad = ~std::uint64_t{0};
+
+  static KickTally join(KickTally a, const KickTally& b) noexcept {
+    a.kinetic_translational += b.kinetic_translational;
+    a.kinetic_rotational += b.kinetic_rotational;
+    a.max_speed2 = std::max(a.max_speed2, b.max_speed2);
+    a.first_bad = std::min(a.first_bad, b.first_bad);
+    return a;
+  }
 };
 
-KickTally kick(ParticleStore& p, double dt, double max_speed);
+/// Closing half kick of particle i with its new force f and torque t (also stored).
+/// limit2 = max_speed^2.
+[[gnu::always_inline]] inline void close_kick(ParticleStore& p, std::size_t i, const V3& f,
+                                              const V3& t, double half_dt, double limit2,
+                                              KickTally& acc) noexcept {
+  store(p.force[i], f);
+  store(p.torque[i], t);
+  const V3 v = load(p.velocity[i]) + (half_dt * p.inv_mass[i]) * f;
+  const V3 w = load(p.omega[i]) + (half_dt * p.inv_inertia[i]) * t;
+  store(p.velocity[i], v);
+  store(p.omega[i], w);
+  const double v2 = dot(v, v);
+  const double w2 = dot(w, w);
+  acc.kinetic_translational += 0.5 * p.mass[i] * v2;
+  acc.kinetic_rotational += 0.5 * p.inertia[i] * w2;
+  if (v2 > acc.max_speed2) acc.max_speed2 = v2;
+  // A NaN compares false, so !(x <= limit) catches it too. Spin is bounded through the surface
+  // speed |w| R.
+  const double r = p.target_radius[i];
+  if (!(v2 <= limit2) || !(w2 * r * r <= limit2))
+    acc.first_bad = std::min<std::uint64_t>(acc.first_bad, i);
+}
 
 }  // namespace mgcd::dem::detail

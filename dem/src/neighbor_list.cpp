@@ -154,22 +154,4 @@ void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
   });
 }
 
-bool needs_rebuild(const ParticleStore& p, const NeighborState& state, double skin) {
-  const std::size_t n = p.size();
-  if (state.ref_position.size() != n) return true;
-  const double half = 0.5 * skin;
-  const int moved = par::reduce(
-      std::size_t{0}, n, kGrain, 0,
-      [&](std::size_t b, std::size_t e, int acc) {
-        for (std::size_t i = b; i < e && !acc; ++i) {
-          const double room = half - (p.radius[i] - state.ref_radius[i]);
-          if (room < 0.0 || (p.position[i] - state.ref_position[i]).squaredNorm() > room * room)
-            acc = 1;
-        }
-        return acc;
-      },
-      [](int a, int b) { return a | b; });
-  return moved != 0;
-}
-
 }  // namespace mgcd::dem

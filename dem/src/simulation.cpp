@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "forces.hpp"
-#include "integrator.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
 
@@ -54,7 +53,8 @@ std::string_view run_end_name(RunEnd e) noexcept {
 Simulation::Simulation(const DemParams& params, const InitialState& initial,
                        const SimulationOptions& options)
     : params_(params), neighbors_(options.detector),
-      pair_forces_(std::make_unique<detail::PairForces>()) {
+      pair_forces_(std::make_unique<detail::PairForces>()),
+      wall_(std::make_unique<detail::WallContacts>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
   law_ = ContactLaw::from(params_);
@@ -77,20 +77,21 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
   // Prime the integrator: the first half kick needs the forces at t = 0.
   if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors); !e.empty())
     throw std::invalid_argument(e);
-  detail::prepare_pairs(law_, p, state_.neighbors, *pair_forces_);
-  evaluate_forces(/*growing=*/params_.growing_steps > 0);
+  prepare_derived();
+  (void)evaluate_forces(/*growing=*/params_.growing_steps > 0, /*kick=*/false);
 }
 
 Simulation::Simulation(const DemParams& params, SimulationState state,
                        const SimulationOptions& options)
     : params_(params), state_(std::move(state)), neighbors_(options.detector),
-      pair_forces_(std::make_unique<detail::PairForces>()) {
+      pair_forces_(std::make_unique<detail::PairForces>()),
+      wall_(std::make_unique<detail::WallContacts>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = check_state(state_); !e.empty()) throw std::invalid_argument(e);
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
   neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
-  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  prepare_derived();
 }
 
 Simulation::~Simulation() = default;
@@ -101,7 +102,12 @@ Stage Simulation::stage() const noexcept {
   return state_.step < params_.growing_steps ? Stage::kGrowing : Stage::kSettling;
 }
 
-void Simulation::evaluate_forces(bool growing) {
+void Simulation::prepare_derived() {
+  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  wall_->prepare(state_.wall_history);
+}
+
+detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // While growing: radii ramp at dR/dt = R_target / (growing_steps dt), gravity is off.
   const double grow_rate =
       growing ? 1.0 / (static_cast<double>(params_.growing_steps) * params_.dt) : 0.0;
@@ -110,14 +116,15 @@ void Simulation::evaluate_forces(bool growing) {
       law_, params_.mu_pp, grow_rate, state_.particles, state_.box, state_.neighbors,
       *pair_forces_);
   seconds_.forces += seconds_since(t);
-  const detail::ContactTally wall = detail::gather_forces(
-      law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity, neighbors_.incidence(),
-      *pair_forces_, state_.particles, state_.wall_history, wall_normal_force_);
+  const detail::GatherTally g = detail::gather_and_kick(
+      law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity, kick, params_.dt,
+      params_.max_speed, neighbors_.incidence(), *pair_forces_, state_.particles,
+      state_.wall_history, *wall_);
   seconds_.gather += seconds_since(t);
   pair_forces_valid_ = true;
-  const detail::ContactTally all = detail::ContactTally::join(pairs, wall);
+  const detail::ContactTally all = detail::ContactTally::join(pairs, g.wall);
   last_.contacts = pairs.contacts;
-  last_.wall_contacts = wall.contacts;
+  last_.wall_contacts = g.wall.contacts;
   last_.listed_pairs = state_.neighbors.pairs.size();
   last_.max_overlap = all.max_overlap;
   last_.mean_overlap = all.contacts > 0 ? all.sum_overlap / static_cast<double>(all.contacts) : 0.0;
@@ -133,6 +140,7 @@ void Simulation::evaluate_forces(bool growing) {
       << "); reduce dt or check the initial state";
     status_ = RunStatus{RunEnd::kError, s.str()};
   }
+  return g.kick;
 }
 
 RunStatus Simulation::step() {
@@ -143,15 +151,14 @@ RunStatus Simulation::step() {
   }
   const std::uint64_t k = state_.step;
   const std::uint64_t grow = params_.growing_steps;
-  const double dt = params_.dt;
   ParticleStore& p = state_.particles;
 
   Clock::time_point t = Clock::now();
-  detail::kick_drift(p, dt,
-                     k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0);
+  last_.rebuilt = detail::kick_drift(
+      p, params_.dt, k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0,
+      state_.neighbors, params_.skin);
   seconds_.integrate += seconds_since(t);
 
-  last_.rebuilt = needs_rebuild(p, state_.neighbors, params_.skin);
   if (last_.rebuilt) {
     if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors);
         !e.empty()) {
@@ -162,10 +169,7 @@ RunStatus Simulation::step() {
   }
   seconds_.detect += seconds_since(t);
 
-  evaluate_forces(/*growing=*/k < grow);
-  t = Clock::now();
-  const detail::KickTally kt = detail::kick(p, dt, params_.max_speed);
-  seconds_.integrate += seconds_since(t);
+  const detail::KickTally kt = evaluate_forces(/*growing=*/k < grow, /*kick=*/true);
   ++seconds_.steps;
   ++state_.step;
 
@@ -263,7 +267,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.i = static_cast<std::uint32_t>(i);
     c.j = ContactRecord::kWall;
     c.overlap = p.radius[i] - p.position[i].z();
-    c.normal_force = i < wall_normal_force_.size() ? wall_normal_force_[i] : 0.0;
+    c.normal_force = wall_->normal_force[i];
     out.push_back(c);
   }
   return out;

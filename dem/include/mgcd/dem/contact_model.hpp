@@ -110,6 +110,14 @@ using detail::V3;
   } else {
     fn = spring - eta * vsep;
   }
+  if (mu == 0.0) {
+    // Frictionless (the paper's reproduction, DESIGN.md): the cap is 0, so is the spring.
+    h = V3{0.0, 0.0, 0.0};
+    ft = h;
+    cap = 0.0;
+    ft2 = 0.0;
+    return false;
+  }
   // Tangential spring (Eqs. 15-16): the old history is projected into the current tangent
   // plane, then this step's slip is added. (Projection shortens it by 1 - theta^2/2 for a
   // normal turning by theta in a step, ~1e-8 here; LIGGGHTS and LAMMPS gran/hooke/history do

@@ -77,9 +77,4 @@ class NeighborList {
   Incidence incidence_;
 };
 
-/// True when some particle's displacement plus radius growth since the last build exceeds
-/// skin/2 (parallel, any thread count gives the same answer).
-[[nodiscard]] bool needs_rebuild(const ParticleStore& particles, const NeighborState& state,
-                                 double skin);
-
 }  // namespace mgcd::dem

@@ -3,13 +3,14 @@
 /// particles of an InitialState, stepped through a fixed pipeline of named stages.
 ///
 /// One step (velocity Verlet; DESIGN.md "Data flow of one DEM step"):
-///   integrate  first half kick v += dt/2 F/m, w += dt/2 T/I, drift x += dt v; radius ramp
+///   integrate  first half kick v += dt/2 F/m, w += dt/2 T/I, drift x += dt v; radius ramp;
+///              the neighbour list's validity test on the fly
 ///   detect     if some particle moved (+ grew) more than skin/2: wrap x, y into the box,
 ///              rebuild the neighbour list with the multigrid detector, carry the histories
 ///   forces     per listed pair, in parallel: normal, damping, tangential spring (history)
 ///   gather     per particle, in CSR incidence order: pair forces and torques, the bottom wall
-///              (own history), gravity (off while growing)
-///   integrate  second half kick; energies; the speed guard
+///              (own history), gravity (off while growing); then that particle's closing half
+///              kick, energies and the speed guard (fused: one pass over the particles)
 /// Every stage is parallel through mgcd::par with fixed pieces, so the state after any number
 /// of steps is bitwise the same for any thread count.
 ///
@@ -39,7 +40,9 @@ namespace mgcd::dem {
 
 namespace detail {
 struct PairForces;
-}
+struct WallContacts;
+struct KickTally;
+}  // namespace detail
 
 enum class Stage : std::uint8_t {
   kGrowing,   ///< Radii ramp 0 -> target, gravity off.
@@ -78,8 +81,8 @@ struct StepStats {
 struct StageSeconds {
   double detect = 0.0;     ///< Rebuild check, wrap, multigrid detection, merge, incidence.
   double forces = 0.0;     ///< Pair forces.
-  double gather = 0.0;     ///< Per-particle sums, wall, gravity.
-  double integrate = 0.0;  ///< Both half kicks and the drift.
+  double gather = 0.0;     ///< Per-particle sums, wall, gravity, closing half kick.
+  double integrate = 0.0;  ///< First half kick and drift (the closing kick is in gather).
   std::uint64_t steps = 0;
   [[nodiscard]] double total() const noexcept { return detect + forces + gather + integrate; }
 };
@@ -154,16 +157,15 @@ class Simulation {
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
 
  private:
-  void init_derived();
-  void evaluate_forces(bool growing);
-  RunStatus check_guards();
+  void prepare_derived();
+  detail::KickTally evaluate_forces(bool growing, bool kick);
 
   DemParams params_;
   ContactLaw law_;
   SimulationState state_;
   NeighborList neighbors_;
   std::unique_ptr<detail::PairForces> pair_forces_;
-  std::vector<double> wall_normal_force_;
+  std::unique_ptr<detail::WallContacts> wall_;
   bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;

@@ -7,6 +7,8 @@
 /// depend on the compiler's vectorization choices.
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <vector>
 
 namespace mgcd::dem::detail {
 
@@ -21,6 +23,24 @@ struct V3 {
   v.x() = a.x;
   v.y() = a.y;
   v.z() = a.z;
+}
+/// Element i of a packed (n, 3) array of doubles (a std::vector<Eigen::Vector3d>'s data): hot
+/// loops take raw __restrict pointers once, so the compiler need not reload every vector's
+/// data pointer after each store.
+[[gnu::always_inline]] inline V3 load(const double* a, std::size_t i) noexcept {
+  return {a[3 * i], a[3 * i + 1], a[3 * i + 2]};
+}
+[[gnu::always_inline]] inline void store(double* a, std::size_t i, const V3& v) noexcept {
+  a[3 * i] = v.x;
+  a[3 * i + 1] = v.y;
+  a[3 * i + 2] = v.z;
+}
+/// The packed doubles of a Vector3d array.
+[[gnu::always_inline]] inline double* raw(std::vector<Eigen::Vector3d>& v) noexcept {
+  return v.data()->data();
+}
+[[gnu::always_inline]] inline const double* raw(const std::vector<Eigen::Vector3d>& v) noexcept {
+  return v.data()->data();
 }
 [[gnu::always_inline]] inline Eigen::Vector3d to_eigen(const V3& a) noexcept {
   return Eigen::Vector3d(a.x, a.y, a.z);
