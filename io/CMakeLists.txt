@@ -2,6 +2,7 @@
 # mgcd-detect. (Scenarios, VTK output and checkpoints join it with the DEM.)
 find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
 
 add_library(mgcd_io
   src/atomic_file.cpp
@@ -11,9 +12,13 @@ add_library(mgcd_io
   src/domain_text.cpp
   src/file_read.cpp
   src/files.cpp
+  src/initial_files.cpp
   src/npy.cpp
   src/npy_header.cpp
   src/pair_order.cpp
+  src/scenario.cpp
+  src/scenario_build.cpp
+  src/scenario_reader.cpp
 )
 add_library(mgcd::io ALIAS mgcd_io)
 set_target_properties(mgcd_io PROPERTIES EXPORT_NAME io OUTPUT_NAME mgcd_io)
@@ -28,6 +33,8 @@ target_compile_features(mgcd_io PUBLIC cxx_std_20)
 target_link_libraries(mgcd_io
   PUBLIC mgcd::core
   PRIVATE mgcd_warnings mgcd_fp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# Scenarios (scenario.hpp) and initial-state files speak dem's types; toml++ stays inside.
+target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE tomlplusplus::tomlplusplus)
 
 install(TARGETS mgcd_io EXPORT mgcdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

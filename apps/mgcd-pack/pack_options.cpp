@@ -1,0 +1,47 @@
+#include "pack_options.hpp"
+
+#include <fmt/format.h>
+
+#include "app_main.hpp"
+
+namespace mgcd::apps {
+
+void add_pack_options(CLI::App& app, PackArgs& a) {
+  app.add_option("scenario", a.scenario, "Scenario file (TOML; README lists every key)")
+      ->required();
+  app.add_option("--threads", a.threads,
+                 "Threads (default: $MGCD_THREADS, else the scenario's threads, else all cores)");
+  app.add_option("--out", a.out, "Output folder (default: the scenario's output.folder)");
+  app.add_option("--resume", a.resume,
+                 "Continue from a checkpoint (DIR/checkpoint.bin); the final state is bitwise "
+                 "that of an uninterrupted run, for any thread count");
+  app.add_flag("--force", a.force,
+               "Write into a non-empty output folder, replacing an earlier run's files there");
+  app.add_flag("--quiet", a.quiet, "No progress lines (warnings and errors still print)");
+  app.add_flag("--tune-threads", a.tune_threads,
+               "Time a short window of the scenario at 1 .. P threads, print the table and the "
+               "recommended count, write nothing");
+  app.footer(
+      "Exit codes: 0 done (step limit or settled); 2 bad command line, scenario, checkpoint or "
+      "output folder, or an I/O error; 3 the simulation blew up (outputs up to then are kept); "
+      "130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.");
+}
+
+PackOptions check_pack_options(const CLI::App& app, const PackArgs& a) {
+  PackOptions o;
+  o.scenario = a.scenario;
+  o.threads_given = app.count("--threads") > 0;
+  o.threads = a.threads;
+  o.out = a.out;
+  o.resume = a.resume;
+  o.force = a.force;
+  o.quiet = a.quiet;
+  o.tune_threads = a.tune_threads;
+  if (app.count("--out") > 0 && o.out.empty()) throw AppError("--out must not be empty");
+  if (app.count("--resume") > 0 && o.resume.empty()) throw AppError("--resume must not be empty");
+  if (o.tune_threads && !o.resume.empty())
+    throw AppError("--tune-threads times the scenario from its start; it does not take --resume");
+  return o;
+}
+
+}  // namespace mgcd::apps

@@ -1,0 +1,39 @@
+#pragma once
+// The command line of mgcd-pack: raw values as CLI11 fills them in, and their checked form.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace mgcd::apps {
+
+struct PackArgs {
+  std::string scenario;
+  int threads = 0;
+  std::string out;
+  std::string resume;
+  bool force = false;
+  bool quiet = false;
+  bool tune_threads = false;
+};
+
+struct PackOptions {
+  std::string scenario;
+  bool threads_given = false;
+  int threads = 0;         ///< As given with --threads (checked by thread_count()).
+  std::string out;         ///< Empty: the scenario's output.folder.
+  std::string resume;      ///< Empty: a fresh run.
+  bool force = false;
+  bool quiet = false;
+  bool tune_threads = false;
+};
+
+void add_pack_options(CLI::App& app, PackArgs& args);
+/// Throws AppError naming the bad option.
+[[nodiscard]] PackOptions check_pack_options(const CLI::App& app, const PackArgs& args);
+
+/// Exit codes besides 0 (success) and kExitError (2: bad command line, scenario, checkpoint or
+/// output folder; an I/O failure).
+inline constexpr int kExitBlowUp = 3;        ///< The simulation stopped with RunEnd::kError.
+inline constexpr int kExitInterrupted = 128;  ///< + the signal number: 130 SIGINT, 143 SIGTERM.
+
+}  // namespace mgcd::apps

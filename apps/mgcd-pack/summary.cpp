@@ -1,0 +1,102 @@
+#include "summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "mgcd/dem/measures.hpp"
+#include "mgcd/io/atomic_file.hpp"
+
+namespace mgcd::apps {
+
+namespace {
+
+using nlohmann::json;
+
+// JSON has no NaN or infinity: a blown-up run reports null there.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+double profile_bin(const dem::Simulation& sim, const io::Scenario& sc) {
+  if (sc.measure.profile_dz > 0.0) return sc.measure.profile_dz;
+  const auto& r = sim.particles().target_radius;
+  return r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+}
+
+std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, const RunRecord& run) {
+  const dem::ParticleStore& p = sim.particles();
+  const dem::StepStats& st = sim.last_step();
+  const dem::PackingDensity pd = dem::packing_density(p, sim.box(), sc.measure.below_top);
+
+  json profile = {{"dz", nullptr}, {"z_lo", json::array()}, {"phi", json::array()}};
+  const double dz = profile_bin(sim, sc);
+  if (dz > 0.0 && std::isfinite(pd.top) && pd.top > 0.0) {
+    // At most 100,000 bins: a profile finer than that is not a summary.
+    const auto bins = static_cast<std::size_t>(std::min(std::ceil(pd.top / dz), 1.0e5));
+    const std::vector<double> phi = dem::density_profile(p, sim.box(), dz, bins);
+    profile["dz"] = dz;
+    for (std::size_t k = 0; k < phi.size(); ++k) {
+      profile["z_lo"].push_back(static_cast<double>(k) * dz);
+      profile["phi"].push_back(number(phi[k]));
+    }
+  }
+
+  const double steps = static_cast<double>(run.steps_run);
+  const double n = static_cast<double>(p.size());
+  const double stage_total = run.stages.total();
+  json doc = {
+      {"version", MGCD_VERSION},
+      {"scenario", sc.source.string()},
+      {"scenario_hash", io::hash_hex(sc.physics_hash)},
+      {"state_hash", io::hash_hex(dem::state_hash(sim.state()))},
+      {"end", run.end},
+      {"end_message", run.end_message},
+      {"exit_code", run.exit_code},
+      {"particles", p.size()},
+      {"steps", sim.step_count()},
+      {"total_steps", sim.params().total_steps},
+      {"growing_steps", sim.params().growing_steps},
+      {"simulated_time", sim.time()},
+      {"resumed_from_step", run.resumed_from ? json(*run.resumed_from) : json(nullptr)},
+      {"threads", run.threads},
+      {"wall_seconds", run.wall_seconds},
+      {"steps_run", run.steps_run},
+      {"steps_per_second", run.wall_seconds > 0.0 ? json(steps / run.wall_seconds) : json(nullptr)},
+      {"particle_steps_per_second",
+       run.wall_seconds > 0.0 ? json(n * steps / run.wall_seconds) : json(nullptr)},
+      {"stage_seconds",
+       {{"detect", run.stages.detect},
+        {"forces", run.stages.forces},
+        {"gather", run.stages.gather},
+        {"integrate", run.stages.integrate},
+        {"output", run.output_seconds},
+        {"other", std::max(0.0, run.wall_seconds - stage_total - run.output_seconds)}}},
+      {"packing_density",
+       {{"value", number(pd.density)},
+        {"top", number(pd.top)},
+        {"plane", number(pd.plane)},
+        {"below_top", sc.measure.below_top}}},
+      {"profile", profile},
+      {"kinetic_energy", number(st.kinetic_translational + st.kinetic_rotational)},
+      {"contacts", st.contacts},
+      {"wall_contacts", st.wall_contacts},
+      {"max_overlap", number(st.max_overlap)},
+      {"max_overlap_ratio", number(st.max_overlap_ratio)},
+      {"neighbor_builds", sim.rebuilds()},
+      {"frames", run.frames},
+      {"checkpoint", run.checkpoint_step
+                         ? json{{"file", run.checkpoint_file}, {"step", *run.checkpoint_step}}
+                         : json(nullptr)},
+      {"warnings", run.warnings},
+  };
+  return doc.dump(2) + "\n";
+}
+
+void write_summary(const std::filesystem::path& file, const std::string& text) {
+  io::AtomicFile f(file, /*overwrite=*/true);
+  f.write(text);
+  f.commit();
+}
+
+}  // namespace mgcd::apps

@@ -1,0 +1,49 @@
+#pragma once
+// summary.json: what a run measured and how it ended, written atomically at the end of a run
+// (also after a blow-up or a signal, so the folder always says how its run stopped).
+//
+// Keys: version, scenario, scenario_hash, state_hash, end ("step limit" | "settled" | "error" |
+// "interrupted"), end_message, exit_code, particles, steps, total_steps, growing_steps,
+// simulated_time, resumed_from_step (null for a fresh run), threads, wall_seconds,
+// steps_per_second, particle_steps_per_second (both over this process's steps), stage_seconds
+// {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
+// below_top} (Eq. 17), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
+// highest particle top), kinetic_energy, contacts, wall_contacts, max_overlap,
+// max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[].
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mgcd/dem/simulation.hpp"
+#include "mgcd/io/scenario.hpp"
+
+namespace mgcd::apps {
+
+struct RunRecord {
+  std::string end;          ///< run_end_name, or "interrupted".
+  std::string end_message;
+  int exit_code = 0;
+  std::optional<std::uint64_t> resumed_from;
+  int threads = 1;
+  double wall_seconds = 0.0;     ///< This process's step loop, output included.
+  std::uint64_t steps_run = 0;   ///< Steps this process made.
+  double output_seconds = 0.0;   ///< Frame snapshots, checkpoints, levels (step loop's thread).
+  dem::StageSeconds stages;
+  std::size_t frames = 0;
+  std::optional<std::uint64_t> checkpoint_step;
+  std::string checkpoint_file;
+  std::vector<std::string> warnings;
+};
+
+/// The φ(z) bin height the summary uses: measure.profile_dz, else the largest target radius.
+[[nodiscard]] double profile_bin(const dem::Simulation& sim, const io::Scenario& sc);
+
+[[nodiscard]] std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc,
+                                       const RunRecord& run);
+/// Atomic write (temporary file + rename), replacing an earlier summary.
+void write_summary(const std::filesystem::path& file, const std::string& json);
+
+}  // namespace mgcd::apps

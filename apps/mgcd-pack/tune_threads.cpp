@@ -1,0 +1,114 @@
+#include "tune_threads.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "app_main.hpp"
+#include "mgcd/core/parallel.hpp"
+#include "mgcd/dem/simulation.hpp"
+#include "pack_options.hpp"
+
+namespace mgcd::apps {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Each thread count runs the same steps: a few untimed ones (first touches, the first
+// neighbour builds), then the timed window, sized from the 1-thread warm-up to take about
+// kWindowSeconds.
+constexpr std::uint64_t kWarmSteps = 10;
+constexpr double kWindowSeconds = 2.0;
+constexpr std::uint64_t kMinWindow = 20;
+constexpr std::uint64_t kMaxWindow = 20000;
+constexpr double kRecommendWithin = 0.95;
+
+struct Row {
+  int threads = 0;
+  double steps_per_second = 0.0;
+  std::uint64_t hash = 0;
+};
+
+dem::Simulation make_sim(const io::Scenario& sc, const dem::InitialState& initial) {
+  try {
+    return dem::Simulation(sc.params, initial);
+  } catch (const std::invalid_argument& e) {
+    throw AppError(fmt::format("'{}': {}", sc.source.string(), e.what()));
+  }
+}
+
+}  // namespace
+
+int tune_threads(const io::Scenario& sc, int max_threads) {
+  const int p_max = max_threads > 0 ? max_threads : par::hardware_threads();
+  const dem::InitialState initial = io::make_initial_state(sc);
+  const std::uint64_t total = sc.params.total_steps;
+  const std::uint64_t warm = std::min(kWarmSteps, total);
+  std::uint64_t window = 0;
+  std::vector<Row> rows;
+  for (int p = 1; p <= p_max; ++p) {
+    const par::ThreadLimit limit(p);
+    dem::Simulation sim = make_sim(sc, initial);
+    Clock::time_point t = Clock::now();
+    (void)sim.run(warm);
+    if (p == 1) {
+      const double per_step =
+          std::chrono::duration<double>(Clock::now() - t).count() / static_cast<double>(std::max<std::uint64_t>(warm, 1));
+      const double want = per_step > 0.0 ? kWindowSeconds / per_step : static_cast<double>(kMaxWindow);
+      window = static_cast<std::uint64_t>(std::clamp(want, static_cast<double>(kMinWindow),
+                                                     static_cast<double>(kMaxWindow)));
+      window = std::min(window, total - warm);
+      if (window == 0)
+        throw AppError(fmt::format("'{}': run.total_steps = {} leaves no steps to time",
+                                   sc.source.string(), total));
+    }
+    t = Clock::now();
+    const dem::RunStatus st = sim.run(window);
+    const double s = std::chrono::duration<double>(Clock::now() - t).count();
+    if (st.end == dem::RunEnd::kError) {
+      report_error("mgcd-pack", fmt::format("the simulation blew up while tuning: {}", st.message));
+      return kExitBlowUp;
+    }
+    rows.push_back(Row{par::max_threads(), s > 0.0 ? static_cast<double>(window) / s : 0.0,
+                       dem::state_hash(sim.state())});
+  }
+
+  std::printf("mgcd-pack --tune-threads: '%s', %zu particles, %llu timed steps per thread count "
+              "(after %llu warm-up steps from the start)\n",
+              sc.source.string().c_str(), initial.position.size(),
+              static_cast<unsigned long long>(window), static_cast<unsigned long long>(warm));
+  std::printf("%7s %12s %8s %11s  %s\n", "threads", "steps/s", "speedup", "efficiency",
+              "state_hash");
+  const double base = rows.front().steps_per_second;
+  double best = 0.0;
+  for (const Row& r : rows) best = std::max(best, r.steps_per_second);
+  int recommended = rows.front().threads;
+  for (const Row& r : rows)
+    if (r.steps_per_second >= kRecommendWithin * best) {
+      recommended = r.threads;
+      break;
+    }
+  for (const Row& r : rows) {
+    const double speedup = base > 0.0 ? r.steps_per_second / base : 0.0;
+    std::printf("%7d %12.1f %8.2f %10.0f%%  %s\n", r.threads, r.steps_per_second, speedup,
+                100.0 * speedup / r.threads, io::hash_hex(r.hash).c_str());
+  }
+  std::printf("recommended: --threads %d (the fewest threads within %.0f%% of the best rate)\n",
+              recommended, 100.0 * (1.0 - kRecommendWithin));
+  std::fflush(stdout);
+  for (const Row& r : rows)
+    if (r.hash != rows.front().hash)
+      throw AppError(fmt::format("the state after the window differs between 1 and {} threads "
+                                 "(hash {} vs {}): the run is not deterministic across thread "
+                                 "counts, please report this",
+                                 r.threads, io::hash_hex(rows.front().hash), io::hash_hex(r.hash)));
+  return 0;
+}
+
+}  // namespace mgcd::apps
