@@ -12,6 +12,7 @@ add_library(mgcd_core
   src/workloads.cpp
   src/grid/cell_grid.cpp
   src/grid/cell_hash.cpp
+  src/grid/cost_model.cpp
   src/grid/grid_geometry.cpp
   src/grid/level_scans.cpp
   src/grid/levels.cpp

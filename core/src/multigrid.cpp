@@ -86,6 +86,11 @@ struct Multigrid::Impl {
     const bool hashed = options.storage == CellStorage::kHash;
     w.native.build(w.geometry, boxes, levels.order() + levels.begin(m), info.count, hashed);
     if (hashed) w.native_hash.build(w.native.cell_key);
+    // A coarse level is queried by every finer object: when its grid is small (at most two
+    // cells per object of the input: O(N) memory), a dense table makes each query one load.
+    if (!hashed && levels.end(m) < levels.total() &&
+        w.geometry.cell_count() <= 2.0 * static_cast<double>(levels.total()))
+      w.native.build_dense(w.geometry);
     record(m, w, false);
     w.seconds_bin += t.lap();
   }
@@ -107,7 +112,9 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   out.clear();
   if (Status st = validate_input(boxes, domain); !st.ok()) return st;
   Impl& im = *impl_;
-  if (std::string err = im.levels.assign(boxes, im.options.plan); !err.empty())
+  const auto strategy = im.binning == MultigridBinning::kRebin ? detail::Strategy::kRebin
+                                                                 : detail::Strategy::kSingleInsert;
+  if (std::string err = im.levels.assign(boxes, domain, im.options.plan, strategy); !err.empty())
     return Status::Error(StatusCode::kInvalidOptions, err);
   reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();

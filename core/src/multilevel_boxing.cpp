@@ -169,7 +169,8 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
   out.clear();
   if (Status st = validate_input(boxes, domain); !st.ok()) return st;
   Impl& im = *impl_;
-  if (std::string err = im.levels.assign(boxes, im.options.plan); !err.empty())
+  if (std::string err = im.levels.assign(boxes, domain, im.options.plan, detail::Strategy::kBoxing);
+      !err.empty())
     return Status::Error(StatusCode::kInvalidOptions, err);
   reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();

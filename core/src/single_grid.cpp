@@ -32,7 +32,7 @@ Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
   Impl& im = *impl_;
   im.sink.clear();
   if (!boxes.empty()) {
-    (void)im.levels.assign(boxes, {}, /*single_level=*/true);
+    (void)im.levels.assign(boxes, domain, {}, detail::Strategy::kRebin, /*single_level=*/true);
     const detail::LevelInfo& info = im.levels.info(0);
     stats_.seconds.validate = timer.lap();
     Vec3 extent;

@@ -31,6 +31,22 @@ const char* box_problem(const Aabb& b, const Domain& d, int& axis) {
   return nullptr;
 }
 
+// The same verdict as box_problem() == nullptr, fast: comparisons only (NaN fails them all).
+inline bool box_ok(const Aabb& b, const Domain& d, const double* half_period) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  bool ok = true;
+  for (int k = 0; k < 3; ++k) ok &= b.lo[k] > -kInf && b.hi[k] < kInf && b.lo[k] <= b.hi[k];
+  if (ok && d.any_periodic()) {
+    for (int k = 0; k < 3; ++k) {
+      if (!d.periodic[k]) continue;
+      if (!(b.hi[k] - b.lo[k] < half_period[k])) return false;
+      const double w = std::floor((center(b, k) - d.lo[k]) / d.period(k));
+      if (std::fabs(w) > kMaxWrap) return false;
+    }
+  }
+  return ok;
+}
+
 }  // namespace
 
 Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
@@ -46,13 +62,13 @@ Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
     return Status::Error(StatusCode::kTooManyBoxes,
                          fmt::format("{} boxes: at most {} are supported (32-bit pair indices)",
                                      boxes.size(), std::numeric_limits<std::uint32_t>::max() - 1));
+  const double half[3] = {0.5 * d.period(0), 0.5 * d.period(1), 0.5 * d.period(2)};
   const std::size_t bad = par::reduce(
       std::size_t{0}, boxes.size(), 4096, kNone,
       [&](std::size_t b, std::size_t e, std::size_t acc) {
         if (acc != kNone) return acc;
-        int axis = 0;
         for (std::size_t i = b; i < e; ++i)
-          if (box_problem(boxes[i], d, axis) != nullptr) return i;
+          if (!box_ok(boxes[i], d, half)) return i;
         return acc;
       },
       [](std::size_t a, std::size_t b) { return a < b ? a : b; });

@@ -17,17 +17,24 @@ std::size_t cap_bytes(const V& v) {
 void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
                      const std::uint32_t* ids, std::size_t count, bool with_cells) {
   items_.resize(count);
+  const bool open = !(g.ax[0].periodic || g.ax[1].periodic || g.ax[2].periodic);
   par::parallel_for(0, count, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
       Item& it = items_[k];
       it.id = i;
-      it.key = member_key(g, boxes[i], it.wrap);
+      if (open) {
+        it.key = member_key_open(g, boxes[i]);
+        it.wrap = {0, 0, 0, 0};
+      } else {
+        it.key = member_key(g, boxes[i], it.wrap);
+      }
     }
   });
   radix_sort(items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
 
   slot.resize(count);
+  dense_start.clear();
   const std::size_t blocks = (count + kBlock - 1) / kBlock;
   block_heads_.assign(blocks + 1, 0);
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
@@ -67,8 +74,21 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes,
   });
 }
 
+void CellGrid::build_dense(const GridGeometry& g) {
+  const auto cells = static_cast<std::size_t>(g.cell_count());
+  dense_start.assign(cells + 1, 0);
+  // Counts per cell, then an exclusive scan: slots are already in the same (key) order.
+  for (const Slot& s : slot) {
+    std::int64_t x, y, z;
+    g.decode(s.key, x, y, z);
+    ++dense_start[g.dense(x, y, z) + 1];
+  }
+  for (std::size_t d = 1; d <= cells; ++d) dense_start[d] += dense_start[d - 1];
+}
+
 std::size_t CellGrid::bytes() const noexcept {
-  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(slot) + cap_bytes(items_) + cap_bytes(items_tmp_) + cap_bytes(block_heads_) +
+  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(slot) + cap_bytes(dense_start) +
+         cap_bytes(items_) + cap_bytes(items_tmp_) + cap_bytes(block_heads_) +
          radix_.bytes();
 }
 

@@ -31,6 +31,10 @@ struct CellGrid {
   std::vector<std::uint64_t> cell_key;
   std::vector<std::uint32_t> cell_start;  // size cells() + 1
   std::vector<Slot> slot;  // objects in key order
+  // Optional dense table over every cell (row-major, see GridGeometry::dense): the slots of
+  // cell d are [dense_start[d], dense_start[d+1]). Built only for small coarse grids that are
+  // queried at random (single insert), where it replaces a cursor seek by one load.
+  std::vector<std::uint32_t> dense_start;
 
   // Builds the cells of `count` objects: ids[k] if ids is not null, else k.
   void build(const GridGeometry& g, std::span<const Aabb> boxes, const std::uint32_t* ids,
@@ -38,6 +42,8 @@ struct CellGrid {
 
   // Non-empty cells (counted on every build; the CSR arrays exist only with_cells).
   [[nodiscard]] std::size_t cells() const noexcept { return cell_count_; }
+  // Builds dense_start for geometry g (after build()).
+  void build_dense(const GridGeometry& g);
   [[nodiscard]] std::size_t size() const noexcept { return slot.size(); }
   [[nodiscard]] std::size_t bytes() const noexcept;
 
@@ -53,6 +59,17 @@ struct CellGrid {
   std::size_t cell_count_ = 0;
   RadixScratch radix_;
 };
+
+// Cell of a member box of an all-open grid (clamped; the origin is the lowest member centre).
+inline std::uint64_t member_key_open(const GridGeometry& g, const Aabb& b) noexcept {
+  std::int64_t c[3];
+  for (int k = 0; k < 3; ++k) {
+    const double t = (center(b, k) - g.ax[k].origin) * g.ax[k].inv_edge;
+    const auto v = static_cast<std::int64_t>(t > 0.0 ? t : 0.0);
+    c[k] = v < g.ax[k].n ? v : g.ax[k].n - 1;
+  }
+  return g.key(c[0], c[1], c[2]);
+}
 
 // Cell of a member box (clamped) and its wrap, per axis.
 inline std::uint64_t member_key(const GridGeometry& g, const Aabb& b,

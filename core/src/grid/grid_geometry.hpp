@@ -20,6 +20,13 @@ struct AxisCells {
   bool periodic = false;
 };
 
+// floor(t) as an integer for |t| < 2^62, without a libm call (x86-64's baseline has no
+// rounding instruction, and std::floor is a function call there).
+[[nodiscard]] inline std::int64_t floor_int(double t) noexcept {
+  const auto c = static_cast<std::int64_t>(t);
+  return c - static_cast<std::int64_t>(t < static_cast<double>(c));
+}
+
 // Integer floor division and modulo for a possibly negative cell coordinate.
 [[nodiscard]] inline std::int64_t floor_div(std::int64_t a, std::int64_t n) noexcept {
   const std::int64_t q = a / n;
@@ -46,6 +53,17 @@ struct GridGeometry {
     y = static_cast<std::int64_t>((k >> bits_z) & ((std::uint64_t{1} << bits_y) - 1));
     x = static_cast<std::int64_t>(k >> (bits_y + bits_z));
   }
+  // Cells of the grid, and the dense (row-major, z fastest) index of a cell: same order as keys.
+  [[nodiscard]] double cell_count() const noexcept {
+    return static_cast<double>(ax[0].n) * static_cast<double>(ax[1].n) *
+           static_cast<double>(ax[2].n);
+  }
+  [[nodiscard]] std::uint64_t dense(std::int64_t x, std::int64_t y, std::int64_t z) const noexcept {
+    return (static_cast<std::uint64_t>(x) * static_cast<std::uint64_t>(ax[1].n) +
+            static_cast<std::uint64_t>(y)) *
+               static_cast<std::uint64_t>(ax[2].n) +
+           static_cast<std::uint64_t>(z);
+  }
   // Largest z key offset of a column.
   [[nodiscard]] std::uint64_t z_max() const noexcept {
     return static_cast<std::uint64_t>(ax[2].n - 1);
@@ -60,17 +78,18 @@ struct GridGeometry {
       wrap = 0;
       return x;
     }
-    const double w = std::floor((x - a.origin) / a.period);
+    // Validation bounds |wrap| by kMaxWrap, so the floor is in range.
+    const std::int64_t w = floor_int((x - a.origin) / a.period);
     wrap = static_cast<int>(w);
-    return x - w * a.period;
+    return x - static_cast<double>(w) * a.period;
   }
   // Cell coordinate of a wrapped position, not clamped (may lie outside [0, n)).
   [[nodiscard]] std::int64_t coord(int k, double xw) const noexcept {
-    const double c = std::floor((xw - ax[k].origin) * ax[k].inv_edge);
+    const double t = (xw - ax[k].origin) * ax[k].inv_edge;
     // Far outside the grid: saturate (callers only compare against [-1, n]).
-    if (c < -2.0) return -2;
-    if (c > static_cast<double>(ax[k].n) + 1.0) return ax[k].n + 1;
-    return static_cast<std::int64_t>(c);
+    if (!(t >= -2.0)) return -2;
+    if (t > static_cast<double>(ax[k].n) + 1.0) return ax[k].n + 1;
+    return floor_int(t);
   }
   // Cell coordinate of a member's wrapped centre, clamped into [0, n) against rounding.
   [[nodiscard]] std::int64_t member_coord(int k, double xw) const noexcept {

@@ -72,6 +72,11 @@ void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash
         scan_queries<true>(gc, C, reach, F, lookup, b, e, out);
       else
         scan_queries<false>(gc, C, reach, F, lookup, b, e, out);
+    } else if (!C.dense_start.empty()) {
+      if (periodic)
+        scan_dense_queries<true>(gc, C, reach, F, b, e, out);
+      else
+        scan_dense_queries_open(gc, C, reach, F, b, e, out);
     } else if (periodic) {
       scan_slot_queries<true>(gc, C, reach, F, b, e, out);
     } else {

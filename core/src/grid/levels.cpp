@@ -15,7 +15,8 @@ constexpr std::size_t kGrain = 16384;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct SizeRange {
-  double s_min_pos = kInf, s_max = 0.0, max_abs = 0.0;
+  double s_min_pos = kInf, s_max = 0.0;
+  Vec3 cmin{kInf, kInf, kInf}, cmax{-kInf, -kInf, -kInf};
 };
 
 struct PerLevel {
@@ -31,7 +32,8 @@ struct PerLevel {
 
 }  // namespace
 
-std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlanOptions& options,
+std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& domain,
+                                    const LevelPlanOptions& options, Strategy strategy,
                                     bool single_level) {
   if (!single_level) {
     if (std::string err = check_level_plan_options(options); !err.empty()) return err;
@@ -44,23 +46,61 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlan
           const double s = longest_side(boxes[i]);
           if (s > 0.0 && s < r.s_min_pos) r.s_min_pos = s;
           if (s > r.s_max) r.s_max = s;
-          for (int k = 0; k < 3; ++k)
-            r.max_abs = std::max({r.max_abs, std::fabs(boxes[i].lo[k]), std::fabs(boxes[i].hi[k])});
+          for (int k = 0; k < 3; ++k) {
+            const double c = center(boxes[i], k);
+            r.cmin[k] = std::min(r.cmin[k], c);
+            r.cmax[k] = std::max(r.cmax[k], c);
+          }
         }
         return r;
       },
       [](SizeRange a, const SizeRange& b) {
         a.s_min_pos = std::min(a.s_min_pos, b.s_min_pos);
         a.s_max = std::max(a.s_max, b.s_max);
-        a.max_abs = std::max(a.max_abs, b.max_abs);
+        for (int k = 0; k < 3; ++k) {
+          a.cmin[k] = std::min(a.cmin[k], b.cmin[k]);
+          a.cmax[k] = std::max(a.cmax[k], b.cmax[k]);
+        }
         return a;
       });
-  max_abs_ = range.max_abs;
-  if (single_level)
+  // Every coordinate lies within half the largest side of the centre range.
+  max_abs_ = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (n > 0)
+      max_abs_ = std::max({max_abs_, std::fabs(range.cmin[k]) + 0.5 * range.s_max,
+                           std::fabs(range.cmax[k]) + 0.5 * range.s_max});
+  if (single_level || (options.thresholds.empty() && !(range.s_max > 1.25 * range.s_min_pos))) {
+    // One size band (monosize within 25 %, or points only): one level, whatever the plan.
     plan_.thresholds.clear();
-  else
+  } else if (options.cost_model && options.thresholds.empty()) {
+    double volume = 1.0;
+    for (int k = 0; k < 3; ++k)
+      volume *= domain.periodic[k] ? domain.period(k)
+                                   : std::max(range.cmax[k] - range.cmin[k], 0.0) + range.s_max;
+    build_histogram(boxes, range.s_min_pos, range.s_max, histogram_);
+    cost_model_plan(histogram_, volume, strategy, plan_);
+  } else {
     make_level_plan(range.s_min_pos, range.s_max, options, plan_);
+  }
   const int M = plan_.levels();
+  single_ = M == 1;
+  if (single_) {
+    // Everything native to the one level: the size pass already has what the level needs.
+    LevelInfo one;
+    one.count = n;
+    one.s_max = range.s_max;
+    one.cmin = range.cmin;
+    one.cmax = range.cmax;
+    info_.assign(1, one);
+    order_.resize(n);
+    par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) order_[i] = static_cast<std::uint32_t>(i);
+    });
+    begin_.assign({std::size_t{0}, n});
+    suffix_min_.assign(1, range.cmin);
+    suffix_max_.assign(1, range.cmax);
+    return {};
+  }
 
   level_.resize(n);
   const PerLevel per = par::reduce(
@@ -125,6 +165,10 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const LevelPlan
 void LevelAssignment::pairs_per_level(const PairList& pairs, bool finer_side,
                                       std::vector<std::size_t>& counts) const {
   counts.assign(info_.size(), 0);
+  if (single_) {
+    counts[0] = pairs.size();
+    return;
+  }
   for (const Pair& p : pairs) {
     const int a = level_[p.i], b = level_[p.j];
     ++counts[static_cast<std::size_t>(finer_side ? std::max(a, b) : std::min(a, b))];

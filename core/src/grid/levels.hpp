@@ -9,6 +9,8 @@
 
 #include "mgcd/core/detector.hpp"
 #include "mgcd/core/level_plan.hpp"
+#include "grid/cost_model.hpp"
+#include "mgcd/core/domain.hpp"
 #include "mgcd/core/radix_sort.hpp"
 
 namespace mgcd::detail {
@@ -23,7 +25,8 @@ class LevelAssignment {
  public:
   // Plans the levels for `boxes` and assigns them (all to one level when single_level).
   // Returns an error message if the options are bad, else an empty string.
-  std::string assign(std::span<const Aabb> boxes, const LevelPlanOptions& options,
+  std::string assign(std::span<const Aabb> boxes, const Domain& domain,
+                     const LevelPlanOptions& options, Strategy strategy,
                      bool single_level = false);
 
   [[nodiscard]] int levels() const noexcept { return static_cast<int>(info_.size()); }
@@ -36,7 +39,7 @@ class LevelAssignment {
   [[nodiscard]] Vec3 suffix_cmin(int m) const { return suffix_min_[static_cast<std::size_t>(m)]; }
   [[nodiscard]] Vec3 suffix_cmax(int m) const { return suffix_max_[static_cast<std::size_t>(m)]; }
   [[nodiscard]] double max_abs() const noexcept { return max_abs_; }
-  [[nodiscard]] int level_of_object(std::uint32_t i) const { return level_[i]; }
+  [[nodiscard]] int level_of_object(std::uint32_t i) const { return single_ ? 0 : level_[i]; }
   // Pairs per level, a pair counted on the coarser (or, with finer_side, the finer) level of
   // its two objects: where the detectors find it.
   void pairs_per_level(const PairList& pairs, bool finer_side,
@@ -46,12 +49,14 @@ class LevelAssignment {
 
  private:
   LevelPlan plan_;
+  SizeHistogram histogram_;
   std::vector<LevelInfo> info_;
   std::vector<std::uint8_t> level_;
   std::vector<std::uint32_t> order_, order_tmp_;
   std::vector<std::size_t> begin_;
   std::vector<Vec3> suffix_min_, suffix_max_;
   double max_abs_ = 0.0;
+  bool single_ = false;  // one level: level_ is not filled
   RadixScratch radix_;
 };
 

@@ -9,6 +9,7 @@
 //  scan_slots<Self=false>: natives against the finer targets binned on the same cells.
 //  scan_slot_queries:      finer objects against a coarser grid (single insert, HGrid).
 
+#include <algorithm>
 #include <cstdint>
 
 #include "grid/cell_grid.hpp"
@@ -37,6 +38,9 @@ inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, 
   }
 }
 
+// Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
+// fast path: fixed key offsets per stencil column and forward-only cursors. The rest (faces,
+// periodic wraps, grids of one or two cells per axis) take the general path.
 template <bool Self, bool Periodic>
 void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a0,
                 std::size_t a1, WorkerPairs& out) {
@@ -44,10 +48,33 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
   const std::size_t nb = B.size();
   const double period[3] = {g.ax[0].period, g.ax[1].period, g.ax[2].period};
   const std::uint64_t zmax = g.z_max();
+  static constexpr int kNoShift[3] = {0, 0, 0};
+
+  // Fast path: the columns as key offsets (unsigned wrap-around arithmetic for negatives).
+  const std::uint64_t dy = std::uint64_t{1} << g.bits_z;
+  const std::uint64_t dx = std::uint64_t{1} << (g.bits_y + g.bits_z);
+  std::uint64_t delta[9];
+  int windows = 0;
+  if constexpr (Self) {
+    // The anchor's own column is scanned from the slot after it; these four lie above it.
+    delta[windows++] = dy;
+    delta[windows++] = dx - dy;
+    delta[windows++] = dx;
+    delta[windows++] = dx + dy;
+  } else {
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        delta[windows++] = static_cast<std::uint64_t>(i) * dx + static_cast<std::uint64_t>(j) * dy;
+  }
+  std::size_t fast[9] = {};
+  bool fast_ready = false;
+  const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
+
   std::size_t cursor[9] = {};
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   std::uint64_t prev_key = ~std::uint64_t{0};
+  bool interior = false;
   int nxs = 0, nys = 0, nr = 0;
   for (std::size_t a = a0; a < a1; ++a) {
     const std::uint64_t ka = A.slot[a].key;
@@ -55,10 +82,37 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
       prev_key = ka;
       std::int64_t x, y, z;
       g.decode(ka, x, y, z);
-      nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
-      nys = axis_images(g.ax[1], y - 1, y + 1, ys);
-      const int nzs = axis_images(g.ax[2], z - 1, z + 1, zs);
-      nr = z_runs(zs, nzs, runs);
+      interior = x >= 1 && x + 1 < nx && y >= 1 && y + 1 < ny && z >= 1 && z + 1 < nz;
+      if (!interior) {
+        nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
+        nys = axis_images(g.ax[1], y - 1, y + 1, ys);
+        const int nzs = axis_images(g.ax[2], z - 1, z + 1, zs);
+        nr = z_runs(zs, nzs, runs);
+      }
+    }
+    if (interior) {
+      if (!fast_ready) {
+        for (int w = 0; w < windows; ++w) {
+          const std::uint64_t klo = ka + delta[w] - 1;
+          fast[w] = static_cast<std::size_t>(
+              std::lower_bound(kb, kb + nb, klo,
+                               [](const Slot& sl, std::uint64_t v) { return sl.key < v; }) -
+              kb);
+        }
+        fast_ready = true;
+      }
+      if constexpr (Self) {
+        for (std::size_t b = a + 1; b < nb && kb[b].key <= ka + 1; ++b)
+          test_slot_pair<Periodic>(A, a, B, b, kNoShift, period, out);
+      }
+      for (int w = 0; w < windows; ++w) {
+        const std::uint64_t klo = ka + delta[w] - 1, khi = klo + 2;
+        std::size_t& c = fast[w];
+        while (c < nb && kb[c].key < klo) ++c;
+        for (std::size_t b = c; b < nb && kb[b].key <= khi; ++b)
+          test_slot_pair<Periodic>(A, a, B, b, kNoShift, period, out);
+      }
+      continue;
     }
     for (int xi = 0; xi < nxs; ++xi) {
       for (int yi = 0; yi < nys; ++yi) {
@@ -148,6 +202,82 @@ void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach,
         }
       }
     }
+  }
+}
+
+// As scan_dense_queries, for an all-open grid: the reach is clipped to the grid, and each
+// column of it is one contiguous slot range of the dense table (two loads).
+inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, double reach,
+                                    const CellGrid& F, std::size_t q0, std::size_t q1,
+                                    WorkerPairs& out) {
+  const std::uint32_t* start = C.dense_start.data();
+  const double period[3] = {0.0, 0.0, 0.0};
+  static constexpr int kNoShift[3] = {0, 0, 0};
+  const std::int64_t ny = gc.ax[1].n, nz = gc.ax[2].n;
+  for (std::size_t q = q0; q < q1; ++q) {
+    const Aabb& box = F.slot[q].box;
+    std::int64_t lo[3], hi[3];
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      const AxisCells& a = gc.ax[k];
+      const double tl = (box.lo[k] - reach - a.origin) * a.inv_edge;
+      const double th = (box.hi[k] + reach - a.origin) * a.inv_edge;
+      const double top = static_cast<double>(a.n - 1);
+      if (th < 0.0 || tl > top + 1.0) {
+        empty = true;
+        break;
+      }
+      lo[k] = tl <= 0.0 ? 0 : static_cast<std::int64_t>(tl);
+      hi[k] = th >= top ? a.n - 1 : static_cast<std::int64_t>(th);
+      if (lo[k] > hi[k]) empty = true;
+    }
+    if (empty) continue;
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const std::uint64_t base = static_cast<std::uint64_t>((x * ny + y) * nz);
+        const std::uint32_t b1 = start[base + static_cast<std::uint64_t>(hi[2]) + 1];
+        for (std::uint32_t b = start[base + static_cast<std::uint64_t>(lo[2])]; b < b1; ++b)
+          test_slot_pair<false>(F, q, C, b, kNoShift, period, out);
+      }
+  }
+}
+
+// As scan_slot_queries, against a coarse grid with a dense cell table: every cell of the
+// query's reach is one table load, no cursor.
+template <bool Periodic>
+void scan_dense_queries(const GridGeometry& gc, const CellGrid& C, double reach,
+                        const CellGrid& F, std::size_t q0, std::size_t q1, WorkerPairs& out) {
+  const std::uint32_t* start = C.dense_start.data();
+  const double period[3] = {gc.ax[0].period, gc.ax[1].period, gc.ax[2].period};
+  AxisImage img[3][4];
+  for (std::size_t q = q0; q < q1; ++q) {
+    const Aabb& box = F.slot[q].box;
+    int counts[3];
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      double lo = box.lo[k], hi = box.hi[k];
+      if constexpr (Periodic) {
+        if (gc.ax[k].periodic) {
+          const double w = static_cast<double>(F.slot[q].wrap[k]) * gc.ax[k].period;
+          lo -= w;
+          hi -= w;
+        }
+      }
+      const std::int64_t clo = gc.coord(k, lo - reach);
+      const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
+      counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
+      if (counts[k] == 0) empty = true;
+    }
+    if (empty) continue;
+    for (int xi = 0; xi < counts[0]; ++xi)
+      for (int yi = 0; yi < counts[1]; ++yi)
+        for (int zi = 0; zi < counts[2]; ++zi) {
+          const std::uint64_t d = gc.dense(img[0][xi].c, img[1][yi].c, img[2][zi].c);
+          const std::uint32_t b0 = start[d], b1 = start[d + 1];
+          if (b0 == b1) continue;
+          const int s[3] = {img[0][xi].shift, img[1][yi].shift, img[2][zi].shift};
+          for (std::uint32_t b = b0; b < b1; ++b) test_slot_pair<Periodic>(F, q, C, b, s, period, out);
+        }
   }
 }
 

@@ -97,9 +97,14 @@ enum class Method {
 
 /// How the level plan is made (Multigrid, MultilevelBoxing).
 struct LevelPlanOptions {
-  /// Geometric spacing of the level thresholds when automatic: C^{m+1} = C^m / ratio (> 1).
-  /// Levels that end up without native objects are dropped, so a bimodal input gets exactly
-  /// the paper's two levels C_b = W_b, C_s = W_s.
+  /// Automatic plan by cost model (default): from a histogram of the box sizes, the candidate
+  /// plan (geometric ratios 1.5 .. 64, a single level, thresholds in the gaps of the size
+  /// distribution) of least estimated cost (paper Eq. 8 made concrete: binning, stencil
+  /// windows and box tests per level). When false: geometric spacing with `ratio`.
+  bool cost_model = true;
+  /// Geometric spacing of the level thresholds when not by cost model: C^{m+1} = C^m / ratio
+  /// (> 1). Levels that end up without native objects are dropped, so a bimodal input gets
+  /// exactly the paper's two levels C_b = W_b, C_s = W_s.
   double ratio = 2.0;
   /// Explicit level thresholds, strictly decreasing and positive: object i belongs to the first
   /// level m with s_i >= sizes[m] (level 0 takes everything >= sizes[0]; the last level takes

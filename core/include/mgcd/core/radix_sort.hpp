@@ -46,10 +46,24 @@ void radix_sort(std::vector<T>& data, std::vector<T>& tmp, int key_bits, KeyFn k
     }
     return;
   }
-  constexpr int kDigitBits = 11;
-  constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
   constexpr std::size_t kBlock = std::size_t{1} << 15;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  // Digit width: each pass reads and writes every element and clears a histogram per block;
+  // choose the width (4..12 bits) that minimises passes * (2n + buckets * blocks).
+  int kDigitBits = 12;
+  {
+    double best = 0.0;
+    for (int d = 4; d <= 12; ++d) {
+      const int passes = (key_bits + d - 1) / d;
+      const double cost = passes * (2.0 * static_cast<double>(n) +
+                                    static_cast<double>(std::size_t{1} << d) * static_cast<double>(blocks));
+      if (d == 4 || cost < best) {
+        best = cost;
+        kDigitBits = d;
+      }
+    }
+  }
+  const std::size_t kBuckets = std::size_t{1} << kDigitBits;
   tmp.resize(n);
   scratch.histogram.resize(blocks * kBuckets);
   std::uint32_t* hist = scratch.histogram.data();

@@ -1,0 +1,196 @@
+#include "grid/cost_model.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cmath>
+#include <limits>
+
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::detail {
+
+namespace {
+
+// Per-item costs in seconds, measured on the development machine (one core, warm buffers,
+// N = 1e6): binning one object on a level, one stencil window (cursor seek + key checks), one
+// box test, and a fixed cost per level (parallel launches, geometry). Only their ratios matter.
+constexpr double kBin = 25e-9;
+constexpr double kWindow = 5e-9;
+constexpr double kTest = 3e-9;
+constexpr double kLevel = 20e-6;
+
+// Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
+// per octave), read from the bits (no libm call). Subnormal sizes land in the lowest bins.
+static_assert(kHistBinsPerOctave == 4);
+int bin_of(double s, int e0) {
+  const auto bits = std::bit_cast<std::uint64_t>(s);
+  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;  // s in [2^e, 2^(e+1))
+  const int sub = static_cast<int>((bits >> 50) & 3);
+  return (e - e0) * kHistBinsPerOctave + sub;
+}
+
+struct Level {
+  double n = 0.0;     // natives
+  double cell = 0.0;  // largest native side
+};
+
+// Non-empty levels of a plan from the histogram (bin b goes to the level of its lower edge);
+// returns their number.
+int levels_of(const SizeHistogram& h, const Thresholds& th, std::array<Level, kMaxLevels>& out) {
+  std::array<Level, kMaxLevels> all{};
+  for (int b = 0; b < h.bins; ++b) {
+    if (h.count[b] == 0.0) continue;
+    const double s = h.lower_edge(b) * (1.0 + 1e-12);
+    int m = 0;
+    while (m < th.n && s < th.t[static_cast<std::size_t>(m)]) ++m;
+    all[static_cast<std::size_t>(m)].n += h.count[b];
+    all[static_cast<std::size_t>(m)].cell = std::max(all[static_cast<std::size_t>(m)].cell, h.s_max[b]);
+  }
+  all[static_cast<std::size_t>(th.n)].n += h.zeros;
+  int k = 0;
+  for (int m = 0; m <= th.n; ++m)
+    if (all[static_cast<std::size_t>(m)].n > 0.0) out[static_cast<std::size_t>(k++)] = all[static_cast<std::size_t>(m)];
+  return k;
+}
+
+}  // namespace
+
+double SizeHistogram::lower_edge(int b) const {
+  // Bins split each octave linearly: [1, 1.25, 1.5, 1.75) * 2^e.
+  return std::ldexp(1.0 + static_cast<double>(b % kHistBinsPerOctave) / kHistBinsPerOctave,
+                    first_exponent + b / kHistBinsPerOctave);
+}
+
+void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max,
+                     SizeHistogram& h) {
+  h = SizeHistogram{};
+  if (!(s_max > 0.0) || !(s_min_pos > 0.0)) {
+    h.zeros = static_cast<double>(boxes.size());
+    return;
+  }
+  h.first_exponent = static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
+  h.bins = std::min(kHistMaxBins, bin_of(s_max, h.first_exponent) + 1);
+  // Ranges too wide for the bins (> 64 octaves) fold into the top bin.
+  struct Acc {
+    std::array<double, kHistMaxBins> count{}, smax{};
+    double zeros = 0.0;
+  };
+  const int e0 = h.first_exponent, last = h.bins - 1;
+  const Acc acc = par::reduce(
+      std::size_t{0}, boxes.size(), 16384, Acc{},
+      [&](std::size_t b, std::size_t end, Acc a) {
+        for (std::size_t i = b; i < end; ++i) {
+          const double s = longest_side(boxes[i]);
+          if (!(s > 0.0)) {
+            a.zeros += 1.0;
+            continue;
+          }
+          const int k = std::clamp(bin_of(s, e0), 0, last);
+          a.count[k] += 1.0;
+          a.smax[k] = std::max(a.smax[k], s);
+        }
+        return a;
+      },
+      [&](Acc a, const Acc& b) {
+        for (int k = 0; k <= last; ++k) {
+          a.count[k] += b.count[k];
+          a.smax[k] = std::max(a.smax[k], b.smax[k]);
+        }
+        a.zeros += b.zeros;
+        return a;
+      });
+  h.count = acc.count;
+  h.s_max = acc.smax;
+  h.zeros = acc.zeros;
+}
+
+double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, double volume,
+                     Strategy strategy) {
+  std::array<Level, kMaxLevels> lv;
+  const int count = levels_of(h, thresholds, lv);
+  if (count == 0) return 0.0;
+  const double V = std::max(volume, std::numeric_limits<double>::min());
+  double total_n = 0.0;
+  for (int m = 0; m < count; ++m) total_n += lv[static_cast<std::size_t>(m)].n;
+  double cost = 0.0, coarser = 0.0;
+  for (std::size_t m = 0; m < static_cast<std::size_t>(count); ++m) {
+    const Level& l = lv[m];
+    const double c3 = l.cell * l.cell * l.cell;
+    const double finer = total_n - coarser - l.n;
+    cost += kLevel;
+    // Natives among themselves: half of the 27-cell stencil, 5 column windows per native.
+    cost += l.n * (5.0 * kWindow + kTest * 13.5 * (l.n / V) * c3);
+    switch (strategy) {
+      case Strategy::kRebin:
+        cost += kBin * (l.n + finer);
+        if (finer > 0.0) cost += l.n * (9.0 * kWindow + kTest * 27.0 * (finer / V) * c3);
+        break;
+      case Strategy::kSingleInsert:
+        cost += kBin * l.n;
+        for (std::size_t c = 0; c < m; ++c) {
+          // Each native of m queries the coarse cells its box, grown by the coarse reach,
+          // can hold: about ((s + C)/C + 1)^2 columns of one window each.
+          const double span = (l.cell + lv[c].cell) / lv[c].cell + 1.0;
+          const double reach3 = std::pow(l.cell + lv[c].cell, 3.0);
+          cost += l.n * (span * span * kWindow + kTest * (lv[c].n / V) * reach3);
+        }
+        break;
+      case Strategy::kBoxing:
+        cost += kBin * l.n;
+        for (std::size_t c = 0; c < m; ++c) {
+          const double cover = std::pow(lv[c].cell / l.cell + 2.0, 3.0);
+          cost += lv[c].n * cover * (kBin + kTest * (l.n / V) * c3);
+        }
+        break;
+    }
+    coarser += l.n;
+  }
+  return cost;
+}
+
+void cost_model_plan(const SizeHistogram& h, double volume, Strategy strategy, LevelPlan& out) {
+  out.thresholds.clear();
+  if (h.bins <= 1) return;
+  const double s_min = h.lower_edge(0);
+  double s_max = 0.0;
+  for (int b = 0; b < h.bins; ++b) s_max = std::max(s_max, h.s_max[b]);
+  // Candidate threshold lists, snapped to bin edges (so the estimate sees whole bins).
+  auto snap = [&](double t) {
+    const int b = std::clamp(bin_of(t, h.first_exponent), 1, h.bins - 1);
+    return h.lower_edge(b);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  Thresholds best_t;
+  auto consider = [&](const Thresholds& t) {
+    const double c = estimate_cost(h, t, volume, strategy);
+    if (c < best) {
+      best = c;
+      best_t = t;
+    }
+  };
+  consider(Thresholds{});  // one level
+  for (double r : {1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 16.0, 32.0, 64.0}) {
+    Thresholds t;
+    for (double x = s_max / r; x > s_min && t.n < kMaxLevels - 1; x /= r) {
+      const double e = snap(x);
+      if (t.n == 0 || e < t.back()) t.push(e);
+    }
+    consider(t);
+  }
+  // Gaps: a threshold above every run of empty bins at least an octave long.
+  Thresholds gaps;
+  int empty = 0;
+  for (int b = h.bins - 1; b >= 0; --b) {
+    if (h.count[b] == 0.0) {
+      ++empty;
+      continue;
+    }
+    if (empty >= kHistBinsPerOctave) gaps.push(h.lower_edge(b + 1));
+    empty = 0;
+  }
+  consider(gaps);
+  out.thresholds.assign(best_t.t.begin(), best_t.t.begin() + best_t.n);
+}
+
+}  // namespace mgcd::detail

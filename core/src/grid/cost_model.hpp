@@ -1,0 +1,54 @@
+#pragma once
+// The automatic level plan: a histogram of the box sizes (4 bins per octave) and an estimate of
+// the detection cost of a plan from it (paper Eq. 8 made concrete for this implementation:
+// binning, stencil windows and box tests per level), minimised over candidate plans. The plan
+// only decides speed, never the pairs found. Internal to mgcd::core.
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "mgcd/core/geometry.hpp"
+#include "mgcd/core/level_plan.hpp"
+
+namespace mgcd::detail {
+
+inline constexpr int kHistBinsPerOctave = 4;
+inline constexpr int kHistMaxBins = 256;
+
+struct SizeHistogram {
+  int first_exponent = 0;  // bin b: octave e0 + b/4, quarter b%4 of it (linear in the octave)
+  int bins = 0;
+  std::array<double, kHistMaxBins> count{};
+  std::array<double, kHistMaxBins> s_max{};  // largest size seen in the bin
+  double zeros = 0.0;                         // boxes of zero size
+
+  [[nodiscard]] double lower_edge(int b) const;
+};
+
+// Fills the histogram of longest sides; s_min_pos and s_max bound the positive sizes.
+void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max,
+                     SizeHistogram& h);
+
+enum class Strategy { kRebin, kSingleInsert, kBoxing };
+
+// A plan's thresholds without a heap (the plan is made on every call; warm calls allocate
+// nothing).
+struct Thresholds {
+  std::array<double, kMaxLevels> t{};
+  int n = 0;
+  void push(double x) {
+    if (n < kMaxLevels - 1) t[static_cast<std::size_t>(n++)] = x;
+  }
+  [[nodiscard]] double back() const { return t[static_cast<std::size_t>(n - 1)]; }
+};
+
+// Estimated seconds of a detection with these thresholds (levels without objects cost nothing).
+[[nodiscard]] double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds,
+                                   double volume, Strategy strategy);
+
+// The cheapest of the candidate plans (geometric ratios 1.5 .. 64, a single level, thresholds in
+// the gaps of the size distribution), thresholds snapped to histogram bin edges.
+void cost_model_plan(const SizeHistogram& h, double volume, Strategy strategy, LevelPlan& out);
+
+}  // namespace mgcd::detail
