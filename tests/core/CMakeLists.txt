@@ -8,7 +8,10 @@ add_executable(mgcd_core_tests
 target_link_libraries(mgcd_core_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
 gtest_discover_tests(mgcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
 
-# Replaces global operator new to count allocations: its own executable.
-add_executable(mgcd_core_alloc_tests test_no_allocation.cpp)
-target_link_libraries(mgcd_core_alloc_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
-gtest_discover_tests(mgcd_core_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
+# Replaces global operator new to count allocations: its own executable, and not in sanitizer
+# builds (they replace the allocator themselves).
+if(NOT MGCD_SANITIZE)
+  add_executable(mgcd_core_alloc_tests test_no_allocation.cpp)
+  target_link_libraries(mgcd_core_alloc_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
+  gtest_discover_tests(mgcd_core_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
+endif()
