@@ -29,3 +29,9 @@ else()
   target_compile_definitions(mgcd-bench PRIVATE MGCD_BENCH_HAVE_CGAL=0)
 endif()
 install(TARGETS mgcd-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Google Benchmark micro-benchmarks of the kernels (they include core's internal headers).
+find_package(benchmark CONFIG REQUIRED)
+add_executable(mgcd-bench-kernels micro_kernels.cpp)
+target_include_directories(mgcd-bench-kernels PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(mgcd-bench-kernels PRIVATE mgcd::core benchmark::benchmark mgcd_warnings)
