@@ -37,10 +37,10 @@ struct V3 {
 }
 /// The packed doubles of a Vector3d array.
 [[gnu::always_inline]] inline double* raw(std::vector<Eigen::Vector3d>& v) noexcept {
-  return v.data()->data();
+  return v.empty() ? nullptr : v.data()->data();
 }
 [[gnu::always_inline]] inline const double* raw(const std::vector<Eigen::Vector3d>& v) noexcept {
-  return v.data()->data();
+  return v.empty() ? nullptr : v.data()->data();
 }
 [[gnu::always_inline]] inline Eigen::Vector3d to_eigen(const V3& a) noexcept {
   return Eigen::Vector3d(a.x, a.y, a.z);
