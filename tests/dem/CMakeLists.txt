@@ -13,7 +13,13 @@ gtest_discover_tests(mgcd_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem"
 
 add_executable(mgcd_dem_slow_tests test_growing_slow.cpp)
 target_link_libraries(mgcd_dem_slow_tests PRIVATE mgcd::dem mgcd_warnings GTest::gtest_main)
-gtest_discover_tests(mgcd_dem_slow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem;slow" TIMEOUT 600)
+gtest_discover_tests(mgcd_dem_slow_tests DISCOVERY_TIMEOUT 60 TEST_LIST mgcd_dem_slow_list
+  PROPERTIES TIMEOUT 600)
+# Two labels ("dem" and "slow") do not survive gtest_discover_tests' PROPERTIES (the list is
+# split into separate arguments), so they are set by a file ctest includes after discovery.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake
+  "foreach(t IN LISTS mgcd_dem_slow_list)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"dem;slow\")\nendforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/slow_labels.cmake)
 
 # Development benchmark (not a test): particle-steps/s per window and thread count.
 add_executable(mgcd_dem_throughput dem_throughput.cpp)
