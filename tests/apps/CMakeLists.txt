@@ -18,3 +18,20 @@ target_compile_definitions(mgcd_apps_tests PRIVATE
   MGCD_VERSION="${PROJECT_VERSION}")
 add_dependencies(mgcd_apps_tests mgcd-detect mgcd-boxes)
 gtest_discover_tests(mgcd_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "apps")
+
+# mgcd-pack end to end: scenarios, run folders, signals, resume (tests/apps/test_mgcd_pack*).
+if(TARGET mgcd-pack)
+  add_executable(mgcd_pack_tests
+    test_mgcd_pack.cpp
+    test_mgcd_pack_errors.cpp
+    test_mgcd_pack_signals.cpp
+  )
+  target_include_directories(mgcd_pack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
+  target_link_libraries(mgcd_pack_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+  target_compile_definitions(mgcd_pack_tests PRIVATE
+    MGCD_PACK_EXE="$<TARGET_FILE:mgcd-pack>"
+    MGCD_VERSION="${PROJECT_VERSION}")
+  add_dependencies(mgcd_pack_tests mgcd-pack)
+  gtest_discover_tests(mgcd_pack_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "apps")
+endif()

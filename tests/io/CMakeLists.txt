@@ -6,7 +6,12 @@ add_executable(mgcd_io_tests
   test_domain_text.cpp
   test_files.cpp
   test_npy.cpp
+  test_scenario.cpp
+  test_scenario_files.cpp
 )
 target_link_libraries(mgcd_io_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
   GTest::gtest_main)
 gtest_discover_tests(mgcd_io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "io")
+# The shipped scenarios of mgcd-pack parse and say what their comments say.
+target_compile_definitions(mgcd_io_tests PRIVATE
+  MGCD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/apps/mgcd-pack/scenarios")

@@ -1,0 +1,143 @@
+// mgcd-pack end to end: a tiny scenario's run folder (summary keys, frame count and times,
+// checkpoint, levels), the thread rule, a blow-up (exit 3), --tune-threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mgcd/io/checkpoint.hpp"
+#include "mgcd/io/scenario.hpp"
+#include "test_mgcd_pack_util.hpp"
+
+namespace {
+
+using mgcd::test::kPack;
+using mgcd::test::ScratchDir;
+namespace fs = std::filesystem;
+
+TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
+  ScratchDir dir;
+  mgcd::test::write_file(dir / "tiny.toml", mgcd::test::tiny_scenario());
+  const fs::path out = dir / "run";
+  const auto r = mgcd::test::run_program(kPack, {(dir / "tiny.toml").string(), "--out", out.string(),
+                                                 "--threads", "2"},
+                                         dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("done: reached total_steps"), std::string::npos) << r.err;
+
+  const nlohmann::json s = mgcd::test::read_json(out / "summary.json");
+  for (const char* key :
+       {"version", "scenario", "scenario_hash", "state_hash", "end", "end_message", "exit_code",
+        "particles", "steps", "total_steps", "growing_steps", "simulated_time",
+        "resumed_from_step", "threads", "wall_seconds", "steps_per_second",
+        "particle_steps_per_second", "stage_seconds", "packing_density", "profile",
+        "kinetic_energy", "contacts", "max_overlap", "neighbor_builds", "frames", "checkpoint",
+        "warnings"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["version"], MGCD_VERSION);
+  EXPECT_EQ(s["end"], "step limit");
+  EXPECT_EQ(s["exit_code"], 0);
+  EXPECT_EQ(s["particles"], 300);
+  EXPECT_EQ(s["steps"], 6000);
+  EXPECT_EQ(s["threads"], 2);
+  EXPECT_TRUE(s["resumed_from_step"].is_null());
+  EXPECT_NEAR(s["simulated_time"].get<double>(), 0.06, 1e-12);
+  EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
+  for (const char* stage : {"detect", "forces", "gather", "integrate", "output", "other"})
+    EXPECT_GE(s["stage_seconds"][stage].get<double>(), 0.0) << stage;
+  const double phi = s["packing_density"]["value"].get<double>();
+  EXPECT_GT(phi, 0.1);
+  EXPECT_LT(phi, 0.75);
+  const auto& prof = s["profile"];
+  EXPECT_EQ(prof["dz"].get<double>(), 0.05);  // the largest radius
+  ASSERT_EQ(prof["phi"].size(), prof["z_lo"].size());
+  EXPECT_GT(prof["phi"].size(), 3u);
+  for (const auto& v : prof["phi"]) {
+    EXPECT_GE(v.get<double>(), 0.0);
+    EXPECT_LE(v.get<double>(), 1.0);
+  }
+
+  // The hash of the scenario as parsed here, in the summary and the checkpoint.
+  const mgcd::io::Scenario sc = mgcd::io::load_scenario(dir / "tiny.toml");
+  EXPECT_EQ(s["scenario_hash"], mgcd::io::hash_hex(sc.physics_hash));
+  const mgcd::io::Checkpoint ck = mgcd::io::load_checkpoint(out / "checkpoint.bin");
+  EXPECT_EQ(ck.scenario_hash, sc.physics_hash);
+  EXPECT_EQ(ck.state.step, 6000u);
+  EXPECT_EQ(s["checkpoint"]["step"], 6000);
+  EXPECT_EQ(s["state_hash"], mgcd::io::hash_hex(mgcd::dem::state_hash(ck.state)));
+
+  // Frames at steps 0, 1000, ..., 6000 with their real times.
+  const auto frames = mgcd::io::read_pvd(out / "series.pvd");
+  ASSERT_EQ(frames.size(), 7u);
+  EXPECT_EQ(s["frames"], 7);
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    EXPECT_NEAR(frames[k].time, static_cast<double>(k) * 1000 * 1e-5, 1e-12) << k;
+  mgcd::test::expect_complete_series(out);
+  EXPECT_TRUE(fs::exists(out / "box.vtu"));
+  const nlohmann::json levels = mgcd::test::read_json(out / "levels.json");
+  EXPECT_EQ(levels["n"], 300);
+  EXPECT_FALSE(levels["levels"].empty());
+}
+
+TEST(MgcdPack, ThreadRule) {
+  ScratchDir dir;
+  mgcd::test::write_file(dir / "tiny.toml", mgcd::test::tiny_scenario() + "");
+  const auto env = mgcd::test::run_program(
+      kPack, {(dir / "tiny.toml").string(), "--out", (dir / "a").string(), "--quiet"}, dir.path(),
+      {{"MGCD_THREADS", "1"}});
+  ASSERT_EQ(env.exit_code, 0) << env.err;
+  EXPECT_EQ(mgcd::test::read_json(dir / "a" / "summary.json")["threads"], 1);
+  const auto cli = mgcd::test::run_program(
+      kPack, {(dir / "tiny.toml").string(), "--out", (dir / "b").string(), "--quiet", "--threads", "2"},
+      dir.path(), {{"MGCD_THREADS", "1"}});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const nlohmann::json b = mgcd::test::read_json(dir / "b" / "summary.json");
+  EXPECT_EQ(b["threads"], 2);
+  // Bitwise the same result at 1 and 2 threads.
+  EXPECT_EQ(b["state_hash"], mgcd::test::read_json(dir / "a" / "summary.json")["state_hash"]);
+  // --quiet: no progress or info lines.
+  EXPECT_EQ(cli.err.find("info"), std::string::npos) << cli.err;
+}
+
+TEST(MgcdPack, BlowUpExitsThreeAndKeepsConsistentOutputs) {
+  ScratchDir dir;
+  // Radii grown over 1,500 steps: far too fast for this stiffness, the overlap guard fires.
+  std::string text = mgcd::test::tiny_scenario();
+  text.replace(text.find("growing_steps = 4000"), 20, "growing_steps = 1500");
+  text.replace(text.find("checkpoint_interval = 2000"), 26, "checkpoint_interval = 500");
+  mgcd::test::write_file(dir / "blow.toml", text);
+  const fs::path out = dir / "run";
+  const auto r = mgcd::test::run_program(kPack, {(dir / "blow.toml").string(), "--out", out.string()},
+                                         dir.path());
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("mgcd-pack: error: the simulation blew up: overlap runaway at step"),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json s = mgcd::test::read_json(out / "summary.json");
+  EXPECT_EQ(s["end"], "error");
+  EXPECT_EQ(s["exit_code"], 3);
+  // The last good checkpoint stays, at a multiple of the interval before the blow-up.
+  const auto ck = mgcd::io::load_checkpoint(out / "checkpoint.bin");
+  EXPECT_EQ(ck.state.step % 500, 0u);
+  EXPECT_LT(ck.state.step, s["steps"].get<std::uint64_t>());
+  EXPECT_GE(mgcd::test::listed_frames(out), 1u);
+  mgcd::test::expect_complete_series(out);
+}
+
+TEST(MgcdPack, TuneThreadsPrintsTheTableAndWritesNothing) {
+  ScratchDir dir;
+  mgcd::test::write_file(dir / "tiny.toml", mgcd::test::tiny_scenario());
+  const auto r = mgcd::test::run_program(
+      kPack, {(dir / "tiny.toml").string(), "--tune-threads", "--threads", "2", "--out",
+              (dir / "never").string()},
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("threads      steps/s  speedup  efficiency"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n      1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n      2 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  1.00 "), std::string::npos) << r.out;  // speedup of 1 thread
+  EXPECT_NE(r.out.find("recommended: --threads "), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "never"));
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"tiny.toml"}));
+}
+
+}  // namespace
