@@ -6,6 +6,7 @@ find_package(tomlplusplus CONFIG REQUIRED)
 
 add_library(mgcd_io
   src/atomic_file.cpp
+  src/checkpoint.cpp
   src/csv.cpp
   src/csv_rows.cpp
   src/detect_report.cpp
@@ -19,6 +20,8 @@ add_library(mgcd_io
   src/scenario.cpp
   src/scenario_build.cpp
   src/scenario_reader.cpp
+  src/vtk_frame.cpp
+  src/vtk_series.cpp
 )
 add_library(mgcd::io ALIAS mgcd_io)
 set_target_properties(mgcd_io PROPERTIES EXPORT_NAME io OUTPUT_NAME mgcd_io)
@@ -33,6 +36,14 @@ target_compile_features(mgcd_io PUBLIC cxx_std_20)
 target_link_libraries(mgcd_io
   PUBLIC mgcd::core
   PRIVATE mgcd_warnings mgcd_fp fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# ParaView frames and checkpoints (vtk_series.hpp, checkpoint.hpp) speak dem's types. VTK is
+# used by vtk_frame.cpp only (no public header names a VTK type); its headers come in as SYSTEM
+# includes through the imported targets, and BUILD_INTERFACE keeps it out of the exported link
+# interface, like nlohmann_json above.
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE
+  $<BUILD_INTERFACE:VTK::CommonCore> $<BUILD_INTERFACE:VTK::CommonDataModel>
+  $<BUILD_INTERFACE:VTK::IOXML>)
 # Scenarios (scenario.hpp) and initial-state files speak dem's types; toml++ stays inside.
 target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE tomlplusplus::tomlplusplus)
 

@@ -1,0 +1,202 @@
+#include "vtk_frame.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkTypeUInt32Array.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "mgcd/io/atomic_file.hpp"
+#include "mgcd/io/error.hpp"
+#include "mgcd/io/vtk_series.hpp"
+
+namespace mgcd::io::detail {
+namespace fs = std::filesystem;
+
+namespace {
+
+static_assert(sizeof(dem::Vec3d) == 3 * sizeof(double), "Vec3d arrays are read as packed xyz");
+
+// The arrays borrow the snapshot's buffers (no copy): VTK only reads them while the writer
+// runs, and the snapshot outlives the writer. `save = 1` tells VTK not to free them.
+template <class Array, int Components = 1, class T>
+vtkNew<Array> borrow(const char* name, const T* data, std::size_t tuples) {
+  using V = typename Array::ValueType;
+  static_assert(sizeof(T) == Components * sizeof(V), "the buffer's element is one tuple");
+  vtkNew<Array> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(Components);
+  if (tuples > 0)
+    a->SetArray(const_cast<V*>(reinterpret_cast<const V*>(data)),
+                static_cast<vtkIdType>(tuples) * Components, /*save=*/1);
+  return a;
+}
+
+vtkNew<vtkDoubleArray> vec3_array(const char* name, const std::vector<dem::Vec3d>& v) {
+  return borrow<vtkDoubleArray, 3>(name, v.data(), v.size());
+}
+
+void add_time(vtkUnstructuredGrid* g, double time, std::uint64_t step) {
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("TimeValue");
+  t->SetNumberOfTuples(1);
+  t->SetValue(0, time);
+  vtkNew<vtkTypeInt64Array> s;
+  s->SetName("step");
+  s->SetNumberOfTuples(1);
+  s->SetValue(0, static_cast<vtkTypeInt64>(step));
+  g->GetFieldData()->AddArray(t);
+  g->GetFieldData()->AddArray(s);
+}
+
+// Cells of `n` points with `per_cell` consecutive points each.
+void set_cells(vtkUnstructuredGrid* g, std::size_t cells, int per_cell, int cell_type) {
+  vtkNew<vtkTypeInt64Array> offsets, connectivity;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(cells + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(cells * per_cell));
+  vtkTypeInt64* o = offsets->GetPointer(0);
+  for (std::size_t c = 0; c <= cells; ++c) o[c] = static_cast<vtkTypeInt64>(c * per_cell);
+  if (cells > 0) {
+    vtkTypeInt64* k = connectivity->GetPointer(0);
+    for (std::size_t c = 0; c < cells * per_cell; ++c) k[c] = static_cast<vtkTypeInt64>(c);
+  }
+  vtkNew<vtkCellArray> ca;
+  ca->SetData(offsets, connectivity);
+  g->SetCells(cell_type, ca);
+}
+
+// Appended raw binary, LZ4, UInt64 headers (DESIGN.md io), then temporary file + rename. The
+// writer renders into a string (vtkXMLWriter has no public stream hook in VTK 9.1) that goes
+// out through AtomicFile like every other file of mgcd.
+void write_grid(const fs::path& file, vtkUnstructuredGrid* g) {
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  w->SetInputData(g);
+  w->SetDataModeToAppended();
+  w->EncodeAppendedDataOff();
+  w->SetCompressorTypeToLZ4();
+  w->SetHeaderTypeToUInt64();
+  w->WriteToOutputStringOn();
+  if (w->Write() != 1 || w->GetErrorCode() != 0)
+    throw Error(fmt::format("cannot write '{}': the VTK XML writer failed", file.string()));
+  const std::string bytes = w->GetOutputString();
+  AtomicFile out(file, /*overwrite=*/true);
+  out.write(bytes);
+  out.commit();
+}
+
+}  // namespace
+
+FrameData snapshot(const dem::Simulation& sim, bool with_contacts) {
+  const dem::ParticleStore& p = sim.particles();
+  FrameData f;
+  f.step = sim.step_count();
+  f.time = sim.time();
+  f.box = sim.box();
+  f.position = p.position;
+  f.velocity = p.velocity;
+  f.omega = p.omega;
+  f.force = p.force;
+  f.radius = p.radius;
+  f.id.resize(p.id.size());
+  std::transform(p.id.begin(), p.id.end(), f.id.begin(),
+                 [](std::uint64_t v) { return static_cast<std::int64_t>(v); });
+  f.type = p.species;
+  f.coordination = sim.coordination();
+  f.grid_level = grid_levels(sim);
+  f.with_contacts = with_contacts;
+  if (with_contacts) f.contacts = sim.contacts();
+  return f;
+}
+
+void write_particles_vtu(const fs::path& file, const FrameData& f) {
+  const std::size_t n = f.position.size();
+  vtkNew<vtkUnstructuredGrid> g;
+  vtkNew<vtkPoints> points;
+  points->SetData(vec3_array("Points", f.position));
+  g->SetPoints(points);
+  set_cells(g, n, 1, VTK_VERTEX);
+  vtkPointData* pd = g->GetPointData();
+  pd->AddArray(borrow<vtkTypeInt64Array>("id", f.id.data(), n));
+  pd->AddArray(borrow<vtkDoubleArray>("radius", f.radius.data(), n));
+  pd->AddArray(borrow<vtkTypeUInt32Array>("type", f.type.data(), n));
+  pd->AddArray(vec3_array("velocity", f.velocity));
+  pd->AddArray(vec3_array("omega", f.omega));
+  pd->AddArray(vec3_array("force", f.force));
+  pd->AddArray(borrow<vtkTypeUInt32Array>("coordination", f.coordination.data(), n));
+  pd->AddArray(borrow<vtkUnsignedCharArray>("grid_level", f.grid_level.data(), n));
+  add_time(g, f.time, f.step);
+  write_grid(file, g);
+}
+
+void write_contacts_vtu(const fs::path& file, const FrameData& f) {
+  const std::size_t m = f.contacts.size();
+  std::vector<dem::Vec3d> ends(2 * m);
+  std::vector<double> normal_force(m), overlap(m);
+  std::vector<std::int64_t> id_i(m), id_j(m);
+  const dem::Vec3d period(f.box.lx, f.box.ly, 0.0);
+  for (std::size_t c = 0; c < m; ++c) {
+    const dem::ContactRecord& r = f.contacts[c];
+    const dem::Vec3d& xi = f.position[r.i];
+    ends[2 * c] = xi;
+    if (r.j == dem::ContactRecord::kWall) {
+      ends[2 * c + 1] = dem::Vec3d(xi.x(), xi.y(), 0.0);
+      id_j[c] = -1;
+    } else {
+      // j's image seen from i: the branch vector is x_i - (x_j + shift L) (mgcd::Pair).
+      const dem::Vec3d shift(r.shift[0], r.shift[1], r.shift[2]);
+      ends[2 * c + 1] = f.position[r.j] + shift.cwiseProduct(period);
+      id_j[c] = f.id[r.j];
+    }
+    id_i[c] = f.id[r.i];
+    normal_force[c] = r.normal_force;
+    overlap[c] = r.overlap;
+  }
+  vtkNew<vtkUnstructuredGrid> g;
+  vtkNew<vtkPoints> points;
+  points->SetData(vec3_array("Points", ends));
+  g->SetPoints(points);
+  set_cells(g, m, 2, VTK_LINE);
+  vtkCellData* cd = g->GetCellData();
+  cd->AddArray(borrow<vtkDoubleArray>("normal_force", normal_force.data(), m));
+  cd->AddArray(borrow<vtkDoubleArray>("overlap", overlap.data(), m));
+  cd->AddArray(borrow<vtkTypeInt64Array>("id_i", id_i.data(), m));
+  cd->AddArray(borrow<vtkTypeInt64Array>("id_j", id_j.data(), m));
+  add_time(g, f.time, f.step);
+  write_grid(file, g);
+}
+
+void write_box_vtu(const fs::path& file, const dem::PackingBox& box) {
+  const double x = box.lx, y = box.ly, z = box.height;
+  // VTK_HEXAHEDRON order: the bottom face counter-clockwise seen from above, then the top face.
+  const std::vector<dem::Vec3d> corners{{0, 0, 0}, {x, 0, 0}, {x, y, 0}, {0, y, 0},
+                                        {0, 0, z}, {x, 0, z}, {x, y, z}, {0, y, z}};
+  vtkNew<vtkUnstructuredGrid> g;
+  vtkNew<vtkPoints> points;
+  points->SetData(vec3_array("Points", corners));
+  g->SetPoints(points);
+  set_cells(g, 1, 8, VTK_HEXAHEDRON);
+  const std::pair<const char*, double> sizes[] = {{"lx", x}, {"ly", y}, {"height", z}};
+  for (const auto& [name, value] : sizes) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(1);
+    a->SetValue(0, value);
+    g->GetFieldData()->AddArray(a);
+  }
+  write_grid(file, g);
+}
+
+}  // namespace mgcd::io::detail

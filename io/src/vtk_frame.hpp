@@ -1,0 +1,38 @@
+#pragma once
+// Inside mgcd::io: the snapshot of one frame and the .vtu files made from it. VTK itself is
+// included by vtk_frame.cpp only; no header of mgcd names a VTK type.
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "mgcd/dem/initial_state.hpp"
+#include "mgcd/dem/simulation.hpp"
+
+namespace mgcd::io::detail {
+
+/// What one frame needs, copied from the simulation in the caller's thread, so that the
+/// background writer never reads the live state.
+struct FrameData {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  dem::PackingBox box;
+  std::vector<dem::Vec3d> position, velocity, omega, force;
+  std::vector<double> radius;
+  std::vector<std::int64_t> id;
+  std::vector<std::uint32_t> type, coordination;
+  std::vector<std::uint8_t> grid_level;
+  bool with_contacts = false;
+  std::vector<dem::ContactRecord> contacts;
+};
+
+[[nodiscard]] FrameData snapshot(const dem::Simulation& sim, bool with_contacts);
+
+/// The particles of `f` as a .vtu at `file` (temporary file + rename). Throws Error.
+void write_particles_vtu(const std::filesystem::path& file, const FrameData& f);
+/// The contact network of `f` as a .vtu at `file` (temporary file + rename). Throws Error.
+void write_contacts_vtu(const std::filesystem::path& file, const FrameData& f);
+/// The packing box as one hexahedron at `file` (temporary file + rename). Throws Error.
+void write_box_vtu(const std::filesystem::path& file, const dem::PackingBox& box);
+
+}  // namespace mgcd::io::detail
