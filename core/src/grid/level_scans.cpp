@@ -80,7 +80,7 @@ void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash
     } else if (periodic) {
       scan_slot_queries<true>(gc, C, reach, F, b, e, out);
     } else {
-      scan_slot_queries<false>(gc, C, reach, F, b, e, out);
+      scan_slot_queries_open(gc, C, reach, F, b, e, out);
     }
   });
 }

@@ -205,6 +205,59 @@ void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach,
   }
 }
 
+// Open-grid span of the coarse cells a query box can reach, clipped to the grid: lo(k) =
+// floor((box.lo - reach - origin) / edge) as lo * inv - c_lo, hi likewise; a span that misses
+// the grid comes out empty (lo > hi). Clipping before the integer conversion keeps it in range;
+// a box just below the grid may scan cell 0 in vain (truncation towards zero), never miss one.
+struct OpenReach {
+  double inv[3], c_lo[3], c_hi[3], top[3];
+  OpenReach(const GridGeometry& gc, double reach) {
+    for (int k = 0; k < 3; ++k) {
+      inv[k] = gc.ax[k].inv_edge;
+      c_lo[k] = (reach + gc.ax[k].origin) * inv[k];
+      c_hi[k] = (reach - gc.ax[k].origin) * inv[k];
+      top[k] = static_cast<double>(gc.ax[k].n - 1);
+    }
+  }
+  bool span(const Aabb& box, std::int64_t* lo, std::int64_t* hi) const {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) {
+      const double tl = std::min(std::max(box.lo[k] * inv[k] - c_lo[k], 0.0), top[k] + 1.0);
+      const double th = std::min(std::max(box.hi[k] * inv[k] + c_hi[k], -1.0), top[k]);
+      lo[k] = static_cast<std::int64_t>(tl);
+      hi[k] = th < 0.0 ? -1 : static_cast<std::int64_t>(th);
+      ok &= lo[k] <= hi[k];
+    }
+    return ok;
+  }
+};
+
+// As scan_slot_queries, for an all-open grid: one cursor window per column of the reach.
+inline void scan_slot_queries_open(const GridGeometry& gc, const CellGrid& C, double reach,
+                                   const CellGrid& F, std::size_t q0, std::size_t q1,
+                                   WorkerPairs& out) {
+  const Slot* kc = C.slot.data();
+  const std::size_t nc = C.size();
+  const double period[3] = {0.0, 0.0, 0.0};
+  static constexpr int kNoShift[3] = {0, 0, 0};
+  std::size_t cursor[9] = {};
+  const OpenReach r(gc, reach);
+  for (std::size_t q = q0; q < q1; ++q) {
+    std::int64_t lo[3], hi[3];
+    if (!r.span(F.slot[q].box, lo, hi)) continue;
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const std::uint64_t base = gc.column(x, y);
+        const std::uint64_t khi = base + static_cast<std::uint64_t>(hi[2]);
+        std::size_t& cur = cursor[std::min<std::int64_t>(x - lo[0], 2) * 3 +
+                                  std::min<std::int64_t>(y - lo[1], 2)];
+        for (std::size_t b = seek_key(kc, nc, cur, base + static_cast<std::uint64_t>(lo[2]));
+             b < nc && kc[b].key <= khi; ++b)
+          test_slot_pair<false>(F, q, C, b, kNoShift, period, out);
+      }
+  }
+}
+
 // As scan_dense_queries, for an all-open grid: the reach is clipped to the grid, and each
 // column of it is one contiguous slot range of the dense table (two loads).
 inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, double reach,
@@ -214,24 +267,10 @@ inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, d
   const double period[3] = {0.0, 0.0, 0.0};
   static constexpr int kNoShift[3] = {0, 0, 0};
   const std::int64_t ny = gc.ax[1].n, nz = gc.ax[2].n;
+  const OpenReach r(gc, reach);
   for (std::size_t q = q0; q < q1; ++q) {
-    const Aabb& box = F.slot[q].box;
     std::int64_t lo[3], hi[3];
-    bool empty = false;
-    for (int k = 0; k < 3; ++k) {
-      const AxisCells& a = gc.ax[k];
-      const double tl = (box.lo[k] - reach - a.origin) * a.inv_edge;
-      const double th = (box.hi[k] + reach - a.origin) * a.inv_edge;
-      const double top = static_cast<double>(a.n - 1);
-      if (th < 0.0 || tl > top + 1.0) {
-        empty = true;
-        break;
-      }
-      lo[k] = tl <= 0.0 ? 0 : static_cast<std::int64_t>(tl);
-      hi[k] = th >= top ? a.n - 1 : static_cast<std::int64_t>(th);
-      if (lo[k] > hi[k]) empty = true;
-    }
-    if (empty) continue;
+    if (!r.span(F.slot[q].box, lo, hi)) continue;
     for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
         const std::uint64_t base = static_cast<std::uint64_t>((x * ny + y) * nz);
