@@ -16,18 +16,14 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   const std::size_t np = nb.pairs.size();
   out.force.resize(np);
   out.n_cross_ft.resize(np);
-  out.touching.resize(np);
-  const bool dashpot = law.damping == DampingModel::kLinearDashpot;
-  out.eta.resize(dashpot ? np : 0);
+  if (law.damping != DampingModel::kLinearDashpot) {
+    out.eta.clear();
+    return;
+  }
+  out.eta.resize(np);
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) {
-      out.force[q].setZero();
-      out.n_cross_ft[q].setZero();
-      const Vec3d& h = nb.history[q];
-      out.touching[q] = (h.x() != 0.0 || h.y() != 0.0 || h.z() != 0.0) ? 1 : 0;
-      if (dashpot)
-        out.eta[q] = dashpot_eta(law, p.inv_mass[nb.pairs[q].i] + p.inv_mass[nb.pairs[q].j]);
-    }
+    for (std::size_t q = b; q < e; ++q)
+      out.eta[q] = dashpot_eta(law, p.inv_mass[nb.pairs[q].i] + p.inv_mass[nb.pairs[q].j]);
   });
 }
 
@@ -55,7 +51,6 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
   double* __restrict hist_all = raw(nb.history);
   double* __restrict force = raw(out.force);
   double* __restrict ncf = raw(out.n_cross_ft);
-  std::uint8_t* __restrict touching = out.touching.data();
   const double* __restrict eta = out.eta.data();
   // Each piece runs in blocks of kBlock pairs through the law's steps (contact_model.hpp), one
   // pass per step: short independent iterations let the CPU overlap the square roots and
@@ -79,8 +74,7 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
             if (pr.shift[1] != 0) d.y -= pr.shift[1] * box.ly;
             if (law::normal(d, rad[pr.i] + rad[pr.j], normal[nt], overlap[nt])) {
               touch[nt++] = static_cast<std::uint32_t>(q);
-            } else if (touching[q]) {  // the contact has opened
-              touching[q] = 0;
+            } else {  // apart: no force, and the history ends (the contact has opened)
               store(hist_all, q, zero);
               store(force, q, zero);
               store(ncf, q, zero);
@@ -111,7 +105,6 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
             store(force, q, f);
             store(ncf, q, nt_ft);
             store(hist_all, q, hist[t]);
-            touching[q] = 1;
             const Pair& pr = pairs[q];
             acc.add(overlap[t], std::min(target[pr.i], target[pr.j]),
                     half_kn * overlap[t] * overlap[t] + half_ks * dot(hist[t], hist[t]), pr.i);
@@ -131,7 +124,6 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
   const double half_dt = 0.5 * dt, limit2 = max_speed * max_speed;
   const std::uint32_t* __restrict offsets = inc.offsets.data();
   const std::uint32_t* __restrict entries = inc.entries.data();
-  const std::uint8_t* __restrict touching = pf.touching.data();
   const double* __restrict force = raw(pf.force);
   const double* __restrict ncf = raw(pf.n_cross_ft);
   const double* __restrict x = raw(p.position);
@@ -143,16 +135,13 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
         ContactForce cf;
         for (std::size_t k = b; k < e; ++k) {
           V3 f{0.0, 0.0, 0.0}, t{0.0, 0.0, 0.0};
-          // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once.
-          // Pairs that do not touch hold zeros: skipping them changes no bit of the sums.
+          // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once. Branch
+          // free: pairs that do not touch hold zeros, and f - F is f + (-1) F bit for bit (a
+          // branch on either would be mispredicted about every other pair in a dense bed).
           for (std::uint32_t a = offsets[k], a1 = offsets[k + 1]; a < a1; ++a) {
             const std::uint32_t en = entries[a], q = en >> 1;
-            if (!touching[q]) continue;
-            if (en & 1u) {
-              f -= load(force, q);
-            } else {
-              f += load(force, q);
-            }
+            const double sign = 1.0 - 2.0 * static_cast<double>(en & 1u);
+            f += sign * load(force, q);
             t += load(ncf, q);
           }
           const double r = rad[k];

@@ -21,15 +21,11 @@ struct PairForces {
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
-  /// 1 when the pair touched at the last evaluation. A pair that did not touch then and does
-  /// not now keeps its zero force and history: nothing is written for it (in a loose gas that
-  /// is nearly every listed pair), and the gather skips it.
-  std::vector<std::uint8_t> touching;
 };
 
-/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs, zeroes the
-/// forces, marks as touching every pair with a history (the rest have zero history already),
-/// and fills the dashpot coefficients.
+/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs and fills the
+/// dashpot coefficients. (Every listed pair's force is written by every force stage: skipping
+/// the zeros of pairs that stay apart was measured slower in a dense bed, no faster in a gas.)
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
 
@@ -76,7 +72,9 @@ ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_r
 /// The bottom wall's per-particle contact data (derived, except the history in the state).
 struct WallContacts {
   std::vector<double> normal_force;   ///< Applied at the last evaluation (N); 0 when apart.
-  std::vector<std::uint8_t> touching; ///< As PairForces::touching, per particle.
+  /// 1 when the particle touched the wall at the last evaluation: only then has a contact that
+  /// opened anything to clear (most particles never touch the wall).
+  std::vector<std::uint8_t> touching;
   /// Sizes for n particles; a particle with a wall history is marked touching.
   void prepare(const std::vector<Vec3d>& history);
 };

@@ -267,7 +267,15 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.i = static_cast<std::uint32_t>(i);
     c.j = ContactRecord::kWall;
     c.overlap = p.radius[i] - p.position[i].z();
-    c.normal_force = wall_->normal_force[i];
+    if (have_forces) {
+      c.normal_force = wall_->normal_force[i];
+    } else {
+      Vec3d h = state_.wall_history[i];
+      ContactForce cf;
+      (void)wall_contact(law_, p.position[i].z(), p.radius[i], p.velocity[i], p.omega[i],
+                         dashpot_eta(law_, p.inv_mass[i]), params_.mu_wall, 0.0, h, cf);
+      c.normal_force = cf.normal_force;
+    }
     out.push_back(c);
   }
   return out;

@@ -151,7 +151,9 @@ class Simulation {
   [[nodiscard]] std::uint64_t rebuilds() const noexcept { return state_.neighbors.builds; }
   [[nodiscard]] const DetectStats& detect_stats() const noexcept { return neighbors_.detect_stats(); }
 
-  /// Touching contacts (pairs and wall) with the normal force applied in the last step.
+  /// Touching contacts (pairs and wall) with the normal force applied in the last step
+  /// (recomputed from the current state when there is none: after rebuild_neighbors() or
+  /// before the first step of a resumed run).
   [[nodiscard]] std::vector<ContactRecord> contacts() const;
   /// Contacts per particle (pairs, plus 1 when touching the wall).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
