@@ -16,14 +16,15 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   const std::size_t np = nb.pairs.size();
   out.force.resize(np);
   out.n_cross_ft.resize(np);
-  if (law.damping != DampingModel::kLinearDashpot) {
-    out.eta.clear();
-    return;
-  }
-  out.eta.resize(np);
+  out.r_min.resize(np);
+  const bool dashpot = law.damping == DampingModel::kLinearDashpot;
+  out.eta.resize(dashpot ? np : 0);
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q)
-      out.eta[q] = dashpot_eta(law, p.inv_mass[nb.pairs[q].i] + p.inv_mass[nb.pairs[q].j]);
+    for (std::size_t q = b; q < e; ++q) {
+      const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
+      out.r_min[q] = std::min(p.target_radius[i], p.target_radius[j]);
+      if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
+    }
   });
 }
 
@@ -52,6 +53,7 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
   double* __restrict force = raw(out.force);
   double* __restrict ncf = raw(out.n_cross_ft);
   const double* __restrict eta = out.eta.data();
+  const double* __restrict rmin = out.r_min.data();
   // Each piece runs in blocks of kBlock pairs through the law's steps (contact_model.hpp), one
   // pass per step: short independent iterations let the CPU overlap the square roots and
   // divisions of several contacts, which one long iteration per contact serializes.
@@ -59,7 +61,7 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
   return par::reduce(
       std::size_t{0}, np, kPairGrain, ContactTally{},
       [&](std::size_t b, std::size_t e, ContactTally acc) {
-        std::uint32_t touch[kBlock], slide[kBlock];
+        std::uint32_t touch[kBlock], slide[kBlock], pi[kBlock], pj[kBlock];
         V3 normal[kBlock], tangential[kBlock], hist[kBlock];
         double overlap[kBlock], fn[kBlock], cap[kBlock], ft2[kBlock];
         const V3 zero{0.0, 0.0, 0.0};
@@ -73,6 +75,8 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
             if (pr.shift[0] != 0) d.x -= pr.shift[0] * box.lx;
             if (pr.shift[1] != 0) d.y -= pr.shift[1] * box.ly;
             if (law::normal(d, rad[pr.i] + rad[pr.j], normal[nt], overlap[nt])) {
+              pi[nt] = pr.i;
+              pj[nt] = pr.j;
               touch[nt++] = static_cast<std::uint32_t>(q);
             } else {  // apart: no force, and the history ends (the contact has opened)
               store(hist_all, q, zero);
@@ -84,13 +88,14 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
           std::size_t ns = 0;
           for (std::size_t t = 0; t < nt; ++t) {
             const std::size_t q = touch[t];
-            const std::uint32_t i = pairs[q].i, j = pairs[q].j;
+            const std::uint32_t i = pi[t], j = pj[t];
             const V3 vc = law::contact_velocity(normal[t], rad[i], rad[j], load(v, i), load(v, j),
                                                 load(w, i), load(w, j));
             hist[t] = load(hist_all, q);
-            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu,
-                            grow_rate * (target[i] + target[j]), hist[t], fn[t], tangential[t],
-                            cap[t], ft2[t]))
+            // (0 * anything is 0: skipping the product outside the growing stage is exact.)
+            const double growth = grow_rate != 0.0 ? grow_rate * (target[i] + target[j]) : 0.0;
+            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu, growth,
+                            hist[t], fn[t], tangential[t], cap[t], ft2[t]))
               slide[ns++] = static_cast<std::uint32_t>(t);
           }
           // Step 3: the sliding contacts' Coulomb cap.
@@ -105,9 +110,8 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
             store(force, q, f);
             store(ncf, q, nt_ft);
             store(hist_all, q, hist[t]);
-            const Pair& pr = pairs[q];
-            acc.add(overlap[t], std::min(target[pr.i], target[pr.j]),
-                    half_kn * overlap[t] * overlap[t] + half_ks * dot(hist[t], hist[t]), pr.i);
+            acc.add(overlap[t], rmin[q],
+                    half_kn * overlap[t] * overlap[t] + half_ks * dot(hist[t], hist[t]), pi[t]);
           }
         }
         return acc;

@@ -21,10 +21,12 @@ struct PairForces {
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
+  /// Smaller target radius of each listed pair (the overlap guard's scale).
+  std::vector<double> r_min;
 };
 
 /// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs and fills the
-/// dashpot coefficients. (Every listed pair's force is written by every force stage: skipping
+/// dashpot coefficients and the pairs' smaller target radii. (Every listed pair's force is written by every force stage: skipping
 /// the zeros of pairs that stay apart was measured slower in a dense bed, no faster in a gas.)
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
