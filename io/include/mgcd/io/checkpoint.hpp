@@ -13,7 +13,7 @@
 ///            id (n u64), species (n u32), pairs (p x {u32 i, u32 j, i8 shift[3], u8 0}),
 ///            pair histories (p x 3 f64), ref_position (n x 3 f64), ref_radius (n f64),
 ///            wall_history (n x 3 f64); then u64 builds, u64 detector_pairs
-///   trailer  u64 checksum of every byte before it (a 4-lane 64-bit multiply-rotate hash)
+///   trailer  u64 checksum of every byte before it: XXH64 with seed 0 (xxHash's 64-bit hash)
 /// A file of another byte order is refused (the marker reads 0x04030201), not converted.
 ///
 /// Thread-safe: no shared state; each call works on its own file.
