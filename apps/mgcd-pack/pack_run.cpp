@@ -131,7 +131,8 @@ int run_pack(const PackOptions& o) {
   dem::Simulation& sim = *sim_holder;
   const std::uint64_t start_step = sim.step_count();
 
-  // --- the run folder ---
+  // --- the run folder --- (from here on a signal stops the run cleanly)
+  install_stop_handlers();
   if (out_used && !continue_here) remove_previous_run(out);
   fs::create_directories(out);
   const auto log = make_logger(o.quiet);
@@ -173,15 +174,16 @@ int run_pack(const PackOptions& o) {
 
   const std::uint64_t fi = sc.output.frame_interval;
   const std::uint64_t ci = sc.output.checkpoint_interval;
-  if (!checkpoint && fi > 0) frame();  // step 0
+  // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder (a
+  // continued series has it already, or its frames up to there).
+  if (fi > 0 && !continue_here) frame();
 
   ProgressMeter progress(sc.output.progress_interval, start_step);
-  install_stop_handlers();
   sim.reset_seconds();
   const Clock::time_point t0 = Clock::now();
   double output_seconds = 0.0;
   int stop = 0;
-  while (!sim.status().finished()) {
+  while (!sim.status().finished() && (stop = stop_signal()) == 0) {
     (void)sim.step();
     if (sim.status().end == dem::RunEnd::kError) break;
     const std::uint64_t k = sim.step_count();
@@ -192,7 +194,6 @@ int run_pack(const PackOptions& o) {
     if (!finished && ci > 0 && k % ci == 0) save();
     output_seconds += seconds(a, Clock::now());
     if (progress.due()) log->info("{}", progress.line(sim));
-    if ((stop = stop_signal()) != 0) break;
   }
   const Clock::time_point a = Clock::now();
   const dem::RunStatus status = sim.status();

@@ -82,6 +82,10 @@ TEST_F(MgcdPackStop, SigtermCheckpointsThenResumeMatchesAtOneThread) {
 
   // Into a fresh folder at 1 thread: a series from the checkpoint's step on.
   expect_resume_matches(out / "checkpoint.bin", dir_ / "elsewhere", 1);
+  const auto fresh = mgcd::io::read_pvd(dir_ / "elsewhere" / "series.pvd");
+  ASSERT_FALSE(fresh.empty());
+  EXPECT_NEAR(fresh.front().time, static_cast<double>(ck.state.step) * 1e-5, 1e-12);
+  EXPECT_NEAR(fresh.back().time, 0.15, 1e-12);
   // In the run's own folder: the series is continued, and equals the reference's.
   expect_resume_matches(out / "checkpoint.bin", out, 1);
   const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
