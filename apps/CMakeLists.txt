@@ -12,6 +12,7 @@ target_compile_definitions(mgcd_app_common INTERFACE MGCD_VERSION="${PROJECT_VER
 add_subdirectory(mgcd-detect)
 add_subdirectory(mgcd-boxes)
 add_subdirectory(mgcd-bench)
+add_subdirectory(mgcd-pack)
 
 # The README's run command until the packing app exists: 200,000 power-law cubes with size
 # ratio 100, then every overlapping pair, with statistics, into runs/example/.
