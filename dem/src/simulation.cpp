@@ -1,5 +1,6 @@
 #include "mgcd/dem/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -22,7 +23,7 @@ double seconds_since(Clock::time_point& t) {
   return s;
 }
 
-std::string check_state(const SimulationState& s) {
+std::string check_state(const SimulationState& s, double skin) {
   const ParticleStore& p = s.particles;
   const std::size_t n = p.size();
   const bool sizes = p.velocity.size() == n && p.omega.size() == n && p.force.size() == n &&
@@ -35,6 +36,10 @@ std::string check_state(const SimulationState& s) {
   if (!sizes) return "SimulationState: array sizes disagree (not a state this engine wrote)";
   for (const Pair& pr : s.neighbors.pairs)
     if (!(pr.i < pr.j && pr.j < n)) return "SimulationState: pair list names a particle out of range";
+  double r_max = 0.0;
+  for (double r : p.target_radius) r_max = std::max(r_max, r);
+  if (!(std::min(s.box.lx, s.box.ly) > 4.0 * (r_max + 0.5 * skin)))
+    return "SimulationState: box sides must exceed 4 (R_max + skin/2) (minimum-image pairs)";
   return {};
 }
 
@@ -87,7 +92,8 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = check_state(state_); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = check_state(state_, params.skin); !e.empty())
+    throw std::invalid_argument(e);
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
   neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
