@@ -135,6 +135,28 @@ void scan_cells(const GridGeometry& g, const CellGrid& A, const CellGrid& B, Loo
   }
 }
 
+// The coarse cells (with their periodic images) that a query slot's box, grown by `reach`,
+// can reach: per axis up to 4 images. False when some axis has none.
+template <bool Periodic>
+inline bool query_images(const GridGeometry& gc, const Slot& q, double reach,
+                         AxisImage (&img)[3][4], int* counts) {
+  for (int k = 0; k < 3; ++k) {
+    double lo = q.box.lo[k], hi = q.box.hi[k];
+    if constexpr (Periodic) {
+      if (gc.ax[k].periodic) {
+        const double w = static_cast<double>(q.wrap[k]) * gc.ax[k].period;
+        lo -= w;
+        hi -= w;
+      }
+    }
+    const std::int64_t clo = gc.coord(k, lo - reach);
+    const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
+    counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
+    if (counts[k] == 0) return false;
+  }
+  return true;
+}
+
 // Slots [q0, q1) of the finer grid F against the coarse grid C (geometry gc). `reach` bounds
 // half the longest side of C's natives: a coarse box overlapping q has its centre within
 // [q.lo - reach, q.hi + reach].
@@ -146,24 +168,8 @@ void scan_queries(const GridGeometry& gc, const CellGrid& C, double reach, const
   AxisImage img[3][4];
   ZRun runs[4];
   for (std::size_t sq = q0; sq < q1; ++sq) {
-    const Aabb& q = F.slot[sq].box;
     int counts[3];
-    bool empty = false;
-    for (int k = 0; k < 3; ++k) {
-      double lo = q.lo[k], hi = q.hi[k];
-      if constexpr (Periodic) {
-        if (gc.ax[k].periodic) {
-          const double w = static_cast<double>(F.slot[sq].wrap[k]) * gc.ax[k].period;
-          lo -= w;
-          hi -= w;
-        }
-      }
-      const std::int64_t clo = gc.coord(k, lo - reach);
-      const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
-      counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
-      if (counts[k] == 0) empty = true;
-    }
-    if (empty) continue;
+    if (!query_images<Periodic>(gc, F.slot[sq], reach, img, counts)) continue;
     const int nr = z_runs(img[2], counts[2], runs);
     for (int xi = 0; xi < counts[0]; ++xi) {
       for (int yi = 0; yi < counts[1]; ++yi) {

@@ -170,24 +170,8 @@ void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach,
   AxisImage img[3][4];
   ZRun runs[4];
   for (std::size_t q = q0; q < q1; ++q) {
-    const Aabb& box = F.slot[q].box;
     int counts[3];
-    bool empty = false;
-    for (int k = 0; k < 3; ++k) {
-      double lo = box.lo[k], hi = box.hi[k];
-      if constexpr (Periodic) {
-        if (gc.ax[k].periodic) {
-          const double w = static_cast<double>(F.slot[q].wrap[k]) * gc.ax[k].period;
-          lo -= w;
-          hi -= w;
-        }
-      }
-      const std::int64_t clo = gc.coord(k, lo - reach);
-      const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
-      counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
-      if (counts[k] == 0) empty = true;
-    }
-    if (empty) continue;
+    if (!query_images<Periodic>(gc, F.slot[q], reach, img, counts)) continue;
     const int nr = z_runs(img[2], counts[2], runs);
     for (int xi = 0; xi < counts[0]; ++xi) {
       for (int yi = 0; yi < counts[1]; ++yi) {
@@ -290,24 +274,8 @@ void scan_dense_queries(const GridGeometry& gc, const CellGrid& C, double reach,
   const double period[3] = {gc.ax[0].period, gc.ax[1].period, gc.ax[2].period};
   AxisImage img[3][4];
   for (std::size_t q = q0; q < q1; ++q) {
-    const Aabb& box = F.slot[q].box;
     int counts[3];
-    bool empty = false;
-    for (int k = 0; k < 3; ++k) {
-      double lo = box.lo[k], hi = box.hi[k];
-      if constexpr (Periodic) {
-        if (gc.ax[k].periodic) {
-          const double w = static_cast<double>(F.slot[q].wrap[k]) * gc.ax[k].period;
-          lo -= w;
-          hi -= w;
-        }
-      }
-      const std::int64_t clo = gc.coord(k, lo - reach);
-      const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
-      counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);
-      if (counts[k] == 0) empty = true;
-    }
-    if (empty) continue;
+    if (!query_images<Periodic>(gc, F.slot[q], reach, img, counts)) continue;
     for (int xi = 0; xi < counts[0]; ++xi)
       for (int yi = 0; yi < counts[1]; ++yi)
         for (int zi = 0; zi < counts[2]; ++zi) {
