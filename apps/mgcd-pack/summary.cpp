@@ -79,6 +79,8 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
         {"below_top", sc.measure.below_top}}},
       {"profile", profile},
       {"kinetic_energy", number(st.kinetic_translational + st.kinetic_rotational)},
+      {"kinetic_energy_translational", number(st.kinetic_translational)},
+      {"kinetic_energy_rotational", number(st.kinetic_rotational)},
       {"contacts", st.contacts},
       {"wall_contacts", st.wall_contacts},
       {"max_overlap", number(st.max_overlap)},

@@ -8,7 +8,7 @@
 // steps_per_second, particle_steps_per_second (both over this process's steps), stage_seconds
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
 // below_top} (Eq. 17), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
-// highest particle top), kinetic_energy, contacts, wall_contacts, max_overlap,
+// highest particle top), kinetic_energy (= _translational + _rotational), contacts, wall_contacts, max_overlap,
 // max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[].
 
 #include <cstdint>

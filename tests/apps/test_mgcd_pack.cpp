@@ -30,7 +30,7 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
         "particles", "steps", "total_steps", "growing_steps", "simulated_time",
         "resumed_from_step", "threads", "wall_seconds", "steps_per_second",
         "particle_steps_per_second", "stage_seconds", "packing_density", "profile",
-        "kinetic_energy", "contacts", "max_overlap", "neighbor_builds", "frames", "checkpoint",
+        "kinetic_energy", "kinetic_energy_translational", "kinetic_energy_rotational", "contacts", "max_overlap", "neighbor_builds", "frames", "checkpoint",
         "warnings"})
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["version"], MGCD_VERSION);
@@ -42,6 +42,9 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
   EXPECT_TRUE(s["resumed_from_step"].is_null());
   EXPECT_NEAR(s["simulated_time"].get<double>(), 0.06, 1e-12);
   EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(s["kinetic_energy"].get<double>(),
+                   s["kinetic_energy_translational"].get<double>() +
+                       s["kinetic_energy_rotational"].get<double>());
   for (const char* stage : {"detect", "forces", "gather", "integrate", "output", "other"})
     EXPECT_GE(s["stage_seconds"][stage].get<double>(), 0.0) << stage;
   const double phi = s["packing_density"]["value"].get<double>();
