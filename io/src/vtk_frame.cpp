@@ -62,46 +62,51 @@ void add_time(vtkUnstructuredGrid* g, double time, std::uint64_t step) {
   g->GetFieldData()->AddArray(s);
 }
 
-// Cells of `n` points with `per_cell` consecutive points each.
-void set_cells(vtkUnstructuredGrid* g, std::size_t cells, int per_cell, int cell_type) {
-  vtkNew<vtkTypeInt64Array> offsets, connectivity;
-  offsets->SetNumberOfValues(static_cast<vtkIdType>(cells + 1));
-  connectivity->SetNumberOfValues(static_cast<vtkIdType>(cells * per_cell));
-  vtkTypeInt64* o = offsets->GetPointer(0);
-  for (std::size_t c = 0; c <= cells; ++c) o[c] = static_cast<vtkTypeInt64>(c * per_cell);
-  if (cells > 0) {
-    vtkTypeInt64* k = connectivity->GetPointer(0);
-    for (std::size_t c = 0; c < cells * per_cell; ++c) k[c] = static_cast<vtkTypeInt64>(c);
-  }
+// offsets[c] = c per_cell (c = 0..cells), connectivity[k] = k: cells of consecutive points.
+void fill_cells(std::vector<std::int64_t>& offsets, std::vector<std::int64_t>& connectivity,
+                std::size_t cells, int per_cell) {
+  offsets.resize(cells + 1);
+  connectivity.resize(cells * static_cast<std::size_t>(per_cell));
+  for (std::size_t c = 0; c <= cells; ++c) offsets[c] = static_cast<std::int64_t>(c * per_cell);
+  for (std::size_t k = 0; k < connectivity.size(); ++k)
+    connectivity[k] = static_cast<std::int64_t>(k);
+}
+
+void set_cells(vtkUnstructuredGrid* g, const std::vector<std::int64_t>& offsets,
+               const std::vector<std::int64_t>& connectivity, int cell_type) {
   vtkNew<vtkCellArray> ca;
-  ca->SetData(offsets, connectivity);
+  ca->SetData(borrow<vtkTypeInt64Array>("offsets", offsets.data(), offsets.size()),
+              borrow<vtkTypeInt64Array>("connectivity", connectivity.data(), connectivity.size()));
   g->SetCells(cell_type, ca);
 }
 
-// Appended raw binary, LZ4, UInt64 headers (DESIGN.md io), then temporary file + rename. The
-// writer renders into a string (vtkXMLWriter has no public stream hook in VTK 9.1) that goes
-// out through AtomicFile like every other file of mgcd.
+// Appended raw binary, LZ4, UInt64 headers (DESIGN.md io). The writer writes AtomicFile's
+// temporary file itself (VTK 9.1 has no public stream hook, and rendering into its output
+// string instead is 5-10x slower), which is then renamed into place like every file of mgcd.
 void write_grid(const fs::path& file, vtkUnstructuredGrid* g) {
+  AtomicFile out(file, /*overwrite=*/true);
+  out.finish();  // closes AtomicFile's own (empty) stream on the temporary file
   vtkNew<vtkXMLUnstructuredGridWriter> w;
   w->SetInputData(g);
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff();
   w->SetCompressorTypeToLZ4();
   w->SetHeaderTypeToUInt64();
-  w->WriteToOutputStringOn();
+  // Blocks of 1 MiB instead of VTK's 32 KiB: half the CPU time and a third of the wall time
+  // of a 10^6-particle frame (measured; mgcd_vtk_frame_cost), and as well compressed.
+  w->SetBlockSize(std::size_t{1} << 20);
+  w->SetFileName(out.temp_path().c_str());
   if (w->Write() != 1 || w->GetErrorCode() != 0)
-    throw Error(fmt::format("cannot write '{}': the VTK XML writer failed", file.string()));
-  const std::string bytes = w->GetOutputString();
-  AtomicFile out(file, /*overwrite=*/true);
-  out.write(bytes);
+    throw Error(fmt::format("cannot write '{}': the VTK XML writer failed (vtkErrorCode {}; "
+                            "disk full or not writable?)",
+                            file.string(), w->GetErrorCode()));
   out.commit();
 }
 
 }  // namespace
 
-FrameData snapshot(const dem::Simulation& sim, bool with_contacts) {
+void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f) {
   const dem::ParticleStore& p = sim.particles();
-  FrameData f;
   f.step = sim.step_count();
   f.time = sim.time();
   f.box = sim.box();
@@ -116,9 +121,13 @@ FrameData snapshot(const dem::Simulation& sim, bool with_contacts) {
   f.type = p.species;
   f.coordination = sim.coordination();
   f.grid_level = grid_levels(sim);
+  if (f.vertex_offsets.size() != f.position.size() + 1)
+    fill_cells(f.vertex_offsets, f.vertex_connectivity, f.position.size(), 1);
   f.with_contacts = with_contacts;
-  if (with_contacts) f.contacts = sim.contacts();
-  return f;
+  if (with_contacts)
+    f.contacts = sim.contacts();
+  else
+    f.contacts.clear();
 }
 
 void write_particles_vtu(const fs::path& file, const FrameData& f) {
@@ -127,7 +136,7 @@ void write_particles_vtu(const fs::path& file, const FrameData& f) {
   vtkNew<vtkPoints> points;
   points->SetData(vec3_array("Points", f.position));
   g->SetPoints(points);
-  set_cells(g, n, 1, VTK_VERTEX);
+  set_cells(g, f.vertex_offsets, f.vertex_connectivity, VTK_VERTEX);
   vtkPointData* pd = g->GetPointData();
   pd->AddArray(borrow<vtkTypeInt64Array>("id", f.id.data(), n));
   pd->AddArray(borrow<vtkDoubleArray>("radius", f.radius.data(), n));
@@ -168,7 +177,9 @@ void write_contacts_vtu(const fs::path& file, const FrameData& f) {
   vtkNew<vtkPoints> points;
   points->SetData(vec3_array("Points", ends));
   g->SetPoints(points);
-  set_cells(g, m, 2, VTK_LINE);
+  std::vector<std::int64_t> offsets, connectivity;
+  fill_cells(offsets, connectivity, m, 2);
+  set_cells(g, offsets, connectivity, VTK_LINE);
   vtkCellData* cd = g->GetCellData();
   cd->AddArray(borrow<vtkDoubleArray>("normal_force", normal_force.data(), m));
   cd->AddArray(borrow<vtkDoubleArray>("overlap", overlap.data(), m));
@@ -187,7 +198,9 @@ void write_box_vtu(const fs::path& file, const dem::PackingBox& box) {
   vtkNew<vtkPoints> points;
   points->SetData(vec3_array("Points", corners));
   g->SetPoints(points);
-  set_cells(g, 1, 8, VTK_HEXAHEDRON);
+  std::vector<std::int64_t> offsets, connectivity;
+  fill_cells(offsets, connectivity, 1, 8);
+  set_cells(g, offsets, connectivity, VTK_HEXAHEDRON);
   const std::pair<const char*, double> sizes[] = {{"lx", x}, {"ly", y}, {"height", z}};
   for (const auto& [name, value] : sizes) {
     vtkNew<vtkDoubleArray> a;

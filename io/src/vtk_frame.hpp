@@ -24,9 +24,14 @@ struct FrameData {
   std::vector<std::uint8_t> grid_level;
   bool with_contacts = false;
   std::vector<dem::ContactRecord> contacts;
+  // One VTK_VERTEX cell per point: offsets 0..n and connectivity 0..n-1, filled once per
+  // particle count and lent to VTK for every frame.
+  std::vector<std::int64_t> vertex_offsets, vertex_connectivity;
 };
 
-[[nodiscard]] FrameData snapshot(const dem::Simulation& sim, bool with_contacts);
+/// Fills `f` from `sim`. The vectors keep their capacity from the frame before, so a steady
+/// series copies into memory it already has (fresh pages would cost more than the copy).
+void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f);
 
 /// The particles of `f` as a .vtu at `file` (temporary file + rename). Throws Error.
 void write_particles_vtu(const std::filesystem::path& file, const FrameData& f);

@@ -248,7 +248,11 @@ void VtuSeries::rethrow_error() {
 }
 
 void VtuSeries::write_frame(const dem::Simulation& sim) {
-  auto frame = std::make_shared<detail::FrameData>(detail::snapshot(sim, options_.contacts));
+  // Not the buffer of the frame in flight: the other one's write has completed.
+  std::unique_ptr<detail::FrameData>& slot = buffers_[buffers_[0].get() == in_flight_ ? 1 : 0];
+  if (!slot) slot = std::make_unique<detail::FrameData>();
+  detail::FrameData* frame = slot.get();
+  detail::snapshot(sim, options_.contacts, *frame);
   wait_pending();
   rethrow_error();
   if (trim_pending_) {
@@ -261,7 +265,8 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
     trim_pending_ = false;
   }
   const std::size_t index = next_index_++;
-  pending_ = std::async(std::launch::async, [this, frame = std::move(frame), index] {
+  in_flight_ = frame;
+  auto write = [this, frame, index] {
     const SeriesEntry entry{frame->time, frame_name("frames", "frame", index)};
     detail::write_particles_vtu(dir_ / entry.file, *frame);
     SeriesEntry contact_entry{frame->time, frame_name("contacts", "contacts", index)};
@@ -284,7 +289,13 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
         throw;
       }
     }
-  });
+  };
+  try {
+    pending_ = std::async(std::launch::async, std::move(write));
+  } catch (const std::system_error& e) {
+    in_flight_ = nullptr;
+    throw Error(fmt::format("cannot start the frame writer of '{}': {}", dir_.string(), e.what()));
+  }
 }
 
 void VtuSeries::flush() {

@@ -32,6 +32,9 @@ add_test(NAME paraview.render_run
           ${CMAKE_CURRENT_BINARY_DIR}/paraview-check)
 set_tests_properties(paraview.render_run PROPERTIES LABELS "paraview" SKIP_RETURN_CODE 77
   TIMEOUT 300)
+# Development benchmark (not a test): seconds and bytes of one frame of N particles.
+add_executable(mgcd_vtk_frame_cost test_vtk_frame_cost.cpp)
+target_link_libraries(mgcd_vtk_frame_cost PRIVATE mgcd::io mgcd_warnings)
 # The shipped scenarios of mgcd-pack parse and say what their comments say.
 target_compile_definitions(mgcd_io_tests PRIVATE
   MGCD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/apps/mgcd-pack/scenarios")

@@ -46,6 +46,7 @@
 #include <exception>
 #include <filesystem>
 #include <future>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,10 @@
 #include "mgcd/dem/simulation.hpp"
 
 namespace mgcd::io {
+
+namespace detail {
+struct FrameData;
+}
 
 struct SeriesOptions {
   bool contacts = false;  ///< Also write the contact network per frame (lines, normal force).
@@ -107,6 +112,9 @@ class VtuSeries {
   std::vector<SeriesEntry> frames_, contacts_;
   std::size_t next_index_ = 0;
   bool trim_pending_ = false;  ///< resume: the old frames at or after the first new one go.
+  // Two snapshots, used in turn: one may be in flight while the next is filled.
+  std::unique_ptr<detail::FrameData> buffers_[2];
+  const detail::FrameData* in_flight_ = nullptr;
   std::future<void> pending_;
   std::atomic<std::size_t> written_{0};
   std::exception_ptr error_;
