@@ -334,6 +334,25 @@ TEST(VtuSeries, AFailedFrameIsNotListedAndIsReportedOnce) {
   EXPECT_EQ(parse_pvd(dir / "series.pvd").size(), 2u);
 }
 
+TEST(VtuSeries, DestructorWaitsAndReportsAnUnreportedFailure) {
+  Simulation sim = make_sim();
+  ScratchDir dir;
+  testing::internal::CaptureStderr();
+  {
+    VtuSeries series(dir.path(), sim.box());
+    series.write_frame(sim);
+    fs::create_directories(dir / "frames/frame_000001.vtu/blocker");
+    ASSERT_TRUE(sim.run(3).ok());
+    series.write_frame(sim);
+  }  // frame 0 was written, frame 1 failed: the destructor waits, then says so
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("was not written"), std::string::npos) << err;
+  EXPECT_NE(err.find("frame_000001.vtu"), std::string::npos) << err;
+  const auto entries = parse_pvd(dir / "series.pvd");
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_TRUE(fs::exists(dir / entries[0].file));
+}
+
 TEST(VtuSeries, BackgroundWritesMatchTheSnapshots) {
   Simulation sim = make_sim();
   ScratchDir dir;

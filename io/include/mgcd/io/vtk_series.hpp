@@ -11,14 +11,14 @@
 ///   contacts/contacts_%06d.vtu  one contact network (below)
 ///
 /// A frame holds one point per particle (slot order) and one VTK_VERTEX cell per point. Point
-/// arrays: id (Int64, the stable particle id), radius (Float64, current radius, m), type (Int32,
+/// arrays: id (Int64, the stable particle id), radius (Float64, current radius, m), type (UInt32,
 /// species), velocity (3 x Float64, m/s), omega (3 x Float64, rad/s), force (3 x Float64, N, of
-/// the last force evaluation, gravity included), coordination (Int32: touching contacts, pairs
+/// the last force evaluation, gravity included), coordination (UInt32: touching contacts, pairs
 /// plus 1 for the bottom wall), grid_level (UInt8: the multigrid level the particle's box is
 /// native to at the last neighbour build, as an index into DetectStats::levels, 0 = coarsest:
 /// the finest level whose cell_size is >= the box side 2 R_ref + skin, R_ref the radius at that
-/// build; 0 when the detector reported no level). Field data: TimeValue (Float64, s) and step
-/// (Int64).
+/// build; 0 while the detector has reported no level, as in a run resumed from a checkpoint
+/// until its first neighbour build). Field data: TimeValue (Float64, s) and step (Int64).
 ///
 /// A contact frame holds one VTK_LINE per touching contact: from the centre of i to the centre
 /// of j's periodic image seen from i (x_j + shift L, as ContactRecord::shift says), or, for a
