@@ -41,9 +41,10 @@ target_link_libraries(mgcd_io
 # includes through the imported targets, and BUILD_INTERFACE keeps it out of the exported link
 # interface, like nlohmann_json above.
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
-target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE
-  $<BUILD_INTERFACE:VTK::CommonCore> $<BUILD_INTERFACE:VTK::CommonDataModel>
-  $<BUILD_INTERFACE:VTK::IOXML>)
+# A static library carries its private link dependencies into the export (as LINK_ONLY):
+# cmake/mgcdConfig.cmake.in finds VTK, toml++ and fmt again for consumers.
+target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE VTK::CommonCore VTK::CommonDataModel
+  VTK::IOXML)
 # Scenarios (scenario.hpp) and initial-state files speak dem's types; toml++ stays inside.
 target_link_libraries(mgcd_io PUBLIC mgcd::dem PRIVATE tomlplusplus::tomlplusplus)
 

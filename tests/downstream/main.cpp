@@ -3,6 +3,9 @@
 #include <vector>
 
 #include <mgcd/core/multigrid.hpp>
+#include <mgcd/dem/params.hpp>
+#include <mgcd/io/error.hpp>
+#include <mgcd/io/files.hpp>
 
 int main() {
   std::vector<mgcd::Aabb> boxes = {
@@ -14,6 +17,15 @@ int main() {
     std::fprintf(stderr, "downstream: unexpected result (%s)\n", st.message.c_str());
     return 1;
   }
+  // mgcd::io (and through it dem, VTK, toml++) links from the install tree too.
+  try {
+    (void)mgcd::io::read_boxes("this-file-does-not-exist.csv");
+    std::fprintf(stderr, "downstream: reading a missing file did not fail\n");
+    return 1;
+  } catch (const mgcd::io::Error&) {
+  }
+  mgcd::dem::DemParams params;
+  (void)params;
   std::printf("downstream: ok, %zu pair\n", pairs.size());
   return 0;
 }
