@@ -9,6 +9,7 @@ add_library(mgcd_dem
   src/neighbor_list.cpp
   src/params.cpp
   src/particle_store.cpp
+  src/reorder.cpp
   src/simulation.cpp
   src/stability.cpp
   src/state_hash.cpp

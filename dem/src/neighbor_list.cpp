@@ -125,21 +125,23 @@ void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
   });
   radix_sort(by_j_, by_j_tmp_, bits_for(n + 1),
              [&pairs](std::uint32_t q) { return std::uint64_t{pairs[q].j}; }, radix_);
-  start_i_.resize(n + 1);
-  start_j_.resize(n + 1);
-  par::parallel_for(0, n + 1, kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) {
-      const auto key = static_cast<std::uint32_t>(k);
-      start_i_[k] = static_cast<std::uint32_t>(
-          std::lower_bound(pairs.begin(), pairs.end(), key,
-                           [](const Pair& a, std::uint32_t v) { return a.i < v; }) -
-          pairs.begin());
-      start_j_[k] = static_cast<std::uint32_t>(
-          std::lower_bound(by_j_.begin(), by_j_.end(), key,
-                           [&pairs](std::uint32_t q, std::uint32_t v) { return pairs[q].j < v; }) -
-          by_j_.begin());
+  // Where each particle's run starts in the two sorted orders: run heads mark their particle
+  // (parallel), then particles without pairs take the next start (a serial O(n) sweep).
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  start_i_.assign(n + 1, kNone);
+  start_j_.assign(n + 1, kNone);
+  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) {
+      const std::uint32_t i = pairs[q].i, j = pairs[by_j_[q]].j;
+      if (q == 0 || pairs[q - 1].i != i) start_i_[i] = static_cast<std::uint32_t>(q);
+      if (q == 0 || pairs[by_j_[q - 1]].j != j) start_j_[j] = static_cast<std::uint32_t>(q);
     }
   });
+  start_i_[n] = start_j_[n] = static_cast<std::uint32_t>(np);
+  for (std::size_t k = n; k-- > 0;) {
+    if (start_i_[k] == kNone) start_i_[k] = start_i_[k + 1];
+    if (start_j_[k] == kNone) start_j_[k] = start_j_[k + 1];
+  }
   incidence_.offsets.resize(n + 1);
   incidence_.entries.resize(2 * np);
   par::parallel_for(0, n + 1, kGrain, [&](std::size_t b, std::size_t e) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "forces.hpp"
+#include "reorder.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
 
@@ -57,9 +58,10 @@ std::string_view run_end_name(RunEnd e) noexcept {
 
 Simulation::Simulation(const DemParams& params, const InitialState& initial,
                        const SimulationOptions& options)
-    : params_(params), neighbors_(options.detector),
+    : params_(params), options_(options), neighbors_(options.detector),
       pair_forces_(std::make_unique<detail::PairForces>()),
-      wall_(std::make_unique<detail::WallContacts>()) {
+      wall_(std::make_unique<detail::WallContacts>()),
+      reorder_(std::make_unique<detail::ReorderScratch>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
   law_ = ContactLaw::from(params_);
@@ -80,17 +82,17 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
   state_.wall_history.assign(n, Vec3d::Zero());
   warnings_ = time_step_warnings(p, params_);
   // Prime the integrator: the first half kick needs the forces at t = 0.
-  if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors); !e.empty())
-    throw std::invalid_argument(e);
+  if (std::string e = build_list(); !e.empty()) throw std::invalid_argument(e);
   prepare_derived();
   (void)evaluate_forces(/*growing=*/params_.growing_steps > 0, /*kick=*/false);
 }
 
 Simulation::Simulation(const DemParams& params, SimulationState state,
                        const SimulationOptions& options)
-    : params_(params), state_(std::move(state)), neighbors_(options.detector),
-      pair_forces_(std::make_unique<detail::PairForces>()),
-      wall_(std::make_unique<detail::WallContacts>()) {
+    : params_(params), options_(options), state_(std::move(state)),
+      neighbors_(options.detector), pair_forces_(std::make_unique<detail::PairForces>()),
+      wall_(std::make_unique<detail::WallContacts>()),
+      reorder_(std::make_unique<detail::ReorderScratch>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = check_state(state_, params.skin); !e.empty())
     throw std::invalid_argument(e);
@@ -106,6 +108,14 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 Stage Simulation::stage() const noexcept {
   return state_.step < params_.growing_steps ? Stage::kGrowing : Stage::kSettling;
+}
+
+std::string Simulation::build_list() {
+  const std::uint32_t every = options_.reorder_every;
+  if (every > 0 && state_.neighbors.builds % every == 0)
+    detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
+                              *reorder_);
+  return neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
 }
 
 void Simulation::prepare_derived() {
@@ -166,12 +176,11 @@ RunStatus Simulation::step() {
   seconds_.integrate += seconds_since(t);
 
   if (last_.rebuilt) {
-    if (std::string e = neighbors_.rebuild(p, state_.box, params_.skin, state_.neighbors);
-        !e.empty()) {
+    if (std::string e = build_list(); !e.empty()) {
       status_ = RunStatus{RunEnd::kError, "step " + std::to_string(k) + ": " + e};
       return status_;
     }
-    detail::prepare_pairs(law_, p, state_.neighbors, *pair_forces_);
+    prepare_derived();  // (a renumbering also moved the wall contacts)
   }
   seconds_.detect += seconds_since(t);
 
@@ -225,9 +234,9 @@ RunStatus Simulation::run_to_end() {
 
 std::string Simulation::rebuild_neighbors() {
   Clock::time_point t = Clock::now();
-  std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  std::string e = build_list();
   if (e.empty()) {
-    detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+    prepare_derived();  // (a renumbering also moved the wall contacts)
     pair_forces_valid_ = false;
   }
   seconds_.detect += seconds_since(t);

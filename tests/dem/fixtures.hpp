@@ -50,4 +50,19 @@ inline double pair_tc(double m1, double m2, double kn) {
 
 inline void expect_ok(const RunStatus& s) { ASSERT_TRUE(s.ok()) << s.message; }
 
+/// Slot of each id (ids 0 .. n-1, as a scene without ids gets them): slots move when the
+/// engine renumbers particles along its space-filling curve, ids do not.
+inline std::vector<std::size_t> slots_by_id(const ParticleStore& p) {
+  std::vector<std::size_t> slot(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) slot[p.id[k]] = k;
+  return slot;
+}
+
+/// A listed pair named by its particles' ids (smaller first), and the sign that turns its
+/// history into the history seen from the smaller id.
+inline std::pair<std::uint64_t, double> id_key(const ParticleStore& p, const Pair& pr) {
+  const std::uint64_t a = p.id[pr.i], b = p.id[pr.j];
+  return a < b ? std::pair{(a << 32) | b, 1.0} : std::pair{(b << 32) | a, -1.0};
+}
+
 }  // namespace mgcd::dem::testing

@@ -17,7 +17,7 @@ mpi="mpirun --allow-run-as-root"
 cd "$peers"; mkdir -p logs
 echo "window,code,variant,procs,N,steps,loop_s,Mps_per_s"
 loop() {  # loop <log>: "seconds atoms" from the LAMMPS/LIGGGHTS log
-  grep -h "^Loop time" "$1" | tail -1 | awk '{print $4, $(NF-1)}'
+  grep -h "^Loop time" "$1" | tail -1 | sed -E 's/^Loop time of ([^ ]+) on .* with ([0-9]+) atoms.*/\1 \2/'
 }
 for w in $windows; do
   data=data.$case; [ "$w" != early ] && data=data.${case}_$w

@@ -29,7 +29,8 @@ double pair_restitution(DemParams p, double r1, double r2, double v0) {
   }
   EXPECT_TRUE(touched);
   const auto& v = sim.particles().velocity;
-  return -(v[0].x() - v[1].x()) / (2.0 * v0);
+  const auto slot = testing::slots_by_id(sim.particles());
+  return -(v[slot[0]].x() - v[slot[1]].x()) / (2.0 * v0);
 }
 
 // A sphere moves onto the wall (no gravity); returns -v_z after / v_z before.

@@ -101,30 +101,69 @@ TEST(NeighborList, HistorySurvivesRebuildUnchanged) {
   testing::expect_ok(a.run(8600));
   testing::expect_ok(b.run(8600));
   ASSERT_EQ(state_hash(a.state()), state_hash(b.state()));
+  // Histories by the ids of the pair (the extra build may renumber the slots).
   std::map<std::uint64_t, Vec3d> before;
   const NeighborState& nb = a.state().neighbors;
-  for (std::size_t q = 0; q < nb.pairs.size(); ++q)
-    if (nb.history[q].squaredNorm() > 0.0) before[pair_key(nb.pairs[q])] = nb.history[q];
+  for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
+    if (nb.history[q].squaredNorm() == 0.0) continue;
+    const auto [key, sign] = testing::id_key(a.particles(), nb.pairs[q]);
+    before[key] = sign * nb.history[q];
+  }
   ASSERT_GT(before.size(), 50u) << "the scene should have frictional contacts";
   const std::uint64_t builds = a.rebuilds();
   ASSERT_TRUE(a.rebuild_neighbors().empty());
   EXPECT_EQ(a.rebuilds(), builds + 1);
   std::size_t found = 0;
   for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
-    auto it = before.find(pair_key(nb.pairs[q]));
+    const auto [key, sign] = testing::id_key(a.particles(), nb.pairs[q]);
+    auto it = before.find(key);
     if (it == before.end()) {
       EXPECT_EQ(nb.history[q].squaredNorm(), 0.0);
       continue;
     }
     ++found;
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(nb.history[q][k], it->second[k]);  // bitwise
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(sign * nb.history[q][k], it->second[k]);  // bitwise
   }
   EXPECT_EQ(found, before.size());
-  // And the run goes on as without the extra build (up to the rounding of wrapped positions).
+  // And the run goes on as without the extra build (up to the rounding of wrapped positions
+  // and of a renumbered summation order).
   testing::expect_ok(a.run(100));
   testing::expect_ok(b.run(100));
-  for (std::size_t i = 0; i < a.particles().size(); ++i)
-    ASSERT_NEAR((a.particles().velocity[i] - b.particles().velocity[i]).norm(), 0.0, 1e-9) << i;
+  const auto sa = testing::slots_by_id(a.particles()), sb = testing::slots_by_id(b.particles());
+  for (std::size_t id = 0; id < sa.size(); ++id)
+    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0,
+                1e-9)
+        << "id " << id;
+}
+
+// Renumbering along the space-filling curve relabels, it does not change the physics: from the
+// same state, a run that renumbers at every build follows the one that never does, particle by
+// particle (by id), up to the rounding of a different summation order.
+TEST(NeighborList, RenumberingKeepsThePhysics) {
+  Simulation base(mixed_params(), mixed_state());
+  testing::expect_ok(base.run(8000));
+  SimulationOptions never, always;
+  never.reorder_every = 0;
+  always.reorder_every = 1;
+  Simulation a(mixed_params(), base.state(), never);
+  Simulation b(mixed_params(), base.state(), always);
+  const std::uint64_t builds = b.rebuilds();
+  testing::expect_ok(a.run(300));
+  testing::expect_ok(b.run(300));
+  ASSERT_GE(b.rebuilds(), builds + 2);
+  EXPECT_EQ(a.last_step().contacts, b.last_step().contacts);
+  const auto sa = testing::slots_by_id(a.particles()), sb = testing::slots_by_id(b.particles());
+  std::size_t moved = 0;
+  for (std::size_t id = 0; id < sa.size(); ++id) {
+    moved += sa[id] != sb[id] ? 1 : 0;
+    ASSERT_NEAR((a.particles().position[sa[id]] - b.particles().position[sb[id]]).norm(), 0.0,
+                1e-12)
+        << "id " << id;
+    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0,
+                1e-9)
+        << "id " << id;
+  }
+  EXPECT_GT(moved, sa.size() / 2) << "the renumbering should have moved most slots";
 }
 
 TEST(Determinism, BitwiseForOneTwoFourThreads) {

@@ -45,18 +45,22 @@ TEST(Periodic, PairAcrossBoundaryMatchesInterior) {
   }
   EXPECT_GT(touching, 10);
   const ParticleStore &a = inside.particles(), &b = across.particles();
-  for (int k = 0; k < 2; ++k) {
+  const auto sa = testing::slots_by_id(a), sb = testing::slots_by_id(b);
+  for (int id = 0; id < 2; ++id) {
+    const std::size_t ka = sa[id], kb = sb[id];
     for (int ax = 0; ax < 3; ++ax) {
-      EXPECT_NEAR(a.velocity[k][ax], b.velocity[k][ax], 1e-10);
-      EXPECT_NEAR(a.omega[k][ax], b.omega[k][ax], 1e-8);
-      EXPECT_NEAR(a.force[k][ax], b.force[k][ax], 1e-6);
+      EXPECT_NEAR(a.velocity[ka][ax], b.velocity[kb][ax], 1e-10);
+      EXPECT_NEAR(a.omega[ka][ax], b.omega[kb][ax], 1e-8);
+      EXPECT_NEAR(a.force[ka][ax], b.force[kb][ax], 1e-6);
     }
     // Same relative motion: compare displacements from the start, modulo the periods.
-    EXPECT_NEAR(wrapped_diff(a.position[k].x() - 0.5, b.position[k].x() - (box.lx - 0.04), box.lx), 0.0, 1e-12);
-    EXPECT_NEAR(wrapped_diff(a.position[k].y() - 0.6, b.position[k].y() - (box.ly - 0.01), box.ly), 0.0, 1e-12);
+    EXPECT_NEAR(wrapped_diff(a.position[ka].x() - 0.5, b.position[kb].x() - (box.lx - 0.04), box.lx),
+                0.0, 1e-12);
+    EXPECT_NEAR(wrapped_diff(a.position[ka].y() - 0.6, b.position[kb].y() - (box.ly - 0.01), box.ly),
+                0.0, 1e-12);
   }
   // The interaction did something: velocities changed.
-  EXPECT_GT((a.velocity[0] - v1).norm(), 0.05);
+  EXPECT_GT((a.velocity[sa[0]] - v1).norm(), 0.05);
 }
 
 // gamma_n = 0, mu = 0: a gas of elastic spheres bouncing on the elastic wall under gravity in a

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -112,19 +113,22 @@ TEST(Protocol, GrowingRampsRadiiWithoutGravityThenSettles) {
   EXPECT_EQ(sim.particles().radius[0], 0.0);
   EXPECT_NEAR(sim.particles().mass[0], sphere_mass(p.density, 0.05), 1e-15);  // target mass
   testing::expect_ok(sim.run(40));
+  auto slot = testing::slots_by_id(sim.particles());
   EXPECT_EQ(sim.stage(), Stage::kGrowing);
-  EXPECT_NEAR(sim.particles().radius[0], 0.05 * 40 / 100, 1e-15);
-  EXPECT_NEAR(sim.particles().radius[1], 0.02 * 40 / 100, 1e-15);
-  EXPECT_EQ(sim.particles().velocity[0].z(), 0.0);  // no gravity while growing
+  EXPECT_NEAR(sim.particles().radius[slot[0]], 0.05 * 40 / 100, 1e-15);
+  EXPECT_NEAR(sim.particles().radius[slot[1]], 0.02 * 40 / 100, 1e-15);
+  EXPECT_EQ(sim.particles().velocity[slot[0]].z(), 0.0);  // no gravity while growing
   testing::expect_ok(sim.run(60));
-  EXPECT_EQ(sim.particles().radius[0], 0.05);
+  slot = testing::slots_by_id(sim.particles());
+  EXPECT_EQ(sim.particles().radius[slot[0]], 0.05);
   EXPECT_EQ(sim.stage(), Stage::kSettling);
-  EXPECT_EQ(sim.particles().velocity[0].z(), 0.0);
+  EXPECT_EQ(sim.particles().velocity[slot[0]].z(), 0.0);
   const RunStatus end = sim.run_to_end();
   EXPECT_EQ(end.end, RunEnd::kStepLimit);
   EXPECT_EQ(sim.step_count(), 300u);
   // 200 steps of free fall; the first half kick still used the gravity-free force of step 99.
-  EXPECT_NEAR(sim.particles().velocity[0].z(), -9.8 * 199.5 * p.dt, 1e-12);
+  slot = testing::slots_by_id(sim.particles());
+  EXPECT_NEAR(sim.particles().velocity[slot[0]].z(), -9.8 * 199.5 * p.dt, 1e-12);
   EXPECT_EQ(sim.step().end, RunEnd::kStepLimit);
   EXPECT_EQ(sim.step_count(), 300u);
 }
@@ -152,16 +156,22 @@ TEST(Output, ContactsAndCoordination) {
                            {Vec3d(1.5, 1, 1.0), 0.01}}));
   testing::expect_ok(sim.step());
   const std::vector<ContactRecord> c = sim.contacts();
+  const ParticleStore& ps = sim.particles();
   ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c[0].i, 0u);
-  EXPECT_EQ(c[0].j, 1u);
+  EXPECT_EQ(std::min(ps.id[c[0].i], ps.id[c[0].j]), 0u);
+  EXPECT_EQ(std::max(ps.id[c[0].i], ps.id[c[0].j]), 1u);
   EXPECT_EQ(c[1].j, ContactRecord::kWall);
+  EXPECT_EQ(ps.id[c[1].i], 0u);
   // Hysteretic: the applied normal force is (1 + s gamma_n) k_n xi_n, s in {-1, 0, 1}.
   for (const ContactRecord& x : c) {
     const double ratio = x.normal_force / (p.k_n * x.overlap) - 1.0;
     EXPECT_NEAR(std::fabs(ratio) * (std::fabs(ratio) - p.gamma_n), 0.0, 1e-9) << ratio;
   }
-  EXPECT_EQ(sim.coordination(), (std::vector<std::uint32_t>{2, 1, 0}));
+  const std::vector<std::uint32_t> z = sim.coordination();
+  const auto slot = testing::slots_by_id(ps);
+  EXPECT_EQ(z[slot[0]], 2u);
+  EXPECT_EQ(z[slot[1]], 1u);
+  EXPECT_EQ(z[slot[2]], 0u);
   EXPECT_EQ(sim.detect_stats().n, 3u);
 }
 

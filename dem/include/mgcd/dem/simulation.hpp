@@ -42,6 +42,7 @@ namespace detail {
 struct PairForces;
 struct WallContacts;
 struct KickTally;
+struct ReorderScratch;
 }  // namespace detail
 
 enum class Stage : std::uint8_t {
@@ -100,6 +101,11 @@ struct SimulationState {
 
 struct SimulationOptions {
   DetectorOptions detector;  ///< Level plan and cell storage of the multigrid.
+  /// Renumber the particles along a Morton curve before every this-many-th neighbour build
+  /// (the first build included); 0: never. Keeps neighbours close in memory as particles move;
+  /// slots change, ids do not (output and restart go by id). Part of the run's definition:
+  /// a resumed run must use the same value to continue bitwise.
+  std::uint32_t reorder_every = 10;
 };
 
 /// One touching contact, for output (contact network).
@@ -131,6 +137,7 @@ class Simulation {
   /// Steps until total_steps, the settled criterion, or an error.
   RunStatus run_to_end();
   /// Rebuilds the neighbour list now (histories carried), e.g. to test or before a checkpoint.
+  /// Counts as a build for SimulationOptions::reorder_every.
   [[nodiscard]] std::string rebuild_neighbors();
 
   [[nodiscard]] const DemParams& params() const noexcept { return params_; }
@@ -160,14 +167,17 @@ class Simulation {
 
  private:
   void prepare_derived();
+  [[nodiscard]] std::string build_list();
   detail::KickTally evaluate_forces(bool growing, bool kick);
 
   DemParams params_;
+  SimulationOptions options_;
   ContactLaw law_;
   SimulationState state_;
   NeighborList neighbors_;
   std::unique_ptr<detail::PairForces> pair_forces_;
   std::unique_ptr<detail::WallContacts> wall_;
+  std::unique_ptr<detail::ReorderScratch> reorder_;
   bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;
