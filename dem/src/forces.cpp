@@ -54,16 +54,16 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
   double* __restrict ncf = raw(out.n_cross_ft);
   const double* __restrict eta = out.eta.data();
   const double* __restrict rmin = out.r_min.data();
-  // Each piece runs in blocks of kBlock pairs through the law's steps (contact_model.hpp), one
-  // pass per step: short independent iterations let the CPU overlap the square roots and
-  // divisions of several contacts, which one long iteration per contact serializes.
+  // Each piece runs in blocks of kBlock pairs, in two passes: the touching test and normals
+  // (short independent iterations: the CPU overlaps the square roots and divisions of several
+  // pairs), then the rest of the law for the pairs that touch.
   constexpr std::size_t kBlock = 128;
   return par::reduce(
       std::size_t{0}, np, kPairGrain, ContactTally{},
       [&](std::size_t b, std::size_t e, ContactTally acc) {
-        std::uint32_t touch[kBlock], slide[kBlock], pi[kBlock], pj[kBlock];
-        V3 normal[kBlock], tangential[kBlock], hist[kBlock];
-        double overlap[kBlock], fn[kBlock], cap[kBlock], ft2[kBlock];
+        std::uint32_t touch[kBlock], pi[kBlock], pj[kBlock];
+        V3 normal[kBlock];
+        double overlap[kBlock];
         const V3 zero{0.0, 0.0, 0.0};
         for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
           const std::size_t b1 = std::min(e, b0 + kBlock);
@@ -84,34 +84,27 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
               store(ncf, q, zero);
             }
           }
-          // Step 2: springs and damping.
-          std::size_t ns = 0;
+          // Steps 2 and 3: springs, damping, the Coulomb cap (a branch taken only by sliding
+          // contacts, few in a bed at rest), the outputs.
           for (std::size_t t = 0; t < nt; ++t) {
             const std::size_t q = touch[t];
             const std::uint32_t i = pi[t], j = pj[t];
             const V3 vc = law::contact_velocity(normal[t], rad[i], rad[j], load(v, i), load(v, j),
                                                 load(w, i), load(w, j));
-            hist[t] = load(hist_all, q);
+            V3 h = load(hist_all, q), ft;
+            double fn, cap, ft2;
             // (0 * anything is 0: skipping the product outside the growing stage is exact.)
             const double growth = grow_rate != 0.0 ? grow_rate * (target[i] + target[j]) : 0.0;
-            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu, growth,
-                            hist[t], fn[t], tangential[t], cap[t], ft2[t]))
-              slide[ns++] = static_cast<std::uint32_t>(t);
-          }
-          // Step 3: the sliding contacts' Coulomb cap.
-          for (std::size_t s = 0; s < ns; ++s) {
-            const std::size_t t = slide[s];
-            law::coulomb_cap(cap[t], ft2[t], tangential[t], hist[t]);
-          }
-          for (std::size_t t = 0; t < nt; ++t) {
-            const std::size_t q = touch[t];
+            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu, growth, h,
+                            fn, ft, cap, ft2))
+              law::coulomb_cap(cap, ft2, ft, h);
             V3 f, nt_ft;
-            law::output(normal[t], fn[t], tangential[t], f, nt_ft);
+            law::output(normal[t], fn, ft, f, nt_ft);
             store(force, q, f);
             store(ncf, q, nt_ft);
-            store(hist_all, q, hist[t]);
+            store(hist_all, q, h);
             acc.add(overlap[t], rmin[q],
-                    half_kn * overlap[t] * overlap[t] + half_ks * dot(hist[t], hist[t]), pi[t]);
+                    half_kn * overlap[t] * overlap[t] + half_ks * dot(h, h), i);
           }
         }
         return acc;
