@@ -25,6 +25,23 @@ wl::Workload float_exact(wl::Workload w) {
   return w;
 }
 
+// A case of N_b cubes of side w_b and N_s of side w_s scattered at density rho.
+Case bimodal_case(std::string preset, std::string series, std::string name, double x,
+                  std::size_t nb, double wb, std::size_t ns, double ws, double rho) {
+  Case c;
+  c.preset = std::move(preset);
+  c.series = std::move(series);
+  c.name = std::move(name);
+  c.x = x;
+  c.n = nb + ns;
+  c.n_big = nb;
+  c.n_small = ns;
+  c.size_ratio = wb / ws;
+  c.density = rho;
+  c.make = [=] { return float_exact(wl::scatter(wl::bimodal(nb, wb, ns, ws), rho, kSeed)); };
+  return c;
+}
+
 std::string count(double n) {
   const int e = static_cast<int>(std::floor(std::log10(n) + 1e-9));
   const double m = n / std::pow(10.0, e);
@@ -44,18 +61,9 @@ void fig3(std::vector<Case>& out, const PresetLimits& lim) {
       const auto ns = static_cast<std::size_t>(ns_d);
       if (nb + ns > lim.max_n) continue;
       const double rho = (static_cast<double>(nb) * wb * wb * wb + ns_d * ws * ws * ws) / volume;
-      Case c;
-      c.preset = "fig3";
-      c.series = fmt::format("rho_b={}", rho_b);
-      c.name = fmt::format("{} N_s={}", c.series, count(ns_d));
-      c.x = ns_d;
-      c.n = nb + ns;
-      c.n_big = nb;
-      c.n_small = ns;
-      c.size_ratio = wb / ws;
-      c.density = rho;
-      c.make = [=] { return float_exact(wl::scatter(wl::bimodal(nb, wb, ns, ws), rho, kSeed)); };
-      out.push_back(std::move(c));
+      const std::string series = fmt::format("rho_b={}", rho_b);
+      out.push_back(bimodal_case("fig3", series, fmt::format("{} N_s={}", series, count(ns_d)),
+                                 ns_d, nb, wb, ns, ws, rho));
     }
   }
 }
@@ -70,18 +78,8 @@ void fig4(std::vector<Case>& out, const PresetLimits& lim) {
   for (double ws : ws_all) {
     const auto ns = static_cast<std::size_t>(std::llround(1e7 / (ws * ws * ws)));
     if (nb + ns > lim.max_n) continue;
-    Case c;
-    c.preset = "fig4";
-    c.series = "rho=0.1";
-    c.name = fmt::format("W_s={} N_s={}", ws, ns);
-    c.x = ws;
-    c.n = nb + ns;
-    c.n_big = nb;
-    c.n_small = ns;
-    c.size_ratio = wb / ws;
-    c.density = rho;
-    c.make = [=] { return float_exact(wl::scatter(wl::bimodal(nb, wb, ns, ws), rho, kSeed)); };
-    out.push_back(std::move(c));
+    out.push_back(bimodal_case("fig4", "rho=0.1", fmt::format("W_s={} N_s={}", ws, ns), ws, nb,
+                               wb, ns, ws, rho));
   }
 }
 
