@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "mgcd/core/detail/split_tree.hpp"
+
 #if MGCD_PARALLEL_TBB
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/global_control.h>
@@ -71,20 +73,7 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) 
   detail::run_indexed(pieces.size(), [&](std::size_t k) { f(pieces[k].first, pieces[k].second); });
 #else
   // Same pieces as the simple partitioner would make, run in order.
-  struct Splitter {
-    std::size_t grain;
-    F& fn;
-    void run(std::size_t b, std::size_t e) {
-      if (e - b > grain) {
-        const std::size_t m = b + (e - b) / 2;
-        run(b, m);
-        run(m, e);
-      } else {
-        fn(b, e);
-      }
-    }
-  } s{grain, f};
-  s.run(begin, end);
+  detail::for_each_piece(begin, end, grain, f);
 #endif
 }
 
@@ -111,39 +100,11 @@ template <class T, class Body, class Join>
   });
   // Join in the tree the splitting made: leaves come out of it left to right.
   std::size_t next = 0;
-  struct Joiner {
-    std::size_t grain;
-    std::vector<std::optional<T>>& leaves;
-    std::size_t& next;
-    Join& j;
-    T run(std::size_t lo, std::size_t hi) {
-      if (hi - lo > grain) {
-        const std::size_t m = lo + (hi - lo) / 2;
-        T left = run(lo, m);
-        T right = run(m, hi);
-        return j(std::move(left), std::move(right));
-      }
-      return std::move(*leaves[next++]);
-    }
-  } joiner{grain, leaves, next, join};
-  return joiner.run(begin, end);
+  auto leaf = [&](std::size_t, std::size_t) { return std::move(*leaves[next++]); };
+  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
 #else
-  struct Splitter {
-    std::size_t grain;
-    const T& id;
-    Body& b;
-    Join& j;
-    T run(std::size_t lo, std::size_t hi) {
-      if (hi - lo > grain) {
-        const std::size_t m = lo + (hi - lo) / 2;
-        T left = run(lo, m);
-        T right = run(m, hi);
-        return j(std::move(left), std::move(right));
-      }
-      return b(lo, hi, T(id));
-    }
-  } s{grain, identity, body, join};
-  return s.run(begin, end);
+  auto leaf = [&](std::size_t lo, std::size_t hi) { return body(lo, hi, T(identity)); };
+  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
 #endif
 }
 

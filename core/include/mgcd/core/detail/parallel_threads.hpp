@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "mgcd/core/detail/split_tree.hpp"
+
 namespace mgcd::par::detail {
 
 /// Current thread cap (0: hardware threads).
@@ -27,13 +29,8 @@ int effective_threads();
 /// The pieces a simple partitioner makes of [begin, end).
 inline void split_pieces(std::size_t b, std::size_t e, std::size_t grain,
                          std::vector<std::pair<std::size_t, std::size_t>>& out) {
-  if (e - b > grain) {
-    const std::size_t m = b + (e - b) / 2;
-    split_pieces(b, m, grain, out);
-    split_pieces(m, e, grain, out);
-  } else {
-    out.emplace_back(b, e);
-  }
+  auto push = [&](std::size_t lo, std::size_t hi) { out.emplace_back(lo, hi); };
+  for_each_piece(b, e, grain, push);
 }
 
 /// Runs task(k) for k in [0, count) on up to effective_threads() threads.
