@@ -8,6 +8,7 @@
 
 #include "comparators.hpp"
 #include "mgcd/core/parallel.hpp"
+#include "mgcd/io/detect_report.hpp"
 
 namespace mgcd::bench {
 
@@ -19,21 +20,6 @@ T median(std::vector<T> v) {
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
-}
-
-PhaseSeconds median_phases(const std::vector<PhaseSeconds>& v) {
-  auto pick = [&](double PhaseSeconds::*f) {
-    std::vector<double> x;
-    for (const auto& p : v) x.push_back(p.*f);
-    return median(x);
-  };
-  PhaseSeconds m;
-  m.validate = pick(&PhaseSeconds::validate);
-  m.bin = pick(&PhaseSeconds::bin);
-  m.scan = pick(&PhaseSeconds::scan);
-  m.merge = pick(&PhaseSeconds::merge);
-  m.total = pick(&PhaseSeconds::total);
-  return m;
 }
 
 MethodRun run_mgcd(const std::string& name, Method method, const workloads::Workload& w,
@@ -59,7 +45,7 @@ MethodRun run_mgcd(const std::string& name, Method method, const workloads::Work
       warm.push_back(s.seconds);
     }
   }
-  run.warm_phases = warm.empty() ? run.cold_phases : median_phases(warm);
+  run.warm_phases = warm.empty() ? run.cold_phases : io::median_phases(warm);
   run.pairs = pairs.size();
   run.pair_hash = hash_pairs(pairs);
   run.peak_bytes = det->stats().peak_bytes;
