@@ -13,6 +13,7 @@ add_subdirectory(mgcd-detect)
 add_subdirectory(mgcd-boxes)
 add_subdirectory(mgcd-bench)
 add_subdirectory(mgcd-pack)
+add_subdirectory(mgcd-sweep)
 
 # The README's run command until the packing app exists: 200,000 power-law cubes with size
 # ratio 100, then every overlapping pair, with statistics, into runs/example/.

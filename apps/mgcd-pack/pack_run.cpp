@@ -18,6 +18,7 @@
 #include "mgcd/io/checkpoint.hpp"
 #include "mgcd/io/scenario.hpp"
 #include "mgcd/io/vtk_series.hpp"
+#include "history.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "summary.hpp"
@@ -33,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kCheckpointName = "checkpoint.bin";
 constexpr const char* kSummaryName = "summary.json";
 constexpr const char* kLevelsName = "levels.json";
+constexpr const char* kHistoryName = "history.csv";
 
 std::shared_ptr<spdlog::logger> make_logger(bool quiet) {
   auto log = spdlog::stderr_color_mt("mgcd-pack");
@@ -54,7 +56,7 @@ bool same_folder(const fs::path& a, const fs::path& b) {
 // With --force: the files an earlier mgcd-pack run left in `dir` (only those: other files stay).
 void remove_previous_run(const fs::path& dir) {
   for (const char* name : {"series.pvd", "contacts.pvd", "box.vtu", kLevelsName, kSummaryName,
-                           kCheckpointName})
+                           kCheckpointName, kHistoryName})
     fs::remove(dir / name);
   for (const auto& [sub, prefix] : {std::pair{"frames", "frame_"}, {"contacts", "contacts_"}}) {
     const fs::path d = dir / sub;
@@ -172,6 +174,9 @@ int run_pack(const PackOptions& o) {
     last_frame_step = sim.step_count();
   };
 
+  History history(out / kHistoryName, continue_here, start_step);
+  const std::uint64_t hi = sc.output.history_interval;
+
   const std::uint64_t fi = sc.output.frame_interval;
   const std::uint64_t ci = sc.output.checkpoint_interval;
   // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder (a
@@ -190,6 +195,7 @@ int run_pack(const PackOptions& o) {
     const bool finished = sim.status().finished();
     const Clock::time_point a = Clock::now();
     if (levels_pending && sim.last_step().rebuilt) write_levels();
+    if (hi > 0 && (finished || k % hi == 0)) history.record(sim, sc);
     if (!finished && fi > 0 && k % fi == 0) frame();
     if (!finished && ci > 0 && k % ci == 0) save();
     output_seconds += seconds(a, Clock::now());

@@ -150,13 +150,15 @@ void read_measure(const Section& s, MeasureSpec& m) {
 }
 
 void read_output(const Section& s, OutputSpec& o, const fs::path& scenario) {
-  s.allow({"folder", "frame_interval", "contacts", "checkpoint_interval", "progress_interval"});
+  s.allow({"folder", "frame_interval", "contacts", "checkpoint_interval", "progress_interval",
+           "history_interval"});
   o.folder = s.string("folder").value_or((fs::path("runs") / scenario.stem()).string());
   if (o.folder.empty()) s.fail("folder", "must not be empty");
   o.frame_interval = s.integer_or("frame_interval", 10000, "steps", 0, kU64Max);
   o.contacts = s.boolean("contacts").value_or(false);
   o.checkpoint_interval = s.integer_or("checkpoint_interval", 50000, "steps", 0, kU64Max);
   o.progress_interval = s.number_or("progress_interval", 5.0, "s", Range::non_negative());
+  o.history_interval = s.integer_or("history_interval", 1000, "steps", 0, kU64Max);
 }
 
 void read_initial(const Section& s, InitialSpec& in, const fs::path& base_dir) {

@@ -35,3 +35,20 @@ if(TARGET mgcd-pack)
   add_dependencies(mgcd_pack_tests mgcd-pack)
   gtest_discover_tests(mgcd_pack_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "apps")
 endif()
+
+# mgcd-sweep (a Python script: needs Python >= 3.11 for tomllib, which Debian bookworm's
+# /usr/bin/python3 is; a pyenv shim first on PATH may lack matplotlib): the runner end to end,
+# and the slow packing regression (a reduced packing through the runner, its density band and
+# the friction effect; label "slow").
+find_program(MGCD_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET mgcd-pack AND MGCD_SYSTEM_PYTHON3)
+  set(MGCD_SWEEP_SCRIPT ${PROJECT_SOURCE_DIR}/apps/mgcd-sweep/mgcd-sweep.py)
+  add_test(NAME apps.mgcd_sweep
+    COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_mgcd_sweep.py
+            ${MGCD_SWEEP_SCRIPT} $<TARGET_FILE:mgcd-pack>)
+  set_tests_properties(apps.mgcd_sweep PROPERTIES LABELS "apps" TIMEOUT 600)
+  add_test(NAME apps.packing_regression
+    COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_packing_slow.py
+            ${MGCD_SWEEP_SCRIPT} $<TARGET_FILE:mgcd-pack>)
+  set_tests_properties(apps.packing_regression PROPERTIES LABELS "apps;slow" TIMEOUT 1800)
+endif()

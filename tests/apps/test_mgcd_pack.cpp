@@ -76,6 +76,21 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
     EXPECT_NEAR(frames[k].time, static_cast<double>(k) * 1000 * 1e-5, 1e-12) << k;
   mgcd::test::expect_complete_series(out);
   EXPECT_TRUE(fs::exists(out / "box.vtu"));
+
+  // history.csv: a row every 1,000 steps (the default), the last one the summary's state.
+  const auto rows = mgcd::test::read_csv_rows(out / "history.csv");
+  ASSERT_EQ(rows.size(), 7u);  // header + steps 1000 .. 6000
+  EXPECT_EQ(rows[0].size(), 13u);
+  EXPECT_EQ(rows[0][0], "step");
+  EXPECT_EQ(rows[0][10], "packing_density");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), 13u) << k;
+    EXPECT_EQ(std::stoull(rows[k][0]), 1000 * k);
+    EXPECT_EQ(rows[k][2], k < 4 ? "growing" : "settling") << k;  // grown at 4,000
+  }
+  EXPECT_NEAR(std::stod(rows.back()[10]), phi, 1e-6);
+  EXPECT_NEAR(std::stod(rows.back()[3]), s["kinetic_energy"].get<double>(),
+              1e-8 * s["kinetic_energy"].get<double>());
   const nlohmann::json levels = mgcd::test::read_json(out / "levels.json");
   EXPECT_EQ(levels["n"], 300);
   EXPECT_FALSE(levels["levels"].empty());

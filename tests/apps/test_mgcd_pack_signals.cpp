@@ -86,8 +86,11 @@ TEST_F(MgcdPackStop, SigtermCheckpointsThenResumeMatchesAtOneThread) {
   ASSERT_FALSE(fresh.empty());
   EXPECT_NEAR(fresh.front().time, static_cast<double>(ck.state.step) * 1e-5, 1e-12);
   EXPECT_NEAR(fresh.back().time, 0.15, 1e-12);
-  // In the run's own folder: the series is continued, and equals the reference's.
+  // In the run's own folder: the series and the history are continued, and equal the
+  // reference's.
   expect_resume_matches(out / "checkpoint.bin", out, 1);
+  EXPECT_EQ(mgcd::test::read_file(out / "history.csv"),
+            mgcd::test::read_file(dir_ / "ref" / "history.csv"));
   const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
   const auto all = mgcd::io::read_pvd(out / "series.pvd");
   ASSERT_EQ(all.size(), ref_frames.size());
@@ -118,9 +121,13 @@ TEST_F(MgcdPackStop, SigkillLeavesTheLastCheckpointAndAValidSeries) {
   EXPECT_GE(ck.state.step, 2000u);
   EXPECT_GE(mgcd::test::listed_frames(out), 6u);
   mgcd::test::expect_complete_series(out);
-  // Resuming from it, in its own folder, at 1 thread, ends where the reference did.
+  // Resuming from it, in its own folder, at 1 thread, ends where the reference did, and its
+  // history keeps the rows up to the checkpoint, drops the later ones and goes on: the file
+  // equals the uninterrupted run's.
   expect_resume_matches(out / "checkpoint.bin", out, 1);
   mgcd::test::expect_complete_series(out);
+  EXPECT_EQ(mgcd::test::read_file(out / "history.csv"),
+            mgcd::test::read_file(dir_ / "ref" / "history.csv"));
 }
 
 }  // namespace

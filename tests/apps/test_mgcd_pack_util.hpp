@@ -53,6 +53,22 @@ inline void expect_pack_failure(const ProgramResult& r, const std::string& says)
   EXPECT_NE(r.err.find(says), std::string::npos) << "expected '" << says << "' in: " << r.err;
 }
 
+/// A CSV file's rows split at commas (no quoting: mgcd-pack's CSV files have none).
+inline std::vector<std::vector<std::string>> read_csv_rows(const std::filesystem::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::size_t start = 0;
+    for (std::size_t c; (c = line.find(',', start)) != std::string::npos; start = c + 1)
+      cells.push_back(line.substr(start, c - start));
+    cells.push_back(line.substr(start));
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(read_file(p));
 }

@@ -82,6 +82,7 @@ struct OutputSpec {
   bool contacts = false;                       ///< Contact network in the frames.
   std::uint64_t checkpoint_interval = 50000;   ///< (steps) 0: only at the end / on a signal.
   double progress_interval = 5.0;              ///< (s, wall clock) 0: no progress lines.
+  std::uint64_t history_interval = 1000;       ///< (steps) history.csv rows; 0: none.
 };
 
 struct Scenario {

@@ -1,0 +1,3 @@
+# mgcd-sweep: a Python (>= 3.11) script that runs a list of mgcd-pack scenarios and plots them.
+# Installed beside mgcd-pack, which it finds there.
+install(PROGRAMS mgcd-sweep.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME mgcd-sweep)

@@ -1,0 +1,502 @@
+#!/usr/bin/python3
+"""mgcd-sweep: run a list of mgcd-pack scenarios, collect their summaries, draw the plots.
+
+A sweep file (TOML) names a base scenario and the points to run, each a set of overrides of the
+base's keys (dotted paths; `species.1.count` is the second [[species]] table's count):
+
+    base = "../../mgcd-pack/scenarios/paper_monosize.toml"   # relative to the sweep file
+    folder = "runs/sweeps/monosize"      # relative to the working directory (default: runs/sweeps/<stem>)
+    plot = "mu"                          # mu | binary | none
+    [defaults]                           # overrides for every point
+    "run.settled_ke_per_particle" = 1e-4
+    [[points]]
+    name = "mu0-seed1"
+    set = { seed = 1, "material.mu_pp" = 0.0 }
+
+`run` writes FOLDER/NAME.toml (the exact scenario of the point) and runs mgcd-pack into
+FOLDER/NAME/. It is safe to interrupt (Ctrl-C stops every running point after its checkpoint)
+and to run again: a finished point (summary.json with exit code 0) is skipped, an interrupted one
+resumes from its checkpoint (bitwise the state of an uninterrupted run), one killed before its
+first checkpoint starts over. A point whose scenario text differs from the one it ran with is an
+error (nothing is overwritten): use another folder, or --redo NAME. After running, `run` collects:
+FOLDER/results.csv (one row per point) and the sweep's plot FOLDER/<plot>.png.
+
+Exit codes: 0 every point done; 1 some point failed or is unfinished; 2 bad sweep file or
+command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+
+class SweepError(Exception):
+    pass
+
+
+# ----------------------------------------------------------------------------------------------
+# The sweep file
+# ----------------------------------------------------------------------------------------------
+
+
+def load_sweep(path: Path) -> dict:
+    try:
+        with open(path, "rb") as f:
+            sw = tomllib.load(f)
+    except FileNotFoundError:
+        raise SweepError(f"sweep file '{path}' not found")
+    except tomllib.TOMLDecodeError as e:
+        raise SweepError(f"'{path}': not valid TOML: {e}")
+    allowed = {"base", "folder", "plot", "defaults", "points", "settle_check", "phi_at",
+               "description"}
+    for k in sw:
+        if k not in allowed:
+            raise SweepError(f"'{path}': unknown key '{k}' (known: {', '.join(sorted(allowed))})")
+    if "base" not in sw:
+        raise SweepError(f"'{path}': key 'base' (the base scenario file) is required")
+    base = (path.parent / sw["base"]).resolve()
+    if not base.is_file():
+        raise SweepError(f"'{path}': base scenario '{base}' not found")
+    plot = sw.get("plot", "none")
+    if plot not in ("mu", "binary", "none"):
+        raise SweepError(f"'{path}': plot = '{plot}' is not one of mu, binary, none")
+    points = sw.get("points", [])
+    if not points:
+        raise SweepError(f"'{path}': no [[points]]")
+    names = set()
+    for i, p in enumerate(points):
+        name = p.get("name")
+        if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
+            raise SweepError(f"'{path}': points[{i}] needs a name usable as a folder name")
+        if name in names:
+            raise SweepError(f"'{path}': two points are named '{name}'")
+        names.add(name)
+        for k in p:
+            if k not in ("name", "set"):
+                raise SweepError(f"'{path}': point '{name}': unknown key '{k}' (name, set)")
+    folder = Path(sw.get("folder", f"runs/sweeps/{path.stem}"))
+    return {
+        "file": path,
+        "base": base,
+        "folder": folder,
+        "plot": plot,
+        "defaults": sw.get("defaults", {}),
+        "points": points,
+        "settle_check": sw.get("settle_check", [1e-2, 1e-3, 1e-4]),
+        "phi_at": sw.get("phi_at", [0.5, 0.75]),
+    }
+
+
+def set_key(doc: dict, dotted: str, value, where: str) -> None:
+    parts = dotted.split(".")
+    node = doc
+    for i, part in enumerate(parts):
+        last = i == len(parts) - 1
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise SweepError(f"{where}: '{dotted}': '{part}' is not an index of that list "
+                                 f"(it has {len(node)} entries)")
+            if last:
+                node[int(part)] = value
+            else:
+                node = node[int(part)]
+        elif isinstance(node, dict):
+            if last:
+                node[part] = value
+            else:
+                node = node.setdefault(part, {})
+        else:
+            raise SweepError(f"{where}: '{dotted}': '{parts[i - 1]}' is a value, not a table")
+
+
+def point_scenario(sweep: dict, point: dict) -> dict:
+    with open(sweep["base"], "rb") as f:
+        doc = tomllib.load(f)
+    where = f"'{sweep['file']}': point '{point['name']}'"
+    for k, v in sweep["defaults"].items():
+        set_key(doc, k, v, f"'{sweep['file']}': [defaults]")
+    for k, v in point.get("set", {}).items():
+        set_key(doc, k, v, where)
+    # Paths in the scenario are relative to the base's folder; the point file lives elsewhere.
+    init = doc.get("initial")
+    if isinstance(init, dict) and "file" in init:
+        init["file"] = str((sweep["base"].parent / init["file"]).resolve())
+    doc.setdefault("output", {}).pop("folder", None)
+    return doc
+
+
+# A small TOML writer: enough for scenarios (tables, arrays of tables, scalars, arrays).
+def toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v) or math.isinf(v):
+            raise SweepError(f"scenario value {v} cannot be written")
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    raise SweepError(f"cannot write scenario value {v!r}")
+
+
+def toml_text(doc: dict, header: str) -> str:
+    out = [header]
+
+    def scalars(d: dict) -> list[str]:
+        return [f"{k} = {toml_value(v)}" for k, v in d.items()
+                if not isinstance(v, dict) and not (isinstance(v, list) and v and
+                                                    all(isinstance(x, dict) for x in v))]
+
+    def tables(d: dict, prefix: str) -> None:
+        for k, v in d.items():
+            name = f"{prefix}{k}"
+            if isinstance(v, dict):
+                out.append(f"\n[{name}]")
+                out.extend(scalars(v))
+                tables(v, name + ".")
+            elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+                for item in v:
+                    out.append(f"\n[[{name}]]")
+                    out.extend(scalars(item))
+
+    out.extend(scalars(doc))
+    tables(doc, "")
+    return "\n".join(out) + "\n"
+
+
+# ----------------------------------------------------------------------------------------------
+# Running
+# ----------------------------------------------------------------------------------------------
+
+
+def read_summary(run_dir: Path) -> dict | None:
+    try:
+        with open(run_dir / "summary.json") as f:
+            return json.load(f)
+    except (FileNotFoundError, json.JSONDecodeError):
+        return None
+
+
+def point_state(run_dir: Path) -> str:
+    s = read_summary(run_dir)
+    if s is not None and s.get("exit_code") == 0:
+        return "done"
+    if s is not None and s.get("exit_code") == 3:
+        return "failed"
+    if (run_dir / "checkpoint.bin").is_file():
+        return "resumable"
+    if run_dir.exists() and any(run_dir.iterdir()):
+        return "restart"
+    return "pending"
+
+
+def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path]]:
+    folder = sweep["folder"]
+    folder.mkdir(parents=True, exist_ok=True)
+    header = (f"# point of sweep '{sweep['file']}' (base '{sweep['base']}'), written by "
+              f"mgcd-sweep; the run is in the folder of the same name")
+    jobs = []
+    for p in sweep["points"]:
+        text = toml_text(point_scenario(sweep, p), header)
+        scen = folder / f"{p['name']}.toml"
+        run_dir = folder / p["name"]
+        if p["name"] in redo and run_dir.exists():
+            shutil.rmtree(run_dir)
+        if scen.exists() and scen.read_text() != text:
+            if run_dir.exists() and any(run_dir.iterdir()):
+                raise SweepError(
+                    f"point '{p['name']}': its scenario changed since it ran ('{scen}' differs "
+                    f"from the sweep file's); nothing was overwritten: use another folder, or "
+                    f"--redo {p['name']}")
+        if not scen.exists() or scen.read_text() != text:
+            tmp = scen.with_suffix(".toml.tmp")
+            tmp.write_text(text)
+            os.replace(tmp, scen)
+        jobs.append((p, scen, run_dir))
+    return jobs
+
+
+def command(pack: str, scen: Path, run_dir: Path, threads: int) -> list[str]:
+    state = point_state(run_dir)
+    cmd = [pack, str(scen), "--out", str(run_dir), "--threads", str(threads), "--quiet"]
+    if state == "resumable":
+        cmd += ["--resume", str(run_dir / "checkpoint.bin")]
+    elif state == "restart":
+        cmd += ["--force"]
+    return cmd
+
+
+def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
+              retry_failed: bool) -> int:
+    jobs = prepare(sweep, redo)
+    todo = []
+    for p, scen, run_dir in jobs:
+        st = point_state(run_dir)
+        if st == "done" or (st == "failed" and not retry_failed):
+            print(f"[sweep] {p['name']}: {st}, skipped", flush=True)
+            continue
+        if st == "failed":
+            shutil.rmtree(run_dir)
+        todo.append((p, scen, run_dir))
+    running: list[tuple[dict, subprocess.Popen, float, Path]] = []
+    stopping = False
+
+    def on_signal(sig, _frame):
+        nonlocal stopping
+        stopping = True
+        for _, proc, _, _ in running:
+            proc.send_signal(signal.SIGINT)  # mgcd-pack checkpoints and exits 130
+
+    old_int = signal.signal(signal.SIGINT, on_signal)
+    old_term = signal.signal(signal.SIGTERM, on_signal)
+    bad = 0
+    try:
+        while (todo and not stopping) or running:
+            while todo and not stopping and len(running) < jobs_n:
+                p, scen, run_dir = todo.pop(0)
+                cmd = command(pack, scen, run_dir, threads)
+                run_dir.mkdir(parents=True, exist_ok=True)
+                log = open(sweep["folder"] / f"{p['name']}.log", "a")
+                log.write(f"$ {' '.join(cmd)}\n")
+                log.flush()
+                how = "resuming" if "--resume" in cmd else "starting"
+                print(f"[sweep] {p['name']}: {how} ({len(todo)} waiting)", flush=True)
+                proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                        start_new_session=True)
+                log.close()
+                running.append((p, proc, time.monotonic(), run_dir))
+            time.sleep(0.5)
+            for item in list(running):
+                p, proc, t0, run_dir = item
+                rc = proc.poll()
+                if rc is None:
+                    continue
+                running.remove(item)
+                s = read_summary(run_dir) or {}
+                phi = (s.get("packing_density") or {}).get("value")
+                wall = time.monotonic() - t0
+                if rc == 0:
+                    print(f"[sweep] {p['name']}: done in {wall:.0f} s, phi = {phi}, "
+                          f"{s.get('end_message', '')}", flush=True)
+                else:
+                    bad += 1
+                    print(f"[sweep] {p['name']}: mgcd-pack exit {rc} after {wall:.0f} s "
+                          f"({s.get('end_message', 'see ' + p['name'] + '.log')})", flush=True)
+    finally:
+        signal.signal(signal.SIGINT, old_int)
+        signal.signal(signal.SIGTERM, old_term)
+    if stopping:
+        print("[sweep] stopped; run the same command again to resume", flush=True)
+    return 1 if (bad or stopping) else 0
+
+
+# ----------------------------------------------------------------------------------------------
+# Collecting and plotting
+# ----------------------------------------------------------------------------------------------
+
+
+def read_history(run_dir: Path) -> list[dict]:
+    try:
+        with open(run_dir / "history.csv") as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        return []
+
+
+def species_of(scen: dict) -> tuple[float, int, float, int]:
+    sp = sorted(scen.get("species", []), key=lambda s: -float(s["radius"]))
+    big = sp[0]
+    small = sp[1] if len(sp) > 1 else {"radius": 0.0, "count": 0}
+    return float(big["radius"]), int(big["count"]), float(small["radius"]), int(small["count"])
+
+
+def collect(sweep: dict, write: bool = True) -> list[dict]:
+    rows = []
+    for p in sweep["points"]:
+        run_dir = sweep["folder"] / p["name"]
+        scen = point_scenario(sweep, p)
+        rb, nb, rs, ns = species_of(scen)
+        vb, vs = nb * rb ** 3, ns * rs ** 3
+        s = read_summary(run_dir)
+        row = {
+            "point": p["name"],
+            "state": point_state(run_dir),
+            "seed": scen.get("seed"),
+            "mu_pp": scen.get("material", {}).get("mu_pp"),
+            "dt": scen.get("run", {}).get("dt"),
+            "n_big": nb, "r_big": rb, "n_small": ns, "r_small": rs,
+            "ns_over_nb": ns / nb if nb else None,
+            "x_small": vs / (vb + vs) if vb + vs > 0 else None,
+            "below_top": scen.get("measure", {}).get("below_top"),
+        }
+        if s is not None:
+            pd = s.get("packing_density") or {}
+            row.update({
+                "phi": pd.get("value"), "top": pd.get("top"), "end": s.get("end"),
+                "steps": s.get("steps"), "particles": s.get("particles"),
+                "threads": s.get("threads"), "wall_seconds": s.get("wall_seconds"),
+                "kinetic_energy": s.get("kinetic_energy"),
+                "particle_steps_per_second": s.get("particle_steps_per_second"),
+            })
+        # Would stopping earlier have changed phi? The first settling row whose kinetic energy
+        # per particle fell below each threshold, and phi there.
+        hist = [h for h in read_history(run_dir) if h["stage"] == "settling"]
+        n = (nb + ns) or 1
+        for thr in sweep["settle_check"]:
+            hit = next((h for h in hist if float(h["kinetic_energy"]) / n < thr), None)
+            row[f"step_ke<{thr:g}"] = int(hit["step"]) if hit else None
+            row[f"phi_ke<{thr:g}"] = float(hit["packing_density"]) if hit else None
+        # phi at fractions of the run: has it stopped changing?
+        total = int(scen.get("run", {}).get("total_steps", 0))
+        for frac in sweep["phi_at"]:
+            at = next((h for h in hist if int(h["step"]) >= frac * total), None)
+            row[f"phi_at_{frac:g}"] = float(at["packing_density"]) if at else None
+        rows.append(row)
+    if rows and write:
+        sweep["folder"].mkdir(parents=True, exist_ok=True)
+        keys = list(dict.fromkeys(k for r in rows for k in r))
+        tmp = sweep["folder"] / "results.csv.tmp"
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            w.writerows(rows)
+        os.replace(tmp, sweep["folder"] / "results.csv")
+    return rows
+
+
+def furnas(x_s: float, phi0: float) -> float:
+    """Furnas's upper bound for a binary mix of very different sizes (small volume share x_s)."""
+    coarse = phi0 / (1.0 - x_s) if x_s < 1.0 else math.inf
+    fine = 1.0 / ((1.0 - x_s) + x_s / phi0)
+    return min(coarse, fine)
+
+
+def plot(sweep: dict, rows: list[dict]) -> Path | None:
+    if sweep["plot"] == "none":
+        return None
+    done = [r for r in rows if r["state"] == "done" and r.get("phi") is not None]
+    if not done:
+        return None
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
+    if sweep["plot"] == "mu":
+        by_mu: dict[float, list[float]] = {}
+        for r in done:
+            by_mu.setdefault(float(r["mu_pp"]), []).append(float(r["phi"]))
+        mus = sorted(by_mu)
+        means = [sum(by_mu[m]) / len(by_mu[m]) for m in mus]
+        for m in mus:
+            ax.plot([m] * len(by_mu[m]), by_mu[m], "o", color="0.6", ms=4)
+        ax.plot(mus, means, "s-", color="C0", label="mgcd (mean over seeds; grey: each seed)")
+        ax.axhline(0.636, color="C3", ls="--", lw=1, label="paper, monosize: 0.636")
+        ax.set_xlabel("particle-particle friction μ")
+        ax.set_ylabel("packing density φ (Eq. 17)")
+        n = done[0]["n_big"]
+        ax.set_title(f"Monosize packing, {n} spheres R = {done[0]['r_big'] * 100:g} cm")
+    else:
+        pts = sorted(done, key=lambda r: float(r["ns_over_nb"]))
+        xs = [float(r["ns_over_nb"]) for r in pts]
+        ax.plot(xs, [float(r["phi"]) for r in pts], "o-", color="C0",
+                label=f"mgcd, N_b = {pts[0]['n_big']}")
+        ratio = pts[0]["r_big"] / pts[0]["r_small"] if pts[0]["r_small"] else 10.0
+        phi0 = 0.636
+        grid = [i * max(xs + [500.0]) / 400.0 for i in range(401)]
+        env = [furnas(g / (g + ratio ** 3), phi0) for g in grid]
+        ax.plot(grid, env, "-", color="0.5", lw=1, label=f"Furnas envelope (φ₀ = {phi0})")
+        ax.plot([0, 300], [0.636, 0.824], "D", color="C3", ms=6,
+                label="paper: 0.636 at 0, maximum 0.824 at 300")
+        best = max(pts, key=lambda r: float(r["phi"]))
+        ax.annotate(f"max {float(best['phi']):.3f} at {float(best['ns_over_nb']):g}",
+                    (float(best["ns_over_nb"]), float(best["phi"])), textcoords="offset points",
+                    xytext=(8, -14))
+        ax.set_xlabel("N_s / N_b")
+        ax.set_ylabel("packing density φ (Eq. 17)")
+        ax.set_title(f"Binary packing, size ratio {ratio:g} (paper Fig. 6)")
+        ax.set_ylim(0.55, 0.9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    out = sweep["folder"] / f"{sweep['plot']}.png"
+    tmp = out.with_name(out.stem + ".tmp.png")
+    fig.savefig(tmp)
+    os.replace(tmp, out)
+    return out
+
+
+def print_table(rows: list[dict]) -> None:
+    print(f"{'point':<24} {'state':<10} {'phi':>8} {'end':<11} {'steps':>8} {'wall s':>8}")
+    for r in rows:
+        phi = f"{r['phi']:.4f}" if r.get("phi") is not None else "-"
+        wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") is not None else "-"
+        print(f"{r['point']:<24} {r['state']:<10} {phi:>8} {str(r.get('end') or '-'):<11} "
+              f"{str(r.get('steps') or '-'):>8} {wall:>8}")
+
+
+def default_pack() -> str:
+    here = Path(__file__).resolve().parent
+    for cand in (here.parent.parent / "build/release/apps/mgcd-pack/mgcd-pack",
+                 here / "mgcd-pack"):
+        if cand.is_file():
+            return str(cand)
+    found = shutil.which("mgcd-pack")
+    return found or "mgcd-pack"
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="mgcd-sweep", description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run the points that are not done, then collect and plot")
+    r.add_argument("sweep", type=Path)
+    r.add_argument("-j", "--jobs", type=int, default=1, help="points run at once (default 1)")
+    r.add_argument("--threads", type=int, default=0,
+                   help="threads per point (default: the cores divided by --jobs)")
+    r.add_argument("--pack", default=None, help="the mgcd-pack executable")
+    r.add_argument("--redo", action="append", default=[], metavar="NAME",
+                   help="discard point NAME's run and run it again")
+    r.add_argument("--retry-failed", action="store_true", help="run blown-up points again")
+    for name, what in (("status", "list the points and their state"),
+                       ("collect", "write results.csv and the plot from what is done")):
+        c = sub.add_parser(name, help=what)
+        c.add_argument("sweep", type=Path)
+    a = ap.parse_args(argv)
+    try:
+        sweep = load_sweep(a.sweep)
+        code = 0
+        if a.cmd == "run":
+            if a.jobs < 1:
+                raise SweepError("--jobs must be at least 1")
+            threads = a.threads or max(1, (os.cpu_count() or 1) // a.jobs)
+            pack = a.pack or default_pack()
+            if not shutil.which(pack) and not Path(pack).is_file():
+                raise SweepError(f"mgcd-pack not found at '{pack}' (build it, or pass --pack)")
+            code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed)
+        rows = collect(sweep, write=a.cmd != "status")
+        print_table(rows)
+        if a.cmd != "status":
+            png = plot(sweep, rows)
+            print(f"[sweep] {sweep['folder'] / 'results.csv'}" + (f", {png}" if png else ""))
+        return code
+    except SweepError as e:
+        print(f"mgcd-sweep: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

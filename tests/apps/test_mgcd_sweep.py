@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""mgcd-sweep end to end: runs tiny sweeps of mgcd-pack in a scratch folder.
+
+    test_mgcd_sweep.py SWEEP_SCRIPT MGCD_PACK [unittest args]
+
+Checks: a sweep runs every point and collects results.csv and its plot; a second run redoes
+nothing; an interrupted sweep resumes its point from the checkpoint and ends in the bitwise state
+of an uninterrupted run; a changed point is refused without overwriting; bad sweep files name
+the problem.
+"""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+SWEEP = ""
+PACK = ""
+
+TINY = """seed = 3
+[[species]]
+radius = 0.05
+count = 300
+[run]
+growing_steps = 4000
+total_steps = 6000
+[measure]
+below_top = 0.1
+[output]
+frame_interval = 0
+checkpoint_interval = 2000
+progress_interval = 0
+"""
+
+
+def have_matplotlib() -> bool:
+    try:
+        import matplotlib  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
+class SweepTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory(prefix="mgcd-sweep-test-")
+        self.dir = Path(self.tmp.name)
+        (self.dir / "base.toml").write_text(TINY)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write_sweep(self, points: str, extra: str = "", name: str = "s.toml") -> Path:
+        p = self.dir / name
+        p.write_text(f'base = "base.toml"\nfolder = "out"\n{extra}\n{points}')
+        return p
+
+    def sweep(self, *args, check_rc=None) -> subprocess.CompletedProcess:
+        r = subprocess.run([sys.executable, SWEEP, *args], cwd=self.dir, capture_output=True,
+                           text=True, timeout=300)
+        if check_rc is not None:
+            self.assertEqual(r.returncode, check_rc, r.stdout + r.stderr)
+        return r
+
+    def results(self) -> list[dict]:
+        with open(self.dir / "out" / "results.csv") as f:
+            return list(csv.DictReader(f))
+
+    def test_runs_collects_and_skips_what_is_done(self):
+        s = self.write_sweep(
+            '[[points]]\nname = "mu0"\nset = { "material.mu_pp" = 0.0 }\n'
+            '[[points]]\nname = "mu0.5"\nset = { "material.mu_pp" = 0.5, seed = 4 }\n',
+            extra='plot = "mu"')
+        self.sweep("run", str(s), "-j", "2", "--threads", "1", "--pack", PACK, check_rc=0)
+        rows = self.results()
+        self.assertEqual([r["point"] for r in rows], ["mu0", "mu0.5"])
+        for r in rows:
+            self.assertEqual(r["state"], "done")
+            self.assertGreater(float(r["phi"]), 0.1)
+            self.assertLess(float(r["phi"]), 0.75)
+            self.assertEqual(int(r["steps"]), 6000)
+        self.assertEqual(float(rows[1]["mu_pp"]), 0.5)
+        # The point's scenario file is the base with the overrides.
+        text = (self.dir / "out" / "mu0.5.toml").read_text()
+        self.assertIn("mu_pp = 0.5", text)
+        self.assertIn("seed = 4", text)
+        summary = json.loads((self.dir / "out" / "mu0.5" / "summary.json").read_text())
+        self.assertEqual(summary["particles"], 300)
+        if have_matplotlib():
+            self.assertGreater((self.dir / "out" / "mu.png").stat().st_size, 1000)
+        # Nothing is run twice.
+        mtime = (self.dir / "out" / "mu0" / "summary.json").stat().st_mtime_ns
+        r = self.sweep("run", str(s), "--pack", PACK, check_rc=0)
+        self.assertIn("mu0: done, skipped", r.stdout)
+        self.assertEqual((self.dir / "out" / "mu0" / "summary.json").stat().st_mtime_ns, mtime)
+
+    def test_interrupted_sweep_resumes_to_the_uninterrupted_state(self):
+        long_run = TINY.replace("total_steps = 6000", "total_steps = 40000").replace(
+            "checkpoint_interval = 2000", "checkpoint_interval = 1000")
+        (self.dir / "base.toml").write_text(long_run)
+        s = self.write_sweep('[[points]]\nname = "a"\nset = { seed = 7 }\n')
+        proc = subprocess.Popen([sys.executable, SWEEP, "run", str(s), "--threads", "1",
+                                 "--pack", PACK], cwd=self.dir, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+        ck = self.dir / "out" / "a" / "checkpoint.bin"
+        deadline = time.monotonic() + 120
+        while not ck.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        self.assertTrue(ck.exists(), "no checkpoint appeared")
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 1, out)
+        self.assertIn("run the same command again to resume", out)
+        status = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertRegex(status, r"a\s+resumable")
+        r = self.sweep("run", str(s), "--threads", "2", "--pack", PACK, check_rc=0)
+        self.assertIn("a: resuming", r.stdout)
+        resumed = json.loads((self.dir / "out" / "a" / "summary.json").read_text())
+        self.assertIsNotNone(resumed["resumed_from_step"])
+        # The reference: the same point's scenario run straight through.
+        ref = subprocess.run([PACK, str(self.dir / "out" / "a.toml"), "--out",
+                              str(self.dir / "ref"), "--quiet", "--threads", "1"],
+                             capture_output=True, text=True)
+        self.assertEqual(ref.returncode, 0, ref.stderr)
+        reference = json.loads((self.dir / "ref" / "summary.json").read_text())
+        self.assertEqual(resumed["state_hash"], reference["state_hash"])
+        self.assertEqual(resumed["packing_density"], reference["packing_density"])
+        self.assertEqual((self.dir / "out" / "a" / "history.csv").read_text(),
+                         (self.dir / "ref" / "history.csv").read_text())
+
+    def test_a_changed_point_is_refused_and_nothing_is_overwritten(self):
+        s = self.write_sweep('[[points]]\nname = "a"\nset = { seed = 1 }\n')
+        self.sweep("run", str(s), "--pack", PACK, check_rc=0)
+        before = (self.dir / "out" / "a" / "summary.json").read_bytes()
+        s = self.write_sweep('[[points]]\nname = "a"\nset = { seed = 2 }\n')
+        r = self.sweep("run", str(s), "--pack", PACK, check_rc=2)
+        self.assertIn("point 'a': its scenario changed", r.stderr)
+        self.assertIn("--redo a", r.stderr)
+        self.assertEqual((self.dir / "out" / "a" / "summary.json").read_bytes(), before)
+        self.assertIn("seed = 1", (self.dir / "out" / "a.toml").read_text())
+        # --redo runs it again with the new scenario.
+        self.sweep("run", str(s), "--pack", PACK, "--redo", "a", check_rc=0)
+        self.assertIn("seed = 2", (self.dir / "out" / "a.toml").read_text())
+
+    def test_bad_sweep_files_name_the_problem(self):
+        cases = [
+            ('[[points]]\nname = "a"\n', 'bogus = 1', "unknown key 'bogus'"),
+            ("", "", "no [[points]]"),
+            ('[[points]]\nname = "a"\n[[points]]\nname = "a"\n', "", "two points are named 'a'"),
+            ('[[points]]\nname = "a"\nset = { "species.5.count" = 3 }\n', "",
+             "'5' is not an index of that list (it has 1 entries)"),
+            ('[[points]]\nname = "a"\n', 'plot = "pie"', "plot = 'pie' is not one of"),
+        ]
+        for points, extra, says in cases:
+            with self.subTest(says=says):
+                s = self.write_sweep(points, extra)
+                r = self.sweep("status", str(s), check_rc=2)
+                self.assertIn("mgcd-sweep: error: ", r.stderr)
+                self.assertIn(says, r.stderr)
+        s = self.dir / "nobase.toml"
+        s.write_text('base = "missing.toml"\n[[points]]\nname = "a"\n')
+        r = self.sweep("status", str(s), check_rc=2)
+        self.assertIn("missing.toml' not found", r.stderr)
+        self.assertFalse((self.dir / "out").exists())
+
+
+if __name__ == "__main__":
+    SWEEP, PACK = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    unittest.main(argv=[sys.argv[0], *sys.argv[3:]])
