@@ -158,10 +158,13 @@ int run_pack(const PackOptions& o) {
     io::write_levels_json(levels_file, sim.detect_stats(), /*overwrite=*/true);
     levels_pending = false;
   };
-  if (!checkpoint)
-    write_levels();  // the constructor's build
-  else if (fs::exists(levels_file))
+  // The level plan of the spheres at their full size: the constructor's build when nothing
+  // grows, else the first rebuild after the growing stage (earlier builds see radii near 0).
+  const auto full_size = [&] { return sim.stage() != dem::Stage::kGrowing; };
+  if (checkpoint && fs::exists(levels_file))
     levels_pending = false;
+  else if (full_size() && sim.detect_stats().n > 0)
+    write_levels();
 
   auto save = [&] {
     io::save_checkpoint(checkpoint_file, sim.state(), sc.physics_hash, /*overwrite=*/true);
@@ -194,7 +197,7 @@ int run_pack(const PackOptions& o) {
     const std::uint64_t k = sim.step_count();
     const bool finished = sim.status().finished();
     const Clock::time_point a = Clock::now();
-    if (levels_pending && sim.last_step().rebuilt) write_levels();
+    if (levels_pending && sim.last_step().rebuilt && full_size()) write_levels();
     if (hi > 0 && (finished || k % hi == 0)) history.record(sim, sc);
     if (!finished && fi > 0 && k % fi == 0) frame();
     if (!finished && ci > 0 && k % ci == 0) save();

@@ -230,6 +230,11 @@ def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path]]:
     return jobs
 
 
+def point_cost(scen: dict) -> float:
+    spheres = sum(int(sp.get("count", 0)) for sp in scen.get("species", []))
+    return float(spheres) * float(scen.get("run", {}).get("total_steps", 0))
+
+
 def command(pack: str, scen: Path, run_dir: Path, threads: int) -> list[str]:
     state = point_state(run_dir)
     cmd = [pack, str(scen), "--out", str(run_dir), "--threads", str(threads), "--quiet"]
@@ -252,6 +257,9 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
         if st == "failed":
             shutil.rmtree(run_dir)
         todo.append((p, scen, run_dir))
+    # Longest first (spheres x steps), so that -j N points end together rather than one long
+    # point running alone at the end.
+    todo.sort(key=lambda job: -point_cost(point_scenario(sweep, job[0])))
     running: list[tuple[dict, subprocess.Popen, float, Path]] = []
     stopping = False
 

@@ -93,7 +93,9 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
               1e-8 * s["kinetic_energy"].get<double>());
   const nlohmann::json levels = mgcd::test::read_json(out / "levels.json");
   EXPECT_EQ(levels["n"], 300);
-  EXPECT_FALSE(levels["levels"].empty());
+  ASSERT_FALSE(levels["levels"].empty());
+  // The plan of the full-size spheres (diameter 0.1 m), not of the growing stage's first build.
+  for (const auto& level : levels["levels"]) EXPECT_GE(level["cell_size"].get<double>(), 0.1);
 }
 
 TEST(MgcdPack, ThreadRule) {
