@@ -413,7 +413,8 @@ def plot(sweep: dict, rows: list[dict]) -> Path | None:
         for m in mus:
             ax.plot([m] * len(by_mu[m]), by_mu[m], "o", color="0.6", ms=4)
         ax.plot(mus, means, "s-", color="C0", label="mgcd (mean over seeds; grey: each seed)")
-        ax.axhline(0.636, color="C3", ls="--", lw=1, label="paper, monosize: 0.636")
+        ax.axhspan(0.631, 0.641, color="C3", alpha=0.08, lw=0)
+        ax.axhline(0.636, color="C3", ls="--", lw=1, label="paper, monosize: 0.636 ± 0.005")
         ax.set_xlabel("particle-particle friction μ")
         ax.set_ylabel("packing density φ (Eq. 17)")
         n = done[0]["n_big"]
