@@ -26,11 +26,18 @@ struct alignas(64) Slot {
 };
 static_assert(sizeof(Slot) == 64);
 
+// The slot keys again, packed (eight to a cache line) for the scans' window searches, followed
+// by kKeyPad copies of kKeyEnd (above every key: keys have at most 62 bits), so a search may
+// read a few keys past the end without a bounds check.
+inline constexpr std::size_t kKeyPad = 8;
+inline constexpr std::uint64_t kKeyEnd = ~std::uint64_t{0};
+
 struct CellGrid {
   // CSR over the non-empty cells, in increasing key order (only when built with_cells).
   std::vector<std::uint64_t> cell_key;
   std::vector<std::uint32_t> cell_start;  // size cells() + 1
-  std::vector<Slot> slot;  // objects in key order
+  std::vector<Slot> slot;                 // objects in key order
+  std::vector<std::uint64_t> keys;        // slot[s].key at s, then kKeyPad x kKeyEnd
   // Optional dense table over every cell (row-major, see GridGeometry::dense): the slots of
   // cell d are [dense_start[d], dense_start[d+1]). Built only for small coarse grids that are
   // queried at random (single insert), where it replaces a cursor seek by one load.

@@ -25,4 +25,20 @@ namespace mgcd::detail {
   return true;
 }
 
+// The same verdicts from the same expressions, without short-circuit branches: for the scans'
+// candidate loops, where the outcome is unpredictable and a taken-or-not branch mispredicts.
+[[nodiscard]] inline bool overlap_open_flat(const Aabb& a, const Aabb& b) noexcept {
+  return (a.lo[0] <= b.hi[0]) & (b.lo[0] <= a.hi[0]) & (a.lo[1] <= b.hi[1]) & (b.lo[1] <= a.hi[1]) &
+         (a.lo[2] <= b.hi[2]) & (b.lo[2] <= a.hi[2]);
+}
+[[nodiscard]] inline bool overlap_shifted_flat(const Aabb& a, const Aabb& b, const int* shift,
+                                               const double* period) noexcept {
+  bool ok = true;
+  for (int k = 0; k < 3; ++k) {
+    const double off = static_cast<double>(shift[k]) * period[k];
+    ok &= (a.lo[k] <= b.hi[k] + off) & (b.lo[k] + off <= a.hi[k]);
+  }
+  return ok;
+}
+
 }  // namespace mgcd::detail

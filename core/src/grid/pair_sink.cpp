@@ -8,25 +8,26 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
   std::size_t total = 0;
   std::uint64_t candidates = 0;
   workers_.for_each([&](const WorkerPairs& w) {
-    total += w.pairs.size();
+    total += w.count;
     candidates += w.candidates;
   });
   out.resize(total);
   std::size_t at = 0;
   workers_.for_each([&](const WorkerPairs& w) {
-    std::copy(w.pairs.begin(), w.pairs.end(), out.begin() + static_cast<std::ptrdiff_t>(at));
-    at += w.pairs.size();
+    std::copy(w.buf.begin(), w.buf.begin() + static_cast<std::ptrdiff_t>(w.count),
+              out.begin() + static_cast<std::ptrdiff_t>(at));
+    at += w.count;
   });
   const int b = bits_for(n_boxes);
-  radix_sort(out, tmp_, 2 * b,
-             [b](const Pair& p) { return (std::uint64_t{p.i} << b) | std::uint64_t{p.j}; },
-             radix_);
+  radix_sort(
+      out, tmp_, 2 * b,
+      [b](const Pair& p) { return (std::uint64_t{p.i} << b) | std::uint64_t{p.j}; }, radix_);
   return candidates;
 }
 
 std::size_t PairSink::bytes() const {
   std::size_t s = tmp_.capacity() * sizeof(Pair) + radix_.bytes();
-  workers_.for_each([&](const WorkerPairs& w) { s += w.pairs.capacity() * sizeof(Pair); });
+  workers_.for_each([&](const WorkerPairs& w) { s += w.buf.capacity() * sizeof(Pair); });
   return s;
 }
 

@@ -2,6 +2,7 @@
 // Per-worker pair buffers and their deterministic merge: concatenate, then radix-sort by (i, j).
 // Internal to mgcd::core.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -11,23 +12,41 @@
 
 namespace mgcd::detail {
 
+// A worker's pairs: [0, count) of buf. The buffer is kept sized (never shrunk), so a scan can
+// store a tested pair unconditionally and keep it by advancing count by the test's verdict:
+// no branch on the test (about a third of the candidates overlap, a branch on it mispredicts).
 struct WorkerPairs {
-  std::vector<Pair> pairs;
+  std::vector<Pair> buf;
+  std::size_t count = 0;
   std::uint64_t candidates = 0;
 
-  // a, b: object ids; s: shift of b's image that overlaps a.
+  // Room for k more pairs after count.
+  void reserve_more(std::size_t k) {
+    if (count + k > buf.size()) [[unlikely]]
+      buf.resize(std::max({count + k, 2 * buf.size(), std::size_t{4096}}));
+  }
+  // Stores the pair (a, b) with b's image shift s at count and keeps it iff `keep`; needs room
+  // for one (reserve_more). a, b: object ids; s: shift of b's image that overlaps a.
+  void put(bool keep, std::uint32_t a, std::uint32_t b, const int* s) {
+    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+    const int sign = 1 - 2 * static_cast<int>(b < a);
+    buf[count] = Pair{a ^ flip,
+                      b ^ flip,
+                      {static_cast<std::int8_t>(sign * s[0]), static_cast<std::int8_t>(sign * s[1]),
+                       static_cast<std::int8_t>(sign * s[2])},
+                      0};
+    count += keep ? 1 : 0;
+  }
+  // put() for open axes (no shift).
+  void put_open(bool keep, std::uint32_t a, std::uint32_t b) {
+    // min and max by masks: the compiler may branch on a ternary, and a < b is a coin toss.
+    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+    buf[count] = Pair{a ^ flip, b ^ flip, {0, 0, 0}, 0};
+    count += keep ? 1 : 0;
+  }
   void emit(std::uint32_t a, std::uint32_t b, const int* s) {
-    if (a < b) {
-      pairs.push_back(Pair{a, b,
-                           {static_cast<std::int8_t>(s[0]), static_cast<std::int8_t>(s[1]),
-                            static_cast<std::int8_t>(s[2])},
-                           0});
-    } else {
-      pairs.push_back(Pair{b, a,
-                           {static_cast<std::int8_t>(-s[0]), static_cast<std::int8_t>(-s[1]),
-                            static_cast<std::int8_t>(-s[2])},
-                           0});
-    }
+    reserve_more(1);
+    put(true, a, b, s);
   }
 };
 
@@ -35,7 +54,7 @@ class PairSink {
  public:
   void clear() {
     workers_.for_each([](WorkerPairs& w) {
-      w.pairs.clear();
+      w.count = 0;
       w.candidates = 0;
     });
   }

@@ -29,7 +29,8 @@ inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, 
     const auto& wa = A.slot[a].wrap;
     const auto& wb = B.slot[b].wrap;
     const int sh[3] = {s[0] + wa[0] - wb[0], s[1] + wa[1] - wb[1], s[2] + wa[2] - wb[2]};
-    if (overlap_shifted(A.slot[a].box, B.slot[b].box, sh, period)) out.emit(A.slot[a].id, B.slot[b].id, sh);
+    if (overlap_shifted(A.slot[a].box, B.slot[b].box, sh, period))
+      out.emit(A.slot[a].id, B.slot[b].id, sh);
   } else {
     if (overlap_open(A.slot[a].box, B.slot[b].box)) {
       static constexpr int zero[3] = {0, 0, 0};
@@ -38,22 +39,127 @@ inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, 
   }
 }
 
+// First index >= c whose key is >= k, over keys padded as CellGrid::keys (n real ones). The
+// cursors of consecutive anchors move a step or two: the step is counted over the next keys
+// without a branch, four and then four more; a longer jump (a new row, the end of a face
+// segment) gallops, then halves without branches.
+inline std::size_t count_below(const std::uint64_t* K, std::uint64_t k) {
+  return std::size_t{K[0] < k} + std::size_t{K[1] < k} + std::size_t{K[2] < k} +
+         std::size_t{K[3] < k};
+}
+inline std::size_t advance_key(const std::uint64_t* K, std::size_t n, std::size_t c,
+                               std::uint64_t k) {
+  std::size_t step = count_below(K + c, k);
+  c += step;
+  if (step == 4) [[unlikely]] {
+    step = count_below(K + c, k);
+    c += step;
+    if (step == 4) {
+      std::size_t lo = c, gap = 8;  // K[lo - 1] < k
+      while (lo + gap < n && K[lo + gap] < k) {
+        lo += gap + 1;
+        gap <<= 1;
+      }
+      // The answer lies in [lo, lo + gap] (K[n] is kKeyEnd >= k): branch-free halving.
+      std::size_t len = std::min(gap, n - lo) + 1;
+      const std::uint64_t* base = K + lo;
+      while (len > 1) {
+        const std::size_t half = len / 2;
+        base += (base[half - 1] < k) ? half : 0;
+        len -= half;
+      }
+      c = static_cast<std::size_t>(base - K);
+    }
+  }
+  return c;
+}
+
+// Candidate pairs (anchor slot of A, slot of B) of interior anchors, gathered without a branch
+// per stencil window and tested in batches. Most windows hold zero or one slot, so a loop per
+// window, or per anchor, would mispredict on most of them; a batch loop runs hundreds of times.
+template <bool Periodic>
+struct CandidateBatch {
+  static constexpr unsigned kCap = 512;
+  // Room kept for one anchor's windows (each stores three entries unconditionally).
+  static constexpr unsigned kSlack = 32;
+  std::uint64_t at[kCap];  // anchor << 32 | candidate
+  unsigned n = 0;
+
+  // Before an anchor's windows: test the batch if it may not hold them.
+  void make_room(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out) {
+    if (n > kCap - kSlack) [[unlikely]]
+      test(A, B, period, out);
+  }
+  // Appends (a, b) for the slots b from c on whose key is <= khi (the keys from c on are >= the
+  // window's low key). At most ten calls per make_room().
+  void take(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out,
+            std::uint64_t a, const std::uint64_t* K, std::size_t c, std::uint64_t khi) {
+    unsigned m = n;
+    const unsigned t =
+        unsigned{K[c] <= khi} + unsigned{K[c + 1] <= khi} + unsigned{K[c + 2] <= khi};
+    const std::uint64_t e = (a << 32) | c;
+    std::uint64_t* p = at + m;
+    p[0] = e;
+    p[1] = e + 1;
+    p[2] = e + 2;
+    m += t;
+    if (t == 3) [[unlikely]] {
+      for (std::size_t b = c + 3; K[b] <= khi; ++b) {
+        if (m == kCap) {
+          n = m;
+          test(A, B, period, out);
+          m = 0;
+        }
+        at[m++] = (a << 32) | b;
+      }
+      if (m > kCap - kSlack) {  // keep the room of the anchor's other windows
+        n = m;
+        test(A, B, period, out);
+        m = 0;
+      }
+    }
+    n = m;
+  }
+  // Tests the gathered pairs (no cell shift: interior anchors) and empties the batch.
+  void test(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out) {
+    const unsigned m = n;
+    out.reserve_more(m);
+    out.candidates += m;
+    const Slot* sa = A.slot.data();
+    const Slot* sb = B.slot.data();
+    for (unsigned i = 0; i < m; ++i) {
+      const Slot& x = sa[at[i] >> 32];
+      const Slot& y = sb[at[i] & 0xffffffffu];
+      if constexpr (Periodic) {
+        const int sh[3] = {x.wrap[0] - y.wrap[0], x.wrap[1] - y.wrap[1], x.wrap[2] - y.wrap[2]};
+        out.put(overlap_shifted_flat(x.box, y.box, sh, period), x.id, y.id, sh);
+      } else {
+        out.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
+      }
+    }
+    n = 0;
+  }
+};
+
 // Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
-// fast path: fixed key offsets per stencil column and forward-only cursors. The rest (faces,
-// periodic wraps, grids of one or two cells per axis) take the general path.
+// fast path: fixed key offsets per stencil column, forward-only cursors over the packed keys,
+// the candidates gathered branch-free. The rest (faces, periodic wraps, grids of one or two
+// cells per axis) take the general path.
 template <bool Self, bool Periodic>
 void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a0,
                 std::size_t a1, WorkerPairs& out) {
   const Slot* kb = B.slot.data();
+  const std::uint64_t* KA = A.keys.data();
+  const std::uint64_t* KB = B.keys.data();
   const std::size_t nb = B.size();
   const double period[3] = {g.ax[0].period, g.ax[1].period, g.ax[2].period};
   const std::uint64_t zmax = g.z_max();
-  static constexpr int kNoShift[3] = {0, 0, 0};
 
   // Fast path: the columns as key offsets (unsigned wrap-around arithmetic for negatives).
   const std::uint64_t dy = std::uint64_t{1} << g.bits_z;
   const std::uint64_t dx = std::uint64_t{1} << (g.bits_y + g.bits_z);
-  std::uint64_t delta[9];
+  constexpr int kWindows = Self ? 4 : 9;
+  std::uint64_t delta[kWindows];
   int windows = 0;
   if constexpr (Self) {
     // The anchor's own column is scanned from the slot after it; these four lie above it.
@@ -66,53 +172,45 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
       for (int j = -1; j <= 1; ++j)
         delta[windows++] = static_cast<std::uint64_t>(i) * dx + static_cast<std::uint64_t>(j) * dy;
   }
-  std::size_t fast[9] = {};
+  for (std::uint64_t& d : delta) d -= 1;  // offsets of the windows' low keys
+  std::size_t fast[kWindows] = {};
   bool fast_ready = false;
   const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
+  CandidateBatch<Periodic> cand;
 
   std::size_t cursor[9] = {};
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   std::uint64_t prev_key = ~std::uint64_t{0};
-  bool interior = false;
   int nxs = 0, nys = 0, nr = 0;
   for (std::size_t a = a0; a < a1; ++a) {
-    const std::uint64_t ka = A.slot[a].key;
-    if (ka != prev_key) {  // neighbours of a new cell
-      prev_key = ka;
-      std::int64_t x, y, z;
-      g.decode(ka, x, y, z);
-      interior = x >= 1 && x + 1 < nx && y >= 1 && y + 1 < ny && z >= 1 && z + 1 < nz;
-      if (!interior) {
-        nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
-        nys = axis_images(g.ax[1], y - 1, y + 1, ys);
-        const int nzs = axis_images(g.ax[2], z - 1, z + 1, zs);
-        nr = z_runs(zs, nzs, runs);
-      }
-    }
-    if (interior) {
-      if (!fast_ready) {
-        for (int w = 0; w < windows; ++w) {
-          const std::uint64_t klo = ka + delta[w] - 1;
-          fast[w] = static_cast<std::size_t>(
-              std::lower_bound(kb, kb + nb, klo,
-                               [](const Slot& sl, std::uint64_t v) { return sl.key < v; }) -
-              kb);
-        }
+    const std::uint64_t ka = KA[a];
+    std::int64_t x, y, z;
+    g.decode(ka, x, y, z);
+    const bool interior =
+        (x >= 1) & (x + 1 < nx) & (y >= 1) & (y + 1 < ny) & (z >= 1) & (z + 1 < nz);
+    if (interior) [[likely]] {
+      if (!fast_ready) [[unlikely]] {
+        for (int w = 0; w < kWindows; ++w)
+          fast[w] = static_cast<std::size_t>(std::lower_bound(KB, KB + nb, ka + delta[w]) - KB);
         fast_ready = true;
       }
-      if constexpr (Self) {
-        for (std::size_t b = a + 1; b < nb && kb[b].key <= ka + 1; ++b)
-          test_slot_pair<Periodic>(A, a, B, b, kNoShift, period, out);
-      }
-      for (int w = 0; w < windows; ++w) {
-        const std::uint64_t klo = ka + delta[w] - 1, khi = klo + 2;
-        std::size_t& c = fast[w];
-        while (c < nb && kb[c].key < klo) ++c;
-        for (std::size_t b = c; b < nb && kb[b].key <= khi; ++b)
-          test_slot_pair<Periodic>(A, a, B, b, kNoShift, period, out);
+      cand.make_room(A, B, period, out);
+      if constexpr (Self) cand.take(A, B, period, out, a, KB, a + 1, ka + 1);
+#pragma GCC unroll 9
+      for (int w = 0; w < kWindows; ++w) {
+        const std::uint64_t klo = ka + delta[w];
+        fast[w] = advance_key(KB, nb, fast[w], klo);
+        cand.take(A, B, period, out, a, KB, fast[w], klo + 2);
       }
       continue;
+    }
+    if (ka != prev_key) {  // neighbours of a new cell
+      prev_key = ka;
+      nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
+      nys = axis_images(g.ax[1], y - 1, y + 1, ys);
+      const int nzs = axis_images(g.ax[2], z - 1, z + 1, zs);
+      nr = z_runs(zs, nzs, runs);
     }
     for (int xi = 0; xi < nxs; ++xi) {
       for (int yi = 0; yi < nys; ++yi) {
@@ -156,13 +254,14 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
       }
     }
   }
+  cand.test(A, B, period, out);
 }
 
 // Slots [q0, q1) of the finer grid F against the coarse grid C (geometry gc); `reach` bounds
 // half the longest side of C's natives.
 template <bool Periodic>
-void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach,
-                       const CellGrid& F, std::size_t q0, std::size_t q1, WorkerPairs& out) {
+void scan_slot_queries(const GridGeometry& gc, const CellGrid& C, double reach, const CellGrid& F,
+                       std::size_t q0, std::size_t q1, WorkerPairs& out) {
   const Slot* kc = C.slot.data();
   const std::size_t nc = C.size();
   const double period[3] = {gc.ax[0].period, gc.ax[1].period, gc.ax[2].period};
@@ -233,8 +332,8 @@ inline void scan_slot_queries_open(const GridGeometry& gc, const CellGrid& C, do
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
         const std::uint64_t base = gc.column(x, y);
         const std::uint64_t khi = base + static_cast<std::uint64_t>(hi[2]);
-        std::size_t& cur = cursor[std::min<std::int64_t>(x - lo[0], 2) * 3 +
-                                  std::min<std::int64_t>(y - lo[1], 2)];
+        std::size_t& cur =
+            cursor[std::min<std::int64_t>(x - lo[0], 2) * 3 + std::min<std::int64_t>(y - lo[1], 2)];
         for (std::size_t b = seek_key(kc, nc, cur, base + static_cast<std::uint64_t>(lo[2]));
              b < nc && kc[b].key <= khi; ++b)
           test_slot_pair<false>(F, q, C, b, kNoShift, period, out);
@@ -268,8 +367,8 @@ inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, d
 // As scan_slot_queries, against a coarse grid with a dense cell table: every cell of the
 // query's reach is one table load, no cursor.
 template <bool Periodic>
-void scan_dense_queries(const GridGeometry& gc, const CellGrid& C, double reach,
-                        const CellGrid& F, std::size_t q0, std::size_t q1, WorkerPairs& out) {
+void scan_dense_queries(const GridGeometry& gc, const CellGrid& C, double reach, const CellGrid& F,
+                        std::size_t q0, std::size_t q1, WorkerPairs& out) {
   const std::uint32_t* start = C.dense_start.data();
   const double period[3] = {gc.ax[0].period, gc.ax[1].period, gc.ax[2].period};
   AxisImage img[3][4];
@@ -283,7 +382,8 @@ void scan_dense_queries(const GridGeometry& gc, const CellGrid& C, double reach,
           const std::uint32_t b0 = start[d], b1 = start[d + 1];
           if (b0 == b1) continue;
           const int s[3] = {img[0][xi].shift, img[1][yi].shift, img[2][zi].shift};
-          for (std::uint32_t b = b0; b < b1; ++b) test_slot_pair<Periodic>(F, q, C, b, s, period, out);
+          for (std::uint32_t b = b0; b < b1; ++b)
+            test_slot_pair<Periodic>(F, q, C, b, s, period, out);
         }
   }
 }
