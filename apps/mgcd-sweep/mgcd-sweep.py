@@ -245,6 +245,14 @@ def command(pack: str, scen: Path, run_dir: Path, threads: int) -> list[str]:
     return cmd
 
 
+def last_line(path: Path) -> str:
+    try:
+        lines = [ln for ln in path.read_text().splitlines() if ln.strip()]
+    except FileNotFoundError:
+        return "no log"
+    return lines[-1] if lines else "no output"
+
+
 def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
               retry_failed: bool) -> int:
     jobs = prepare(sweep, redo)
@@ -302,8 +310,9 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
                           f"{s.get('end_message', '')}", flush=True)
                 else:
                     bad += 1
-                    print(f"[sweep] {p['name']}: mgcd-pack exit {rc} after {wall:.0f} s "
-                          f"({s.get('end_message', 'see ' + p['name'] + '.log')})", flush=True)
+                    why = s.get("end_message") or last_line(sweep["folder"] / f"{p['name']}.log")
+                    print(f"[sweep] {p['name']}: mgcd-pack exit {rc} after {wall:.0f} s: {why}",
+                          flush=True)
     finally:
         signal.signal(signal.SIGINT, old_int)
         signal.signal(signal.SIGTERM, old_term)

@@ -148,6 +148,14 @@ class SweepTest(unittest.TestCase):
         self.sweep("run", str(s), "--pack", PACK, "--redo", "a", check_rc=0)
         self.assertIn("seed = 2", (self.dir / "out" / "a.toml").read_text())
 
+    def test_a_point_mgcd_pack_refuses_is_reported_with_its_message(self):
+        s = self.write_sweep('[[points]]\nname = "ok"\n'
+                             '[[points]]\nname = "typo"\nset = { "run.totl_steps" = 5 }\n')
+        r = self.sweep("run", str(s), "--pack", PACK, check_rc=1)
+        self.assertIn("typo: mgcd-pack exit 2", r.stdout)
+        self.assertIn("totl_steps", r.stdout)
+        self.assertRegex(r.stdout, r"ok\s+done")
+
     def test_bad_sweep_files_name_the_problem(self):
         cases = [
             ('[[points]]\nname = "a"\n', 'bogus = 1', "unknown key 'bogus'"),
