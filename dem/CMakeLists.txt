@@ -7,6 +7,7 @@ add_library(mgcd_dem
   src/integrator.cpp
   src/measures.cpp
   src/neighbor_list.cpp
+  src/pair_forces.cpp
   src/params.cpp
   src/particle_store.cpp
   src/reorder.cpp

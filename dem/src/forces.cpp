@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "lanes.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
@@ -37,136 +38,106 @@ void WallContacts::prepare(const std::vector<Vec3d>& history) {
   }
 }
 
-ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
-                                 const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 PairForces& out) {
-  const std::size_t np = nb.pairs.size();
-  const bool dashpot = c.damping == DampingModel::kLinearDashpot;
-  const double half_ks = 0.5 * c.k_s, half_kn = 0.5 * c.k_n;
-  const double* __restrict x = raw(p.position);
-  const double* __restrict v = raw(p.velocity);
-  const double* __restrict w = raw(p.omega);
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict target = p.target_radius.data();
-  const Pair* __restrict pairs = nb.pairs.data();
-  double* __restrict hist_all = raw(nb.history);
-  double* __restrict force = raw(out.force);
-  double* __restrict ncf = raw(out.n_cross_ft);
-  const double* __restrict eta = out.eta.data();
-  const double* __restrict rmin = out.r_min.data();
-  // Each piece runs in blocks of kBlock pairs, in two passes: the touching test and normals
-  // (short independent iterations: the CPU overlaps the square roots and divisions of several
-  // pairs), then the rest of the law for the pairs that touch.
-  constexpr std::size_t kBlock = 128;
-  return par::reduce(
-      std::size_t{0}, np, kPairGrain, ContactTally{},
-      [&](std::size_t b, std::size_t e, ContactTally acc) {
-        std::uint32_t touch[kBlock], pi[kBlock], pj[kBlock];
-        V3 normal[kBlock];
-        double overlap[kBlock];
-        const V3 zero{0.0, 0.0, 0.0};
-        for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
-          const std::size_t b1 = std::min(e, b0 + kBlock);
-          // Step 1: who touches, normals and overlaps.
-          std::size_t nt = 0;
-          for (std::size_t q = b0; q < b1; ++q) {
-            const Pair pr = pairs[q];
-            V3 d = load(x, pr.i) - load(x, pr.j);
-            if (pr.shift[0] != 0) d.x -= pr.shift[0] * box.lx;
-            if (pr.shift[1] != 0) d.y -= pr.shift[1] * box.ly;
-            if (law::normal(d, rad[pr.i] + rad[pr.j], normal[nt], overlap[nt])) {
-              pi[nt] = pr.i;
-              pj[nt] = pr.j;
-              touch[nt++] = static_cast<std::uint32_t>(q);
-            } else {  // apart: no force, and the history ends (the contact has opened)
-              store(hist_all, q, zero);
-              store(force, q, zero);
-              store(ncf, q, zero);
-            }
-          }
-          // Steps 2 and 3: springs, damping, the Coulomb cap (a branch taken only by sliding
-          // contacts, few in a bed at rest), the outputs.
-          for (std::size_t t = 0; t < nt; ++t) {
-            const std::size_t q = touch[t];
-            const std::uint32_t i = pi[t], j = pj[t];
-            const V3 vc = law::contact_velocity(normal[t], rad[i], rad[j], load(v, i), load(v, j),
-                                                load(w, i), load(w, j));
-            V3 h = load(hist_all, q), ft;
-            double fn, cap, ft2;
-            // (0 * anything is 0: skipping the product outside the growing stage is exact.)
-            const double growth = grow_rate != 0.0 ? grow_rate * (target[i] + target[j]) : 0.0;
-            if (law::spring(c, normal[t], overlap[t], vc, dashpot ? eta[q] : 0.0, mu, growth, h,
-                            fn, ft, cap, ft2))
-              law::coulomb_cap(cap, ft2, ft, h);
-            V3 f, nt_ft;
-            law::output(normal[t], fn, ft, f, nt_ft);
-            store(force, q, f);
-            store(ncf, q, nt_ft);
-            store(hist_all, q, h);
-            acc.add(overlap[t], rmin[q],
-                    half_kn * overlap[t] * overlap[t] + half_ks * dot(h, h), i);
-          }
-        }
-        return acc;
-      },
-      ContactTally::join);
+namespace {
+
+struct WallArgs {
+  const ContactLaw& c;
+  double mu_wall, grow_rate;
+  ParticleStore& p;
+  std::vector<Vec3d>& history;
+  WallContacts& wall;
+};
+
+/// Particle k's bottom-wall contact (z < r): adds its force to f and its torque to t. Out of
+/// line: only the bottom layer takes it, and the gather's loop keeps its registers.
+[[gnu::noinline]] void add_wall(const WallArgs& w, std::size_t k, double z, double r, V3& f, V3& t,
+                                ContactTally& tally) {
+  ContactForce cf;
+  const ParticleStore& p = w.p;
+  (void)wall_contact(w.c, z, r, p.velocity[k], p.omega[k], dashpot_eta(w.c, p.inv_mass[k]),
+                     w.mu_wall, w.grow_rate * p.target_radius[k], w.history[k], cf);
+  f += load(cf.force);
+  t -= r * load(cf.n_cross_ft);
+  w.wall.normal_force[k] = cf.normal_force;
+  w.wall.touching[k] = 1;
+  tally.add(cf.overlap, p.target_radius[k],
+            0.5 * w.c.k_n * cf.overlap * cf.overlap + 0.5 * w.c.k_s * w.history[k].squaredNorm(),
+            static_cast<std::uint32_t>(k));
 }
+
+[[gnu::noinline]] void open_wall(const WallArgs& w, std::size_t k) {
+  w.wall.touching[k] = 0;
+  w.wall.normal_force[k] = 0.0;
+  w.history[k].setZero();
+}
+
+/// The gather's arrays as raw pointers, copied into each piece (a local copy: the stores of the
+/// loop cannot alias them, so they stay in registers).
+struct GatherArrays {
+  const std::uint32_t* __restrict i_start;
+  const std::uint32_t* __restrict j_start;
+  const std::uint32_t* __restrict j_pairs;
+  const double* __restrict force;
+  const double* __restrict ncf;
+  const double* __restrict x;
+  const double* __restrict rad;
+  const double* __restrict mass;
+  const std::uint8_t* __restrict wall_touching;
+};
+
+}  // namespace
 
 GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rate, double gravity,
                             bool kick, double dt, double max_speed, const Incidence& inc,
                             const PairForces& pf, ParticleStore& p,
                             std::vector<Vec3d>& wall_history, WallContacts& wall) {
   const std::size_t n = p.size();
-  const double half_ks = 0.5 * c.k_s, half_kn = 0.5 * c.k_n;
   const double half_dt = 0.5 * dt, limit2 = max_speed * max_speed;
-  const std::uint32_t* __restrict offsets = inc.offsets.data();
-  const std::uint32_t* __restrict entries = inc.entries.data();
-  const double* __restrict force = raw(pf.force);
-  const double* __restrict ncf = raw(pf.n_cross_ft);
-  const double* __restrict x = raw(p.position);
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict mass = p.mass.data();
+  const GatherArrays arrays{inc.i_start.data(), inc.j_start.data(), inc.j_pairs.data(),
+                            raw(pf.force),      raw(pf.n_cross_ft), raw(p.position),
+                            p.radius.data(),    p.mass.data(),      wall.touching.data()};
+  const WallArgs wall_args{c, mu_wall, grow_rate, p, wall_history, wall};
   return par::reduce(
       std::size_t{0}, n, kParticleGrain, GatherTally{},
       [&](std::size_t b, std::size_t e, GatherTally acc) {
-        ContactForce cf;
+        const GatherArrays g = arrays;
+        const KickArrays ka = KickArrays::of(p);
+        const double grav = gravity, hdt = half_dt, lim2 = limit2;
+        const bool do_kick = kick;
         for (std::size_t k = b; k < e; ++k) {
-          V3 f{0.0, 0.0, 0.0}, t{0.0, 0.0, 0.0};
           // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once. Branch
-          // free: pairs that do not touch hold zeros, and f - F is f + (-1) F bit for bit (a
-          // branch on either would be mispredicted about every other pair in a dense bed).
-          for (std::uint32_t a = offsets[k], a1 = offsets[k + 1]; a < a1; ++a) {
-            const std::uint32_t en = entries[a], q = en >> 1;
-            const double sign = 1.0 - 2.0 * static_cast<double>(en & 1u);
-            f += sign * load(force, q);
-            t += load(ncf, q);
+          // free: pairs that do not touch hold zeros (a branch on them would be mispredicted
+          // about every other pair in a dense bed). x and y in one D2 lane pair, z alone: the
+          // same additions per component, in the same order.
+          D2 fxy = splat(0.0), txy = splat(0.0);
+          double fz = 0.0, tz = 0.0;
+          for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
+            const std::size_t q = g.j_pairs[a];
+            fxy -= load2(g.force + 3 * q);
+            fz -= g.force[3 * q + 2];
+            txy += load2(g.ncf + 3 * q);
+            tz += g.ncf[3 * q + 2];
           }
-          const double r = rad[k];
+          for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
+            fxy += load2(g.force + 3 * q);
+            fz += g.force[3 * q + 2];
+            txy += load2(g.ncf + 3 * q);
+            tz += g.ncf[3 * q + 2];
+          }
+          V3 f{fxy[0], fxy[1], fz}, t{txy[0], txy[1], tz};
+          const double r = g.rad[k];
           t = -r * t;
-          const double z = x[3 * k + 2];
-          if (z < r) {
-            (void)wall_contact(c, z, r, p.velocity[k], p.omega[k],
-                               dashpot_eta(c, p.inv_mass[k]), mu_wall,
-                               grow_rate * p.target_radius[k], wall_history[k], cf);
-            f += load(cf.force);
-            t -= r * load(cf.n_cross_ft);
-            wall.normal_force[k] = cf.normal_force;
-            wall.touching[k] = 1;
-            acc.wall.add(cf.overlap, p.target_radius[k],
-                         half_kn * cf.overlap * cf.overlap +
-                             half_ks * wall_history[k].squaredNorm(),
-                         static_cast<std::uint32_t>(k));
-          } else if (wall.touching[k]) {  // the wall contact has opened
-            wall.touching[k] = 0;
-            wall.normal_force[k] = 0.0;
-            wall_history[k].setZero();
-          }
-          f.z -= gravity * mass[k];
-          if (kick) {
-            close_kick(p, k, f, t, half_dt, limit2, acc.kick);
+          const double z = g.x[3 * k + 2];
+          if (z < r)
+            add_wall(wall_args, k, z, r, f, t, acc.wall);
+          else if (g.wall_touching[k])  // the wall contact has opened
+            open_wall(wall_args, k);
+          f.z -= grav * g.mass[k];
+          if (do_kick) {
+            close_kick(ka, k, f, t, hdt, lim2, acc.kick);
           } else {
-            store(p.force[k], f);
-            store(p.torque[k], t);
+            store(ka.force, k, f);
+            store(ka.torque, k, t);
           }
         }
         return acc;

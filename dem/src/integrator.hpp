@@ -41,17 +41,37 @@ struct KickTally {
   }
 };
 
+/// The arrays close_kick touches, as raw pointers taken once per piece (through the
+/// ParticleStore's vectors the compiler would reload every data pointer after each store).
+struct KickArrays {
+  double* __restrict force;
+  double* __restrict torque;
+  double* __restrict velocity;
+  double* __restrict omega;
+  const double* __restrict inv_mass;
+  const double* __restrict inv_inertia;
+  const double* __restrict mass;
+  const double* __restrict inertia;
+  const double* __restrict target_radius;
+
+  static KickArrays of(ParticleStore& p) noexcept {
+    return {raw(p.force),  raw(p.torque),     raw(p.velocity),
+            raw(p.omega),  p.inv_mass.data(), p.inv_inertia.data(),
+            p.mass.data(), p.inertia.data(),  p.target_radius.data()};
+  }
+};
+
 /// Closing half kick of particle i with its new force f and torque t (also stored).
 /// limit2 = max_speed^2.
-[[gnu::always_inline]] inline void close_kick(ParticleStore& p, std::size_t i, const V3& f,
+[[gnu::always_inline]] inline void close_kick(const KickArrays& p, std::size_t i, const V3& f,
                                               const V3& t, double half_dt, double limit2,
                                               KickTally& acc) noexcept {
-  store(p.force[i], f);
-  store(p.torque[i], t);
-  const V3 v = load(p.velocity[i]) + (half_dt * p.inv_mass[i]) * f;
-  const V3 w = load(p.omega[i]) + (half_dt * p.inv_inertia[i]) * t;
-  store(p.velocity[i], v);
-  store(p.omega[i], w);
+  store(p.force, i, f);
+  store(p.torque, i, t);
+  const V3 v = load(p.velocity, i) + (half_dt * p.inv_mass[i]) * f;
+  const V3 w = load(p.omega, i) + (half_dt * p.inv_inertia[i]) * t;
+  store(p.velocity, i, v);
+  store(p.omega, i, w);
   const double v2 = dot(v, v);
   const double w2 = dot(w, w);
   acc.kinetic_translational += 0.5 * p.mass[i] * v2;

@@ -11,8 +11,8 @@ namespace mgcd::dem {
 
 namespace {
 
-constexpr std::size_t kGrain = 4096;        // particles per parallel piece
-constexpr std::size_t kPairBlock = 8192;    // candidate pairs per filter/merge block
+constexpr std::size_t kGrain = 4096;      // particles per parallel piece
+constexpr std::size_t kPairBlock = 8192;  // candidate pairs per filter/merge block
 
 Aabb skin_box(const Vec3d& x, double r, double half_skin) {
   const double h = r + half_skin;
@@ -28,8 +28,8 @@ double wrap(double x, double l) {
 
 }  // namespace
 
-NeighborList::NeighborList(const DetectorOptions& options)
-    : detector_(std::make_unique<Multigrid>(options)) {}
+NeighborList::NeighborList(const DetectorOptions& options, MultigridBinning binning)
+    : detector_(std::make_unique<Multigrid>(options, binning)) {}
 NeighborList::~NeighborList() = default;
 NeighborList::NeighborList(NeighborList&&) noexcept = default;
 NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
@@ -116,44 +116,35 @@ void NeighborList::rebuild_incidence(const NeighborState& state, std::size_t n) 
 }
 
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
-  // Particle k's entries: the pairs where it is j (all of them have i < k, so they come
-  // first in pair order), then the pairs where it is i (a contiguous run of the sorted list).
-  const std::size_t np = pairs.size();
-  by_j_.resize(np);
-  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) by_j_[q] = static_cast<std::uint32_t>(q);
-  });
-  radix_sort(by_j_, by_j_tmp_, bits_for(n + 1),
-             [&pairs](std::uint32_t q) { return std::uint64_t{pairs[q].j}; }, radix_);
-  // Where each particle's run starts in the two sorted orders: run heads mark their particle
+  // Particle k's pairs where it is i are a contiguous run of the sorted list; those where it is
+  // j come from a stable radix sort of the pair indices by j. Run heads mark their particle
   // (parallel), then particles without pairs take the next start (a serial O(n) sweep).
+  const std::size_t np = pairs.size();
+  std::vector<std::uint32_t>& by_j = incidence_.j_pairs;
+  std::vector<std::uint32_t>& start_i = incidence_.i_start;
+  std::vector<std::uint32_t>& start_j = incidence_.j_start;
+  by_j.resize(np);
+  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) by_j[q] = static_cast<std::uint32_t>(q);
+  });
+  radix_sort(
+      by_j, by_j_tmp_, bits_for(n + 1),
+      [&pairs](std::uint32_t q) { return std::uint64_t{pairs[q].j}; }, radix_);
   constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  start_i_.assign(n + 1, kNone);
-  start_j_.assign(n + 1, kNone);
+  start_i.assign(n + 1, kNone);
+  start_j.assign(n + 1, kNone);
   par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
     for (std::size_t q = b; q < e; ++q) {
-      const std::uint32_t i = pairs[q].i, j = pairs[by_j_[q]].j;
-      if (q == 0 || pairs[q - 1].i != i) start_i_[i] = static_cast<std::uint32_t>(q);
-      if (q == 0 || pairs[by_j_[q - 1]].j != j) start_j_[j] = static_cast<std::uint32_t>(q);
+      const std::uint32_t i = pairs[q].i, j = pairs[by_j[q]].j;
+      if (q == 0 || pairs[q - 1].i != i) start_i[i] = static_cast<std::uint32_t>(q);
+      if (q == 0 || pairs[by_j[q - 1]].j != j) start_j[j] = static_cast<std::uint32_t>(q);
     }
   });
-  start_i_[n] = start_j_[n] = static_cast<std::uint32_t>(np);
+  start_i[n] = start_j[n] = static_cast<std::uint32_t>(np);
   for (std::size_t k = n; k-- > 0;) {
-    if (start_i_[k] == kNone) start_i_[k] = start_i_[k + 1];
-    if (start_j_[k] == kNone) start_j_[k] = start_j_[k + 1];
+    if (start_i[k] == kNone) start_i[k] = start_i[k + 1];
+    if (start_j[k] == kNone) start_j[k] = start_j[k + 1];
   }
-  incidence_.offsets.resize(n + 1);
-  incidence_.entries.resize(2 * np);
-  par::parallel_for(0, n + 1, kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) incidence_.offsets[k] = start_i_[k] + start_j_[k];
-  });
-  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) {
-      std::uint32_t* out = incidence_.entries.data() + incidence_.offsets[k];
-      for (std::uint32_t x = start_j_[k]; x < start_j_[k + 1]; ++x) *out++ = (by_j_[x] << 1) | 1u;
-      for (std::uint32_t q = start_i_[k]; q < start_i_[k + 1]; ++q) *out++ = q << 1;
-    }
-  });
 }
 
 }  // namespace mgcd::dem

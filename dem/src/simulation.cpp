@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include "forces.hpp"
-#include "reorder.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
+#include "reorder.hpp"
 
 namespace mgcd::dem {
 
@@ -36,7 +36,8 @@ std::string check_state(const SimulationState& s, double skin) {
                      s.neighbors.ref_position.size() == n && s.neighbors.ref_radius.size() == n;
   if (!sizes) return "SimulationState: array sizes disagree (not a state this engine wrote)";
   for (const Pair& pr : s.neighbors.pairs)
-    if (!(pr.i < pr.j && pr.j < n)) return "SimulationState: pair list names a particle out of range";
+    if (!(pr.i < pr.j && pr.j < n))
+      return "SimulationState: pair list names a particle out of range";
   double r_max = 0.0;
   for (double r : p.target_radius) r_max = std::max(r_max, r);
   if (!(std::min(s.box.lx, s.box.ly) > 4.0 * (r_max + 0.5 * skin)))
@@ -48,17 +49,23 @@ std::string check_state(const SimulationState& s, double skin) {
 
 std::string_view run_end_name(RunEnd e) noexcept {
   switch (e) {
-    case RunEnd::kNone: return "running";
-    case RunEnd::kStepLimit: return "step limit";
-    case RunEnd::kSettled: return "settled";
-    case RunEnd::kError: return "error";
+    case RunEnd::kNone:
+      return "running";
+    case RunEnd::kStepLimit:
+      return "step limit";
+    case RunEnd::kSettled:
+      return "settled";
+    case RunEnd::kError:
+      return "error";
   }
   return "?";
 }
 
 Simulation::Simulation(const DemParams& params, const InitialState& initial,
                        const SimulationOptions& options)
-    : params_(params), options_(options), neighbors_(options.detector),
+    : params_(params),
+      options_(options),
+      neighbors_(options.detector, options.binning),
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()) {
@@ -89,13 +96,15 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
 
 Simulation::Simulation(const DemParams& params, SimulationState state,
                        const SimulationOptions& options)
-    : params_(params), options_(options), state_(std::move(state)),
-      neighbors_(options.detector), pair_forces_(std::make_unique<detail::PairForces>()),
+    : params_(params),
+      options_(options),
+      state_(std::move(state)),
+      neighbors_(options.detector, options.binning),
+      pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = check_state(state_, params.skin); !e.empty())
-    throw std::invalid_argument(e);
+  if (std::string e = check_state(state_, params.skin); !e.empty()) throw std::invalid_argument(e);
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
   neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
@@ -128,14 +137,14 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   const double grow_rate =
       growing ? 1.0 / (static_cast<double>(params_.growing_steps) * params_.dt) : 0.0;
   Clock::time_point t = Clock::now();
-  const detail::ContactTally pairs = detail::compute_pair_forces(
-      law_, params_.mu_pp, grow_rate, state_.particles, state_.box, state_.neighbors,
-      *pair_forces_);
+  const detail::ContactTally pairs =
+      detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles, state_.box,
+                                  state_.neighbors, *pair_forces_);
   seconds_.forces += seconds_since(t);
-  const detail::GatherTally g = detail::gather_and_kick(
-      law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity, kick, params_.dt,
-      params_.max_speed, neighbors_.incidence(), *pair_forces_, state_.particles,
-      state_.wall_history, *wall_);
+  const detail::GatherTally g =
+      detail::gather_and_kick(law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity,
+                              kick, params_.dt, params_.max_speed, neighbors_.incidence(),
+                              *pair_forces_, state_.particles, state_.wall_history, *wall_);
   seconds_.gather += seconds_since(t);
   pair_forces_valid_ = true;
   const detail::ContactTally all = detail::ContactTally::join(pairs, g.wall);
@@ -196,8 +205,9 @@ RunStatus Simulation::step() {
     std::ostringstream s;
     s.precision(6);
     s << "speed runaway at step " << k << ": particle slot " << b << " (id " << p.id[b]
-      << ") has |v| = " << p.velocity[b].norm() << " m/s, |w| R = "
-      << p.omega[b].norm() * p.target_radius[b] << " m/s (max_speed = " << params_.max_speed
+      << ") has |v| = " << p.velocity[b].norm()
+      << " m/s, |w| R = " << p.omega[b].norm() * p.target_radius[b]
+      << " m/s (max_speed = " << params_.max_speed
       << ", or not a number); reduce dt or check the initial state";
     status_ = RunStatus{RunEnd::kError, s.str()};
   }
@@ -205,8 +215,8 @@ RunStatus Simulation::step() {
 
   if (k >= grow && params_.settled_ke_per_particle > 0.0 && p.size() > 0 &&
       state_.step - grow >= params_.settle_min_steps) {
-    const double ke = (kt.kinetic_translational + kt.kinetic_rotational) /
-                      static_cast<double>(p.size());
+    const double ke =
+        (kt.kinetic_translational + kt.kinetic_rotational) / static_cast<double>(p.size());
     if (ke < params_.settled_ke_per_particle) {
       std::ostringstream s;
       s.precision(6);
@@ -270,8 +280,8 @@ std::vector<ContactRecord> Simulation::contacts() const {
       ContactForce cf;
       (void)pair_contact(law_, d, p.radius[pr.i], p.radius[pr.j], p.velocity[pr.i],
                          p.velocity[pr.j], p.omega[pr.i], p.omega[pr.j],
-                         dashpot_eta(law_, p.inv_mass[pr.i] + p.inv_mass[pr.j]), params_.mu_pp,
-                         0.0, h, cf);
+                         dashpot_eta(law_, p.inv_mass[pr.i] + p.inv_mass[pr.j]), params_.mu_pp, 0.0,
+                         h, cf);
       c.normal_force = cf.normal_force;
     }
     out.push_back(c);
@@ -299,6 +309,5 @@ std::vector<ContactRecord> Simulation::contacts() const {
 std::vector<std::uint32_t> Simulation::coordination() const {
   return coordination_numbers(state_.particles, state_.box, state_.neighbors.pairs, true);
 }
-
 
 }  // namespace mgcd::dem

@@ -4,6 +4,7 @@
 //
 //   mgcd_dem_throughput --data data.M --skin 0.005 --windows early:0:5000,late:80000:5000
 //   mgcd_dem_throughput --grow 10000 --windows settled:300000:5000
+//   (--binning rebin|single, --storage sorted|hash: the multigrid's variant; same results)
 //
 // --data reads the LAMMPS data files of ../shared/peers/gen_init.py (atom_style sphere:
 // id type diameter density x y z; Velocities: id vx vy vz wx wy wz). The project's readers
@@ -13,9 +14,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -110,10 +111,24 @@ void get(std::ifstream& i, std::vector<T>& v) {
 template <class F>
 void each_array(SimulationState& s, F&& f) {
   ParticleStore& p = s.particles;
-  f(p.position); f(p.velocity); f(p.omega); f(p.force); f(p.torque); f(p.radius);
-  f(p.inv_mass); f(p.inv_inertia); f(p.target_radius); f(p.mass); f(p.inertia); f(p.id);
-  f(p.species); f(s.neighbors.pairs); f(s.neighbors.history); f(s.neighbors.ref_position);
-  f(s.neighbors.ref_radius); f(s.wall_history);
+  f(p.position);
+  f(p.velocity);
+  f(p.omega);
+  f(p.force);
+  f(p.torque);
+  f(p.radius);
+  f(p.inv_mass);
+  f(p.inv_inertia);
+  f(p.target_radius);
+  f(p.mass);
+  f(p.inertia);
+  f(p.id);
+  f(p.species);
+  f(s.neighbors.pairs);
+  f(s.neighbors.history);
+  f(s.neighbors.ref_position);
+  f(s.neighbors.ref_radius);
+  f(s.wall_history);
 }
 void save_state(const std::string& path, SimulationState s) {
   std::ofstream o(path, std::ios::binary);
@@ -156,6 +171,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads = {1, 2};
   std::vector<Window> windows = {{"early", 0, 5000}};
   DemParams p;
+  SimulationOptions options;
   p.damping = DampingModel::kLinearDashpot;
   p.restitution = 0.3;
   p.mu_pp = p.mu_wall = 0.5;
@@ -166,14 +182,32 @@ int main(int argc, char** argv) {
       if (a + 1 >= argc) throw std::runtime_error(k + " needs a value");
       return argv[++a];
     };
-    if (k == "--data") data = val();
-    else if (k == "--save") save = val();
-    else if (k == "--load") load = val();
-    else if (k == "--morton-experiment") morton = true;
-    else if (k == "--grow") grow = std::stoul(val());
-    else if (k == "--skin") p.skin = std::stod(val());
-    else if (k == "--mu") p.mu_pp = p.mu_wall = std::stod(val());
-    else if (k == "--dt") p.dt = std::stod(val());
+    if (k == "--data")
+      data = val();
+    else if (k == "--save")
+      save = val();
+    else if (k == "--load")
+      load = val();
+    else if (k == "--morton-experiment")
+      morton = true;
+    else if (k == "--binning") {
+      const std::string b = val();
+      if (b != "rebin" && b != "single") throw std::runtime_error("--binning rebin|single");
+      options.binning =
+          b == "rebin" ? mgcd::MultigridBinning::kRebin : mgcd::MultigridBinning::kSingleInsert;
+    } else if (k == "--storage") {
+      const std::string b = val();
+      if (b != "sorted" && b != "hash") throw std::runtime_error("--storage sorted|hash");
+      options.detector.storage =
+          b == "hash" ? mgcd::CellStorage::kHash : mgcd::CellStorage::kSorted;
+    } else if (k == "--grow")
+      grow = std::stoul(val());
+    else if (k == "--skin")
+      p.skin = std::stod(val());
+    else if (k == "--mu")
+      p.mu_pp = p.mu_wall = std::stod(val());
+    else if (k == "--dt")
+      p.dt = std::stod(val());
     else if (k == "--threads") {
       threads.clear();
       for (const auto& t : split(val(), ',')) threads.push_back(std::stoi(t));
@@ -209,51 +243,64 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
       order[i] = static_cast<std::uint32_t>(i);
       std::uint64_t k = 0;
-      const auto c = [&](int a) { return static_cast<std::uint64_t>(std::max(0.0, ps.position[i][a] / 0.1)) & 1023; };
-      for (int b = 9; b >= 0; --b) k = (k << 3) | (((c(2) >> b) & 1) << 2) | (((c(1) >> b) & 1) << 1) | ((c(0) >> b) & 1);
+      const auto c = [&](int a) {
+        return static_cast<std::uint64_t>(std::max(0.0, ps.position[i][a] / 0.1)) & 1023;
+      };
+      for (int b = 9; b >= 0; --b)
+        k = (k << 3) | (((c(2) >> b) & 1) << 2) | (((c(1) >> b) & 1) << 1) | ((c(0) >> b) & 1);
       key[i] = k;
     }
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
     ps.permute(order);
     loaded.neighbors = NeighborState{};
     loaded.neighbors.ref_position.assign(ps.size(), Vec3d::Zero());
     loaded.neighbors.ref_radius.assign(ps.size(), 0.0);
     loaded.wall_history.assign(ps.size(), Vec3d::Zero());
   }
-  Simulation sim = load.empty() ? Simulation(p, init) : Simulation(p, std::move(loaded));
+  Simulation sim =
+      load.empty() ? Simulation(p, init, options) : Simulation(p, std::move(loaded), options);
   for (const std::string& w : sim.warnings()) std::cerr << "warning: " << w << "\n";
   const double n = static_cast<double>(sim.particles().size());
-  std::printf("window,threads,n,steps,seconds,cpu_seconds,Mps_per_s,detect_s,forces_s,gather_s,integrate_s,"
-              "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash\n");
+  std::printf(
+      "window,threads,n,steps,seconds,cpu_seconds,Mps_per_s,detect_s,forces_s,gather_s,integrate_s,"
+      "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash\n");
   for (const Window& w : windows) {
     if (w.start < sim.step_count()) throw std::runtime_error("windows must be in order");
     const RunStatus st = sim.run(w.start - sim.step_count());
-    if (!st.ok()) { std::cerr << st.message << "\n"; return 1; }
+    if (!st.ok()) {
+      std::cerr << st.message << "\n";
+      return 1;
+    }
     const SimulationState at = sim.state();
     SimulationState after;
     for (int t : threads) {
       mgcd::par::ThreadLimit limit(t);
-      Simulation run(p, at);
+      Simulation run(p, at, options);
       const std::uint64_t b0 = run.rebuilds();
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c0 = std::clock();
       const RunStatus rs = run.run(w.steps);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-      if (!rs.ok()) { std::cerr << rs.message << "\n"; return 1; }
+      if (!rs.ok()) {
+        std::cerr << rs.message << "\n";
+        return 1;
+      }
       const StageSeconds& s = run.seconds();
       const StepStats& l = run.last_step();
-      std::printf("%s,%d,%.0f,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%llu,%.3f,%.3f,%.9g,%016llx\n",
-                  w.name.c_str(), t, n, static_cast<unsigned long long>(w.steps), sec, cpu,
-                  n * static_cast<double>(w.steps) / sec / 1e6, s.detect, s.forces, s.gather,
-                  s.integrate, static_cast<unsigned long long>(run.rebuilds() - b0),
-                  static_cast<double>(l.listed_pairs) / n, static_cast<double>(l.contacts) / n,
-                  l.kinetic_translational,
-                  static_cast<unsigned long long>(state_hash(run.state())));
+      std::printf(
+          "%s,%d,%.0f,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%llu,%.3f,%.3f,%.9g,%016llx\n",
+          w.name.c_str(), t, n, static_cast<unsigned long long>(w.steps), sec, cpu,
+          n * static_cast<double>(w.steps) / sec / 1e6, s.detect, s.forces, s.gather, s.integrate,
+          static_cast<unsigned long long>(run.rebuilds() - b0),
+          static_cast<double>(l.listed_pairs) / n, static_cast<double>(l.contacts) / n,
+          l.kinetic_translational, static_cast<unsigned long long>(state_hash(run.state())));
       std::fflush(stdout);
       after = run.state();
     }
-    sim = Simulation(p, std::move(after));
+    sim = Simulation(p, std::move(after), options);
   }
   if (!save.empty()) save_state(save, sim.state());
   return 0;

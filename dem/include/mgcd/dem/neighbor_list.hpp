@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mgcd/core/detector.hpp"
+#include "mgcd/core/multigrid.hpp"
 #include "mgcd/core/pair.hpp"
 #include "mgcd/core/radix_sort.hpp"
 #include "mgcd/dem/initial_state.hpp"
@@ -26,24 +27,28 @@ namespace mgcd::dem {
 
 /// The list's part of a run's state: plain vectors, what a checkpoint must store.
 struct NeighborState {
-  PairList pairs;                  ///< Sorted by (i, j), i < j; shift = periodic image of j.
-  std::vector<Vec3d> history;      ///< Tangential spring xi_s per pair (m); 0 when not touching.
-  std::vector<Vec3d> ref_position; ///< Positions at the last build (after wrapping).
-  std::vector<double> ref_radius;  ///< Radii at the last build.
-  std::uint64_t builds = 0;        ///< Builds so far (the first one included).
+  PairList pairs;                    ///< Sorted by (i, j), i < j; shift = periodic image of j.
+  std::vector<Vec3d> history;        ///< Tangential spring xi_s per pair (m); 0 when not touching.
+  std::vector<Vec3d> ref_position;   ///< Positions at the last build (after wrapping).
+  std::vector<double> ref_radius;    ///< Radii at the last build.
+  std::uint64_t builds = 0;          ///< Builds so far (the first one included).
   std::uint64_t detector_pairs = 0;  ///< Box pairs the detector reported at the last build.
 };
 
-/// For each particle k, entries[offsets[k] .. offsets[k+1]) are (pair << 1) | (k is the pair's j),
-/// in increasing pair order: the fixed order in which its pair forces are summed.
+/// Each particle's pairs, in the fixed order in which its pair forces are summed: first the
+/// pairs where it is j, then those where it is i, each in increasing pair order. Pairs are
+/// sorted by i, so particle k's i-pairs are the run q in [i_start[k], i_start[k + 1]); its
+/// j-pairs are j_pairs[j_start[k] .. j_start[k + 1]).
 struct Incidence {
-  std::vector<std::uint32_t> offsets;
-  std::vector<std::uint32_t> entries;
+  std::vector<std::uint32_t> i_start;  ///< n + 1 entries.
+  std::vector<std::uint32_t> j_start;  ///< n + 1 entries.
+  std::vector<std::uint32_t> j_pairs;  ///< Pair indices sorted by (j, pair index).
 };
 
 class NeighborList {
  public:
-  explicit NeighborList(const DetectorOptions& options = {});
+  explicit NeighborList(const DetectorOptions& options = {},
+                        MultigridBinning binning = MultigridBinning::kSingleInsert);
   ~NeighborList();
   NeighborList(NeighborList&&) noexcept;
   NeighborList& operator=(NeighborList&&) noexcept;
@@ -72,7 +77,7 @@ class NeighborList {
   std::vector<std::uint32_t> block_count_;
   PairList new_pairs_;
   std::vector<Vec3d> new_history_;
-  std::vector<std::uint32_t> by_j_, by_j_tmp_, start_i_, start_j_;
+  std::vector<std::uint32_t> by_j_tmp_;
   RadixScratch radix_;
   Incidence incidence_;
 };

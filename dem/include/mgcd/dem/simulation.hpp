@@ -23,13 +23,14 @@
 /// mgcd::par::ThreadLimit allows.
 
 #include <array>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "mgcd/core/detector.hpp"
+#include "mgcd/core/multigrid.hpp"
 #include "mgcd/dem/contact_model.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
@@ -63,19 +64,19 @@ struct [[nodiscard]] RunStatus {
 
 /// What the last step saw (cheap: gathered by the stages' own reductions).
 struct StepStats {
-  std::uint64_t contacts = 0;       ///< Touching particle pairs.
-  std::uint64_t wall_contacts = 0;  ///< Particles touching the bottom wall.
-  std::uint64_t listed_pairs = 0;   ///< Pairs in the neighbour list.
-  double max_overlap = 0.0;         ///< (m), pairs and wall.
-  double mean_overlap = 0.0;        ///< (m), over pair and wall contacts.
-  double max_overlap_ratio = 0.0;   ///< Overlap / smaller target radius.
+  std::uint64_t contacts = 0;          ///< Touching particle pairs.
+  std::uint64_t wall_contacts = 0;     ///< Particles touching the bottom wall.
+  std::uint64_t listed_pairs = 0;      ///< Pairs in the neighbour list.
+  double max_overlap = 0.0;            ///< (m), pairs and wall.
+  double mean_overlap = 0.0;           ///< (m), over pair and wall contacts.
+  double max_overlap_ratio = 0.0;      ///< Overlap / smaller target radius.
   double kinetic_translational = 0.0;  ///< (J)
   double kinetic_rotational = 0.0;     ///< (J)
   /// Spring energy 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 of all contacts (J): with kinetic and
   /// gravitational energy, the total that an elastic frictionless run conserves.
   double elastic_energy = 0.0;
-  double max_speed = 0.0;           ///< (m/s)
-  bool rebuilt = false;             ///< The neighbour list was rebuilt in this step.
+  double max_speed = 0.0;  ///< (m/s)
+  bool rebuilt = false;    ///< The neighbour list was rebuilt in this step.
 };
 
 /// Wall seconds per stage, summed over the steps since the last reset.
@@ -101,6 +102,10 @@ struct SimulationState {
 
 struct SimulationOptions {
   DetectorOptions detector;  ///< Level plan and cell storage of the multigrid.
+  /// How the multigrid finds cross-level pairs. Every choice reports the same sorted pairs, so
+  /// the run is bitwise the same; single insert bins each sphere once (measured faster on the
+  /// binary bed, README "DEM against LIGGGHTS and LAMMPS").
+  MultigridBinning binning = MultigridBinning::kSingleInsert;
   /// Renumber the particles along a Morton curve before every this-many-th neighbour build
   /// (the first build included); 0: never. Keeps neighbours close in memory as particles move;
   /// slots change, ids do not (output and restart go by id). Part of the run's definition:
@@ -112,10 +117,10 @@ struct SimulationOptions {
 struct ContactRecord {
   static constexpr std::uint32_t kWall = 0xFFFFFFFFu;
   std::uint32_t i = 0;
-  std::uint32_t j = 0;                   ///< kWall: contact with the bottom wall.
-  std::array<std::int8_t, 3> shift{};    ///< Periodic image of j (as in mgcd::Pair).
-  double overlap = 0.0;                  ///< (m)
-  double normal_force = 0.0;             ///< Signed, > 0 repulsive (N), as applied last step.
+  std::uint32_t j = 0;                 ///< kWall: contact with the bottom wall.
+  std::array<std::int8_t, 3> shift{};  ///< Periodic image of j (as in mgcd::Pair).
+  double overlap = 0.0;                ///< (m)
+  double normal_force = 0.0;           ///< Signed, > 0 repulsive (N), as applied last step.
 };
 
 class Simulation {
@@ -146,7 +151,9 @@ class Simulation {
   [[nodiscard]] const ParticleStore& particles() const noexcept { return state_.particles; }
   [[nodiscard]] const PackingBox& box() const noexcept { return state_.box; }
   [[nodiscard]] std::uint64_t step_count() const noexcept { return state_.step; }
-  [[nodiscard]] double time() const noexcept { return static_cast<double>(state_.step) * params_.dt; }
+  [[nodiscard]] double time() const noexcept {
+    return static_cast<double>(state_.step) * params_.dt;
+  }
   [[nodiscard]] Stage stage() const noexcept;
   [[nodiscard]] const RunStatus& status() const noexcept { return status_; }
   [[nodiscard]] const StepStats& last_step() const noexcept { return last_; }
@@ -156,7 +163,9 @@ class Simulation {
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
   /// Neighbour-list builds so far, and the last detector call's statistics.
   [[nodiscard]] std::uint64_t rebuilds() const noexcept { return state_.neighbors.builds; }
-  [[nodiscard]] const DetectStats& detect_stats() const noexcept { return neighbors_.detect_stats(); }
+  [[nodiscard]] const DetectStats& detect_stats() const noexcept {
+    return neighbors_.detect_stats();
+  }
 
   /// Touching contacts (pairs and wall) with the normal force applied in the last step
   /// (recomputed from the current state when there is none: after rebuild_neighbors() or
