@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "mgcd/core/parallel.hpp"
@@ -13,11 +13,16 @@ namespace mgcd::detail {
 namespace {
 
 // Per-item costs in seconds, measured on the development machine (one core, warm buffers,
-// N = 1e6): binning one object on a level, one stencil window (cursor seek + key checks), one
-// box test, and a fixed cost per level (parallel launches, geometry). Only their ratios matter.
-constexpr double kBin = 25e-9;
-constexpr double kWindow = 5e-9;
+// N = 1e6, the branch-free scans): binning one object on a level, one stencil window (cursor
+// step + key checks), one box test (a query's test reads a coarse slot far from the last one:
+// a cache miss more often than not), one query of a coarser level (its reach, four columns'
+// table loads), and a fixed cost per level (parallel launches, geometry). Only their ratios
+// matter.
+constexpr double kBin = 22e-9;
+constexpr double kWindow = 7e-9;
 constexpr double kTest = 3e-9;
+constexpr double kQueryTest = 6e-9;
+constexpr double kQuery = 5e-9;
 constexpr double kLevel = 20e-6;
 
 // Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
@@ -45,12 +50,14 @@ int levels_of(const SizeHistogram& h, const Thresholds& th, std::array<Level, kM
     int m = 0;
     while (m < th.n && s < th.t[static_cast<std::size_t>(m)]) ++m;
     all[static_cast<std::size_t>(m)].n += h.count[b];
-    all[static_cast<std::size_t>(m)].cell = std::max(all[static_cast<std::size_t>(m)].cell, h.s_max[b]);
+    all[static_cast<std::size_t>(m)].cell =
+        std::max(all[static_cast<std::size_t>(m)].cell, h.s_max[b]);
   }
   all[static_cast<std::size_t>(th.n)].n += h.zeros;
   int k = 0;
   for (int m = 0; m <= th.n; ++m)
-    if (all[static_cast<std::size_t>(m)].n > 0.0) out[static_cast<std::size_t>(k++)] = all[static_cast<std::size_t>(m)];
+    if (all[static_cast<std::size_t>(m)].n > 0.0)
+      out[static_cast<std::size_t>(k++)] = all[static_cast<std::size_t>(m)];
   return k;
 }
 
@@ -69,7 +76,8 @@ void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max
     h.zeros = static_cast<double>(boxes.size());
     return;
   }
-  h.first_exponent = static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
+  h.first_exponent =
+      static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
   h.bins = std::min(kHistMaxBins, bin_of(s_max, h.first_exponent) + 1);
   // Ranges too wide for the bins (> 64 octaves) fold into the top bin.
   struct Acc {
@@ -129,11 +137,12 @@ double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, doubl
       case Strategy::kSingleInsert:
         cost += kBin * l.n;
         for (std::size_t c = 0; c < m; ++c) {
-          // Each native of m queries the coarse cells its box, grown by the coarse reach,
-          // can hold: about ((s + C)/C + 1)^2 columns of one window each.
+          // Each native of m queries the coarse cells its box, grown by the coarse reach C/2,
+          // touches: an interval of length s + C meets (s + C)/C + 1 cells of edge C on
+          // average, so about span^2 columns, and every native in span^3 cells is a candidate.
           const double span = (l.cell + lv[c].cell) / lv[c].cell + 1.0;
-          const double reach3 = std::pow(l.cell + lv[c].cell, 3.0);
-          cost += l.n * (span * span * kWindow + kTest * (lv[c].n / V) * reach3);
+          const double cells = span * span * span * std::pow(lv[c].cell, 3.0);
+          cost += l.n * (kQuery + span * span * kWindow + kQueryTest * (lv[c].n / V) * cells);
         }
         break;
       case Strategy::kBoxing:
@@ -172,11 +181,15 @@ void cost_model_plan(const SizeHistogram& h, double volume, Strategy strategy, L
   consider(Thresholds{});  // one level
   for (double r : {1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 16.0, 32.0, 64.0}) {
     Thresholds t;
+    // Every prefix too: the finest level may do best holding the bulk of the small sizes
+    // rather than splitting it (a split makes the bulk query one more level).
     for (double x = s_max / r; x > s_min && t.n < kMaxLevels - 1; x /= r) {
       const double e = snap(x);
-      if (t.n == 0 || e < t.back()) t.push(e);
+      if (t.n == 0 || e < t.back()) {
+        t.push(e);
+        consider(t);
+      }
     }
-    consider(t);
   }
   // Gaps: a threshold above every run of empty bins at least an octave long.
   Thresholds gaps;

@@ -21,14 +21,13 @@ struct SizeHistogram {
   int bins = 0;
   std::array<double, kHistMaxBins> count{};
   std::array<double, kHistMaxBins> s_max{};  // largest size seen in the bin
-  double zeros = 0.0;                         // boxes of zero size
+  double zeros = 0.0;                        // boxes of zero size
 
   [[nodiscard]] double lower_edge(int b) const;
 };
 
 // Fills the histogram of longest sides; s_min_pos and s_max bound the positive sizes.
-void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max,
-                     SizeHistogram& h);
+void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max, SizeHistogram& h);
 
 enum class Strategy { kRebin, kSingleInsert, kBoxing };
 
@@ -47,8 +46,9 @@ struct Thresholds {
 [[nodiscard]] double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds,
                                    double volume, Strategy strategy);
 
-// The cheapest of the candidate plans (geometric ratios 1.5 .. 64, a single level, thresholds in
-// the gaps of the size distribution), thresholds snapped to histogram bin edges.
+// The cheapest of the candidate plans (geometric ratios 1.5 .. 64 and their prefixes, a single
+// level, thresholds in the gaps of the size distribution), thresholds snapped to histogram bin
+// edges.
 void cost_model_plan(const SizeHistogram& h, double volume, Strategy strategy, LevelPlan& out);
 
 }  // namespace mgcd::detail

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "grid/candidate_batch.hpp"
 #include "grid/cell_grid.hpp"
 #include "grid/cell_lookup.hpp"
 #include "grid/grid_geometry.hpp"
@@ -38,108 +39,6 @@ inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, 
     }
   }
 }
-
-// First index >= c whose key is >= k, over keys padded as CellGrid::keys (n real ones). The
-// cursors of consecutive anchors move a step or two: the step is counted over the next keys
-// without a branch, four and then four more; a longer jump (a new row, the end of a face
-// segment) gallops, then halves without branches.
-inline std::size_t count_below(const std::uint64_t* K, std::uint64_t k) {
-  return std::size_t{K[0] < k} + std::size_t{K[1] < k} + std::size_t{K[2] < k} +
-         std::size_t{K[3] < k};
-}
-inline std::size_t advance_key(const std::uint64_t* K, std::size_t n, std::size_t c,
-                               std::uint64_t k) {
-  std::size_t step = count_below(K + c, k);
-  c += step;
-  if (step == 4) [[unlikely]] {
-    step = count_below(K + c, k);
-    c += step;
-    if (step == 4) {
-      std::size_t lo = c, gap = 8;  // K[lo - 1] < k
-      while (lo + gap < n && K[lo + gap] < k) {
-        lo += gap + 1;
-        gap <<= 1;
-      }
-      // The answer lies in [lo, lo + gap] (K[n] is kKeyEnd >= k): branch-free halving.
-      std::size_t len = std::min(gap, n - lo) + 1;
-      const std::uint64_t* base = K + lo;
-      while (len > 1) {
-        const std::size_t half = len / 2;
-        base += (base[half - 1] < k) ? half : 0;
-        len -= half;
-      }
-      c = static_cast<std::size_t>(base - K);
-    }
-  }
-  return c;
-}
-
-// Candidate pairs (anchor slot of A, slot of B) of interior anchors, gathered without a branch
-// per stencil window and tested in batches. Most windows hold zero or one slot, so a loop per
-// window, or per anchor, would mispredict on most of them; a batch loop runs hundreds of times.
-template <bool Periodic>
-struct CandidateBatch {
-  static constexpr unsigned kCap = 512;
-  // Room kept for one anchor's windows (each stores three entries unconditionally).
-  static constexpr unsigned kSlack = 32;
-  std::uint64_t at[kCap];  // anchor << 32 | candidate
-  unsigned n = 0;
-
-  // Before an anchor's windows: test the batch if it may not hold them.
-  void make_room(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out) {
-    if (n > kCap - kSlack) [[unlikely]]
-      test(A, B, period, out);
-  }
-  // Appends (a, b) for the slots b from c on whose key is <= khi (the keys from c on are >= the
-  // window's low key). At most ten calls per make_room().
-  void take(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out,
-            std::uint64_t a, const std::uint64_t* K, std::size_t c, std::uint64_t khi) {
-    unsigned m = n;
-    const unsigned t =
-        unsigned{K[c] <= khi} + unsigned{K[c + 1] <= khi} + unsigned{K[c + 2] <= khi};
-    const std::uint64_t e = (a << 32) | c;
-    std::uint64_t* p = at + m;
-    p[0] = e;
-    p[1] = e + 1;
-    p[2] = e + 2;
-    m += t;
-    if (t == 3) [[unlikely]] {
-      for (std::size_t b = c + 3; K[b] <= khi; ++b) {
-        if (m == kCap) {
-          n = m;
-          test(A, B, period, out);
-          m = 0;
-        }
-        at[m++] = (a << 32) | b;
-      }
-      if (m > kCap - kSlack) {  // keep the room of the anchor's other windows
-        n = m;
-        test(A, B, period, out);
-        m = 0;
-      }
-    }
-    n = m;
-  }
-  // Tests the gathered pairs (no cell shift: interior anchors) and empties the batch.
-  void test(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out) {
-    const unsigned m = n;
-    out.reserve_more(m);
-    out.candidates += m;
-    const Slot* sa = A.slot.data();
-    const Slot* sb = B.slot.data();
-    for (unsigned i = 0; i < m; ++i) {
-      const Slot& x = sa[at[i] >> 32];
-      const Slot& y = sb[at[i] & 0xffffffffu];
-      if constexpr (Periodic) {
-        const int sh[3] = {x.wrap[0] - y.wrap[0], x.wrap[1] - y.wrap[1], x.wrap[2] - y.wrap[2]};
-        out.put(overlap_shifted_flat(x.box, y.box, sh, period), x.id, y.id, sh);
-      } else {
-        out.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
-      }
-    }
-    n = 0;
-  }
-};
 
 // Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
 // fast path: fixed key offsets per stencil column, forward-only cursors over the packed keys,
@@ -342,26 +241,47 @@ inline void scan_slot_queries_open(const GridGeometry& gc, const CellGrid& C, do
 }
 
 // As scan_dense_queries, for an all-open grid: the reach is clipped to the grid, and each
-// column of it is one contiguous slot range of the dense table (two loads).
+// column of it is one contiguous slot range of the dense table (two loads). The reach of a
+// finer object spans at most two coarse cells per axis unless it straddles a face (a chance of
+// its side over the coarse cell): the 2 x 2 columns are gathered without branches (a column
+// outside the span is an empty range), the rest on a rarely taken path.
 inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, double reach,
                                     const CellGrid& F, std::size_t q0, std::size_t q1,
                                     WorkerPairs& out) {
   const std::uint32_t* start = C.dense_start.data();
   const double period[3] = {0.0, 0.0, 0.0};
-  static constexpr int kNoShift[3] = {0, 0, 0};
   const std::int64_t ny = gc.ax[1].n, nz = gc.ax[2].n;
   const OpenReach r(gc, reach);
+  CandidateBatch<false> cand;
   for (std::size_t q = q0; q < q1; ++q) {
     std::int64_t lo[3], hi[3];
     if (!r.span(F.slot[q].box, lo, hi)) continue;
-    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-        const std::uint64_t base = static_cast<std::uint64_t>((x * ny + y) * nz);
-        const std::uint32_t b1 = start[base + static_cast<std::uint64_t>(hi[2]) + 1];
-        for (std::uint32_t b = start[base + static_cast<std::uint64_t>(lo[2])]; b < b1; ++b)
-          test_slot_pair<false>(F, q, C, b, kNoShift, period, out);
-      }
+    cand.make_room(F, C, period, out);
+    const auto z0 = static_cast<std::uint64_t>(lo[2]);
+    const auto z1 = static_cast<std::uint64_t>(hi[2]) + 1;
+    auto column = [&](std::int64_t x, std::int64_t y, bool valid) {
+      // Clamped into the span, so the table index is valid even for an empty column.
+      x = std::min(x, hi[0]);
+      y = std::min(y, hi[1]);
+      const auto base = static_cast<std::uint64_t>((x * ny + y) * nz);
+      const std::uint32_t b0 = start[base + z0], b1 = start[base + z1];
+      cand.take_range(F, C, period, out, q, b0, valid ? b1 - b0 : 0u);
+    };
+    const bool x2 = lo[0] + 1 <= hi[0], y2 = lo[1] + 1 <= hi[1];
+    column(lo[0], lo[1], true);
+    column(lo[0], lo[1] + 1, y2);
+    column(lo[0] + 1, lo[1], x2);
+    column(lo[0] + 1, lo[1] + 1, x2 && y2);
+    if (hi[0] > lo[0] + 1 || hi[1] > lo[1] + 1) [[unlikely]] {
+      for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+          if (x > lo[0] + 1 || y > lo[1] + 1) {
+            cand.make_room(F, C, period, out);
+            column(x, y, true);
+          }
+    }
   }
+  cand.test(F, C, period, out);
 }
 
 // As scan_slot_queries, against a coarse grid with a dense cell table: every cell of the
