@@ -22,13 +22,14 @@ error (nothing is overwritten): use another folder, or --redo NAME. After runnin
 FOLDER/results.csv (one row per point) and the sweep's plot FOLDER/<plot>.png.
 
 Exit codes: 0 every point done; 1 some point failed or is unfinished; 2 bad sweep file or
-command line.
+command line, or another mgcd-sweep is running the same folder.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import fcntl
 import json
 import math
 import os
@@ -255,6 +256,13 @@ def last_line(path: Path) -> str:
 
 def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
               retry_failed: bool) -> int:
+    sweep["folder"].mkdir(parents=True, exist_ok=True)
+    lock = open(sweep["folder"] / ".mgcd-sweep.lock", "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        raise SweepError(f"another mgcd-sweep is running the points in '{sweep['folder']}'; "
+                         f"wait for it, or stop it (Ctrl-C) first")
     jobs = prepare(sweep, redo)
     todo = []
     for p, scen, run_dir in jobs:

@@ -101,7 +101,7 @@ class SweepTest(unittest.TestCase):
         self.assertEqual((self.dir / "out" / "mu0" / "summary.json").stat().st_mtime_ns, mtime)
 
     def test_interrupted_sweep_resumes_to_the_uninterrupted_state(self):
-        long_run = TINY.replace("total_steps = 6000", "total_steps = 40000").replace(
+        long_run = TINY.replace("total_steps = 6000", "total_steps = 200000").replace(
             "checkpoint_interval = 2000", "checkpoint_interval = 1000")
         (self.dir / "base.toml").write_text(long_run)
         s = self.write_sweep('[[points]]\nname = "a"\nset = { seed = 7 }\n')
@@ -113,6 +113,9 @@ class SweepTest(unittest.TestCase):
         while not ck.exists() and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.02)
         self.assertTrue(ck.exists(), "no checkpoint appeared")
+        # A second runner on the same folder is refused while the first runs.
+        second = self.sweep("run", str(s), "--pack", PACK, check_rc=2)
+        self.assertIn("another mgcd-sweep is running the points in 'out'", second.stderr)
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=120)
         self.assertEqual(proc.returncode, 1, out)
