@@ -36,7 +36,7 @@ struct Multigrid::Impl {
   DetectorOptions options;
   MultigridBinning binning;
   detail::LevelAssignment levels;
-  std::vector<LevelWork> work;  // one per level (only work[0] in sequential rebin mode)
+  std::vector<LevelWork> work;          // one per level (only work[0] in sequential rebin mode)
   std::vector<LevelStats> level_stats;  // one per level, each written by its own level's task
   std::vector<int> active;              // levels with natives, coarse to fine
   std::vector<std::size_t> level_pairs;
@@ -63,8 +63,7 @@ struct Multigrid::Impl {
     const std::uint32_t* order = levels.order();
     const bool hashed = options.storage == CellStorage::kHash;
     w.native.build(w.geometry, boxes, order + levels.begin(m), info.count, hashed);
-    w.finer.build(w.geometry, boxes, order + levels.end(m), levels.total() - levels.end(m),
-                  hashed);
+    w.finer.build(w.geometry, boxes, order + levels.end(m), levels.total() - levels.end(m), hashed);
     if (hashed) {
       w.native_hash.build(w.native.cell_key);
       w.finer_hash.build(w.finer.cell_key);
@@ -110,12 +109,12 @@ std::string_view Multigrid::name() const noexcept {
 Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, PairList& out) {
   detail::CallTimer timer;
   out.clear();
-  if (Status st = validate_input(boxes, domain); !st.ok()) return st;
   Impl& im = *impl_;
   const auto strategy = im.binning == MultigridBinning::kRebin ? detail::Strategy::kRebin
-                                                                 : detail::Strategy::kSingleInsert;
-  if (std::string err = im.levels.assign(boxes, domain, im.options.plan, strategy); !err.empty())
-    return Status::Error(StatusCode::kInvalidOptions, err);
+                                                               : detail::Strategy::kSingleInsert;
+  // The boxes are checked in the level assignment's pass (validate_input's errors).
+  if (Status st = im.levels.assign_checked(boxes, domain, im.options.plan, strategy); !st.ok())
+    return st;
   reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();
   im.sink.clear();
@@ -127,7 +126,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
 
   const bool all_alive =
       im.binning == MultigridBinning::kSingleInsert || im.options.concurrent_levels;
-  im.work.resize(std::max<std::size_t>(im.work.size(), all_alive ? static_cast<std::size_t>(M) : 1));
+  im.work.resize(
+      std::max<std::size_t>(im.work.size(), all_alive ? static_cast<std::size_t>(M) : 1));
   for (LevelWork& w : im.work) w.seconds_bin = w.seconds_scan = 0.0;
   im.level_stats.assign(static_cast<std::size_t>(M), LevelStats{});
   auto work_of = [&](int m) -> LevelWork& {
@@ -153,8 +153,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
       detail::scan_self(wf.geometry, wf.native, hashed ? &wf.native_hash : nullptr, im.sink);
       for (std::size_t c = 0; c < f; ++c) {
         LevelWork& wc = work_of(active[c]);
-        detail::scan_coarse(wc.geometry, wc.native, hashed ? &wc.native_hash : nullptr,
-                            wf.native, im.sink);
+        detail::scan_coarse(wc.geometry, wc.native, hashed ? &wc.native_hash : nullptr, wf.native,
+                            im.sink);
       }
       wf.seconds_scan += t.lap();
     }

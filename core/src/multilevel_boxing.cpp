@@ -1,9 +1,9 @@
 #include "mgcd/core/multilevel_boxing.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "grid/call_timer.hpp"
 #include "grid/cell_grid.hpp"
@@ -53,7 +53,7 @@ struct MultilevelBoxing::Impl {
   detail::CellGrid fine;
   std::vector<std::uint64_t> counts;
   std::vector<Entry> entries, entries_tmp;
-  std::vector<std::uint64_t> entry_key;    // CSR over the registered cells
+  std::vector<std::uint64_t> entry_key;  // CSR over the registered cells
   std::vector<std::uint32_t> entry_start;
   RadixScratch radix;
   detail::PairSink sink;
@@ -109,7 +109,8 @@ struct MultilevelBoxing::Impl {
         }
       }
     });
-    radix_sort(entries, entries_tmp, g.key_bits, [](const Entry& en) { return en.key; }, radix);
+    radix_sort(
+        entries, entries_tmp, g.key_bits, [](const Entry& en) { return en.key; }, radix);
     entry_key.clear();
     entry_start.clear();
     for (std::size_t s = 0; s < entries.size(); ++s) {
@@ -163,15 +164,15 @@ MultilevelBoxing::MultilevelBoxing(const DetectorOptions& options)
 }
 MultilevelBoxing::~MultilevelBoxing() = default;
 
-Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domain,
-                                PairList& out) {
+Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domain, PairList& out) {
   detail::CallTimer timer;
   out.clear();
-  if (Status st = validate_input(boxes, domain); !st.ok()) return st;
   Impl& im = *impl_;
-  if (std::string err = im.levels.assign(boxes, domain, im.options.plan, detail::Strategy::kBoxing);
-      !err.empty())
-    return Status::Error(StatusCode::kInvalidOptions, err);
+  // The boxes are checked in the level assignment's pass (validate_input's errors).
+  if (Status st =
+          im.levels.assign_checked(boxes, domain, im.options.plan, detail::Strategy::kBoxing);
+      !st.ok())
+    return st;
   reset_stats(boxes.size());
   stats_.seconds.validate = timer.lap();
   im.sink.clear();

@@ -27,12 +27,15 @@ SingleGrid::~SingleGrid() = default;
 Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, PairList& out) {
   detail::CallTimer timer;
   out.clear();
-  if (Status st = validate_input(boxes, domain); !st.ok()) return st;
-  reset_stats(boxes.size());
   Impl& im = *impl_;
+  // The boxes are checked in the level assignment's pass (validate_input's errors).
+  if (Status st = im.levels.assign_checked(boxes, domain, {}, detail::Strategy::kRebin,
+                                           /*single_level=*/true);
+      !st.ok())
+    return st;
+  reset_stats(boxes.size());
   im.sink.clear();
   if (!boxes.empty()) {
-    (void)im.levels.assign(boxes, domain, {}, detail::Strategy::kRebin, /*single_level=*/true);
     const detail::LevelInfo& info = im.levels.info(0);
     stats_.seconds.validate = timer.lap();
     Vec3 extent;

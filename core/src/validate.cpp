@@ -1,12 +1,13 @@
 #include "mgcd/core/validate.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 
-#include <fmt/format.h>
-
+#include "input_check.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd {
@@ -31,25 +32,11 @@ const char* box_problem(const Aabb& b, const Domain& d, int& axis) {
   return nullptr;
 }
 
-// The same verdict as box_problem() == nullptr, fast: comparisons only (NaN fails them all).
-inline bool box_ok(const Aabb& b, const Domain& d, const double* half_period) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  bool ok = true;
-  for (int k = 0; k < 3; ++k) ok &= b.lo[k] > -kInf && b.hi[k] < kInf && b.lo[k] <= b.hi[k];
-  if (ok && d.any_periodic()) {
-    for (int k = 0; k < 3; ++k) {
-      if (!d.periodic[k]) continue;
-      if (!(b.hi[k] - b.lo[k] < half_period[k])) return false;
-      const double w = std::floor((center(b, k) - d.lo[k]) / d.period(k));
-      if (std::fabs(w) > kMaxWrap) return false;
-    }
-  }
-  return ok;
-}
-
 }  // namespace
 
-Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
+namespace detail {
+
+Status validate_domain(std::span<const Aabb> boxes, const Domain& d) {
   for (int k = 0; k < 3; ++k) {
     if (!d.periodic[k]) continue;
     if (!std::isfinite(d.lo[k]) || !std::isfinite(d.hi[k]) || !(d.hi[k] > d.lo[k]))
@@ -62,20 +49,14 @@ Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
     return Status::Error(StatusCode::kTooManyBoxes,
                          fmt::format("{} boxes: at most {} are supported (32-bit pair indices)",
                                      boxes.size(), std::numeric_limits<std::uint32_t>::max() - 1));
-  const double half[3] = {0.5 * d.period(0), 0.5 * d.period(1), 0.5 * d.period(2)};
-  const std::size_t bad = par::reduce(
-      std::size_t{0}, boxes.size(), 4096, kNone,
-      [&](std::size_t b, std::size_t e, std::size_t acc) {
-        if (acc != kNone) return acc;
-        for (std::size_t i = b; i < e; ++i)
-          if (!box_ok(boxes[i], d, half)) return i;
-        return acc;
-      },
-      [](std::size_t a, std::size_t b) { return a < b ? a : b; });
-  if (bad == kNone) return Status::Ok();
+  return Status::Ok();
+}
+
+Status describe_bad_box(std::span<const Aabb> boxes, const Domain& d, std::size_t bad) {
   int axis = 0;
   const Aabb& b = boxes[bad];
-  const std::string what = box_problem(b, d, axis);
+  const char* problem = box_problem(b, d, axis);
+  const std::string what = problem != nullptr ? problem : "invalid box";
   StatusCode code = StatusCode::kInvalidBox;
   if (what == "not shorter than half the period") code = StatusCode::kBoxTooLarge;
   if (what == "centre too many periods outside the domain") code = StatusCode::kShiftOverflow;
@@ -87,6 +68,24 @@ Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
   if (code == StatusCode::kShiftOverflow)
     msg += fmt::format("; wrap positions into the domain (at most {} periods away)", kMaxWrap);
   return Status::Error(code, std::move(msg), bad);
+}
+
+}  // namespace detail
+
+Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
+  if (Status st = detail::validate_domain(boxes, d); !st.ok()) return st;
+  const detail::BoxCheck check(d);
+  const std::size_t bad = par::reduce(
+      std::size_t{0}, boxes.size(), 4096, kNone,
+      [&](std::size_t b, std::size_t e, std::size_t acc) {
+        if (acc != kNone) return acc;
+        for (std::size_t i = b; i < e; ++i)
+          if (!check(boxes[i])) return i;
+        return acc;
+      },
+      [](std::size_t a, std::size_t b) { return a < b ? a : b; });
+  if (bad == kNone) return Status::Ok();
+  return detail::describe_bad_box(boxes, d, bad);
 }
 
 }  // namespace mgcd

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "input_check.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -14,9 +15,12 @@ namespace {
 constexpr std::size_t kGrain = 16384;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+constexpr std::size_t kNoBad = std::numeric_limits<std::size_t>::max();
+
 struct SizeRange {
   double s_min_pos = kInf, s_max = 0.0;
   Vec3 cmin{kInf, kInf, kInf}, cmax{-kInf, -kInf, -kInf};
+  std::size_t bad = kNoBad;  // lowest invalid box (checked only when asked)
 };
 
 struct PerLevel {
@@ -35,14 +39,31 @@ struct PerLevel {
 std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& domain,
                                     const LevelPlanOptions& options, Strategy strategy,
                                     bool single_level) {
-  if (!single_level) {
-    if (std::string err = check_level_plan_options(options); !err.empty()) return err;
-  }
+  return run(boxes, domain, options, strategy, single_level, nullptr);
+}
+
+Status LevelAssignment::assign_checked(std::span<const Aabb> boxes, const Domain& domain,
+                                       const LevelPlanOptions& options, Strategy strategy,
+                                       bool single_level) {
+  if (Status st = validate_domain(boxes, domain); !st.ok()) return st;
+  std::size_t bad = kNoBad;
+  const std::string err = run(boxes, domain, options, strategy, single_level, &bad);
+  if (bad != kNoBad) return describe_bad_box(boxes, domain, bad);
+  if (!err.empty()) return Status::Error(StatusCode::kInvalidOptions, err);
+  return Status::Ok();
+}
+
+std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& domain,
+                                 const LevelPlanOptions& options, Strategy strategy,
+                                 bool single_level, std::size_t* first_bad) {
   const std::size_t n = boxes.size();
+  const BoxCheck check(domain);
+  const bool checked = first_bad != nullptr;
   const SizeRange range = par::reduce(
       std::size_t{0}, n, kGrain, SizeRange{},
       [&](std::size_t b, std::size_t e, SizeRange r) {
         for (std::size_t i = b; i < e; ++i) {
+          if (checked && !check(boxes[i]) && i < r.bad) r.bad = i;
           const double s = longest_side(boxes[i]);
           if (s > 0.0 && s < r.s_min_pos) r.s_min_pos = s;
           if (s > r.s_max) r.s_max = s;
@@ -55,6 +76,7 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& d
         return r;
       },
       [](SizeRange a, const SizeRange& b) {
+        a.bad = std::min(a.bad, b.bad);
         a.s_min_pos = std::min(a.s_min_pos, b.s_min_pos);
         a.s_max = std::max(a.s_max, b.s_max);
         for (int k = 0; k < 3; ++k) {
@@ -63,6 +85,13 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& d
         }
         return a;
       });
+  if (range.bad != kNoBad) {  // the range is meaningless; the caller reports the box
+    *first_bad = range.bad;
+    return {};
+  }
+  if (!single_level) {
+    if (std::string err = check_level_plan_options(options); !err.empty()) return err;
+  }
   // Every coordinate lies within half the largest side of the centre range.
   max_abs_ = 0.0;
   for (int k = 0; k < 3; ++k)
@@ -141,11 +170,13 @@ std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& d
     for (std::size_t i = b; i < e; ++i) order_[i] = static_cast<std::uint32_t>(i);
   });
   if (M > 1)
-    radix_sort(order_, order_tmp_, bits_for(static_cast<std::uint64_t>(M)),
-               [this](std::uint32_t i) { return std::uint64_t{level_[i]}; }, radix_);
+    radix_sort(
+        order_, order_tmp_, bits_for(static_cast<std::uint64_t>(M)),
+        [this](std::uint32_t i) { return std::uint64_t{level_[i]}; }, radix_);
   begin_.assign(static_cast<std::size_t>(M) + 1, 0);
   for (int m = 0; m < M; ++m)
-    begin_[static_cast<std::size_t>(m) + 1] = begin_[static_cast<std::size_t>(m)] + info_[static_cast<std::size_t>(m)].count;
+    begin_[static_cast<std::size_t>(m) + 1] =
+        begin_[static_cast<std::size_t>(m)] + info_[static_cast<std::size_t>(m)].count;
 
   suffix_min_.assign(static_cast<std::size_t>(M), Vec3{kInf, kInf, kInf});
   suffix_max_.assign(static_cast<std::size_t>(M), Vec3{-kInf, -kInf, -kInf});

@@ -7,17 +7,18 @@
 #include <span>
 #include <vector>
 
-#include "mgcd/core/detector.hpp"
-#include "mgcd/core/level_plan.hpp"
 #include "grid/cost_model.hpp"
+#include "mgcd/core/detector.hpp"
 #include "mgcd/core/domain.hpp"
+#include "mgcd/core/level_plan.hpp"
 #include "mgcd/core/radix_sort.hpp"
+#include "mgcd/core/status.hpp"
 
 namespace mgcd::detail {
 
 struct LevelInfo {
   std::size_t count = 0;
-  double s_max = 0.0;  // longest side among the natives
+  double s_max = 0.0;                 // longest side among the natives
   Vec3 cmin{0, 0, 0}, cmax{0, 0, 0};  // centre range of the natives
 };
 
@@ -26,8 +27,12 @@ class LevelAssignment {
   // Plans the levels for `boxes` and assigns them (all to one level when single_level).
   // Returns an error message if the options are bad, else an empty string.
   std::string assign(std::span<const Aabb> boxes, const Domain& domain,
-                     const LevelPlanOptions& options, Strategy strategy,
-                     bool single_level = false);
+                     const LevelPlanOptions& options, Strategy strategy, bool single_level = false);
+  // validate_input() and assign() in one pass over the boxes: the same errors (a bad domain,
+  // then the lowest bad box, then bad options), as a Status.
+  Status assign_checked(std::span<const Aabb> boxes, const Domain& domain,
+                        const LevelPlanOptions& options, Strategy strategy,
+                        bool single_level = false);
 
   [[nodiscard]] int levels() const noexcept { return static_cast<int>(info_.size()); }
   [[nodiscard]] const LevelInfo& info(int m) const { return info_[static_cast<std::size_t>(m)]; }
@@ -48,6 +53,10 @@ class LevelAssignment {
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
+  std::string run(std::span<const Aabb> boxes, const Domain& domain,
+                  const LevelPlanOptions& options, Strategy strategy, bool single_level,
+                  std::size_t* first_bad);
+
   LevelPlan plan_;
   SizeHistogram histogram_;
   std::vector<LevelInfo> info_;
