@@ -101,7 +101,14 @@ struct CandidateBatch {
     unsigned m = n;
     const std::uint64_t e = (a << 32) | b0;
     std::uint64_t* p = at + m;
-    for (unsigned k = 0; k < 8; ++k) p[k] = e + k;
+    p[0] = e;
+    p[1] = e + 1;
+    p[2] = e + 2;
+    p[3] = e + 3;
+    p[4] = e + 4;
+    p[5] = e + 5;
+    p[6] = e + 6;
+    p[7] = e + 7;
     m += std::min(count, 8u);
     if (count > 8) [[unlikely]] {
       for (std::uint32_t k = 8; k < count; ++k) {

@@ -251,6 +251,7 @@ inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, d
   const std::uint32_t* start = C.dense_start.data();
   const double period[3] = {0.0, 0.0, 0.0};
   const std::int64_t ny = gc.ax[1].n, nz = gc.ax[2].n;
+  const auto sy = static_cast<std::uint64_t>(nz), sx = static_cast<std::uint64_t>(ny * nz);
   const OpenReach r(gc, reach);
   CandidateBatch<false> cand;
   for (std::size_t q = q0; q < q1; ++q) {
@@ -259,25 +260,25 @@ inline void scan_dense_queries_open(const GridGeometry& gc, const CellGrid& C, d
     cand.make_room(F, C, period, out);
     const auto z0 = static_cast<std::uint64_t>(lo[2]);
     const auto z1 = static_cast<std::uint64_t>(hi[2]) + 1;
-    auto column = [&](std::int64_t x, std::int64_t y, bool valid) {
-      // Clamped into the span, so the table index is valid even for an empty column.
-      x = std::min(x, hi[0]);
-      y = std::min(y, hi[1]);
-      const auto base = static_cast<std::uint64_t>((x * ny + y) * nz);
+    auto column = [&](std::uint64_t base, bool valid) {
       const std::uint32_t b0 = start[base + z0], b1 = start[base + z1];
       cand.take_range(F, C, period, out, q, b0, valid ? b1 - b0 : 0u);
     };
+    // A column outside the span is read at the span's first one (a valid index), as empty.
     const bool x2 = lo[0] + 1 <= hi[0], y2 = lo[1] + 1 <= hi[1];
-    column(lo[0], lo[1], true);
-    column(lo[0], lo[1] + 1, y2);
-    column(lo[0] + 1, lo[1], x2);
-    column(lo[0] + 1, lo[1] + 1, x2 && y2);
+    const auto b00 = static_cast<std::uint64_t>((lo[0] * ny + lo[1]) * nz);
+    const std::uint64_t b01 = b00 + (y2 ? sy : 0), b10 = b00 + (x2 ? sx : 0);
+    const std::uint64_t b11 = b10 + (y2 ? sy : 0);
+    column(b00, true);
+    column(b01, y2);
+    column(b10, x2);
+    column(b11, x2 && y2);
     if (hi[0] > lo[0] + 1 || hi[1] > lo[1] + 1) [[unlikely]] {
       for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
         for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
           if (x > lo[0] + 1 || y > lo[1] + 1) {
             cand.make_room(F, C, period, out);
-            column(x, y, true);
+            column(static_cast<std::uint64_t>((x * ny + y) * nz), true);
           }
     }
   }
