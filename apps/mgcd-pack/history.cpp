@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string_view>
 
-#include "mgcd/dem/measures.hpp"
+#include "bed_density.hpp"
 #include "mgcd/io/atomic_file.hpp"
 
 namespace mgcd::apps {
@@ -14,7 +14,8 @@ namespace {
 
 constexpr std::string_view kHeader =
     "step,time,stage,kinetic_energy,kinetic_translational,kinetic_rotational,contacts,"
-    "wall_contacts,max_overlap,max_overlap_ratio,packing_density,top,neighbor_builds";
+    "wall_contacts,max_overlap,max_overlap_ratio,packing_density,top,neighbor_builds,highest_top,"
+    "airborne";
 
 }  // namespace
 
@@ -37,14 +38,14 @@ void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
   const std::uint64_t step = sim.step_count();
   if (step == last_step_) return;
   const dem::StepStats& st = sim.last_step();
-  const dem::PackingDensity pd = dem::packing_density(sim.particles(), sim.box(),
-                                                      sc.measure.below_top);
+  const BedDensity bd = bed_density(sim, sc.measure.below_top);
   rows_.push_back(fmt::format(
-      "{},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6f},{:.9g},{}", step, sim.time(),
+      "{},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6f},{:.9g},{},{:.9g},{}", step,
+      sim.time(),
       sim.stage() == dem::Stage::kGrowing ? "growing" : "settling",
       st.kinetic_translational + st.kinetic_rotational, st.kinetic_translational,
       st.kinetic_rotational, st.contacts, st.wall_contacts, st.max_overlap, st.max_overlap_ratio,
-      pd.density, pd.top, sim.rebuilds()));
+      bd.bed.density, bd.bed.top, sim.rebuilds(), bd.highest_top, bd.airborne));
   last_step_ = step;
   write();
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mgcd/dem/measures.hpp"
+#include "bed_density.hpp"
 #include "mgcd/io/atomic_file.hpp"
 
 namespace mgcd::apps {
@@ -27,7 +28,8 @@ double profile_bin(const dem::Simulation& sim, const io::Scenario& sc) {
 std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, const RunRecord& run) {
   const dem::ParticleStore& p = sim.particles();
   const dem::StepStats& st = sim.last_step();
-  const dem::PackingDensity pd = dem::packing_density(p, sim.box(), sc.measure.below_top);
+  const BedDensity bd = bed_density(sim, sc.measure.below_top);
+  const dem::PackingDensity& pd = bd.bed;
 
   json profile = {{"dz", nullptr}, {"z_lo", json::array()}, {"phi", json::array()}};
   const double dz = profile_bin(sim, sc);
@@ -76,7 +78,9 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
        {{"value", number(pd.density)},
         {"top", number(pd.top)},
         {"plane", number(pd.plane)},
-        {"below_top", sc.measure.below_top}}},
+        {"below_top", sc.measure.below_top},
+        {"highest_top", number(bd.highest_top)},
+        {"airborne", bd.airborne}}},
       {"profile", profile},
       {"kinetic_energy", number(st.kinetic_translational + st.kinetic_rotational)},
       {"kinetic_energy_translational", number(st.kinetic_translational)},

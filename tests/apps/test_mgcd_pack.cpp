@@ -2,6 +2,8 @@
 // checkpoint, levels), the thread rule, a blow-up (exit 3), --tune-threads.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "mgcd/io/checkpoint.hpp"
@@ -80,11 +82,11 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
   // history.csv: a row every 1,000 steps (the default), the last one the summary's state.
   const auto rows = mgcd::test::read_csv_rows(out / "history.csv");
   ASSERT_EQ(rows.size(), 7u);  // header + steps 1000 .. 6000
-  EXPECT_EQ(rows[0].size(), 13u);
+  EXPECT_EQ(rows[0].size(), 15u);
   EXPECT_EQ(rows[0][0], "step");
   EXPECT_EQ(rows[0][10], "packing_density");
   for (std::size_t k = 1; k < rows.size(); ++k) {
-    ASSERT_EQ(rows[k].size(), 13u) << k;
+    ASSERT_EQ(rows[k].size(), 15u) << k;
     EXPECT_EQ(std::stoull(rows[k][0]), 1000 * k);
     EXPECT_EQ(rows[k][2], k < 4 ? "growing" : "settling") << k;  // grown at 4,000
   }
@@ -96,6 +98,33 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
   ASSERT_FALSE(levels["levels"].empty());
   // The plan of the full-size spheres (diameter 0.1 m), not of the growing stage's first build.
   for (const auto& level : levels["levels"]) EXPECT_GE(level["cell_size"].get<double>(), 0.1);
+}
+
+// Eq. 17's plane hangs under the bed's top: a sphere in flight high above does not move it.
+TEST(MgcdPack, AnAirborneSphereDoesNotMoveTheMeasuringPlane) {
+  ScratchDir dir;
+  std::string csv = "x,y,z,r,vx,vy,vz\n";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)  // nine spheres resting on the floor (0.1 mm overlap)
+      csv += fmt::format("{},{},0.0499,0.05,0,0,0\n", 0.1 + 0.2 * i, 0.1 + 0.2 * j);
+  csv += "0.3,0.3,0.8,0.05,0,0,0\n";  // and one in the air
+  mgcd::test::write_file(dir / "bed.csv", csv);
+  mgcd::test::write_file(dir / "bed.toml",
+                         "[box]\nlx = 0.6\nly = 0.6\nheight = 1.0\n[initial]\nfile = \"bed.csv\"\n"
+                         "[run]\ngrowing_steps = 0\ntotal_steps = 10\n[measure]\nbelow_top = 0.05\n"
+                         "[output]\nframe_interval = 0\nprogress_interval = 0\n");
+  const auto r = mgcd::test::run_program(
+      kPack, {(dir / "bed.toml").string(), "--out", (dir / "run").string()}, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json pd = mgcd::test::read_json(dir / "run" / "summary.json")["packing_density"];
+  EXPECT_EQ(pd["airborne"], 1);
+  EXPECT_NEAR(pd["highest_top"].get<double>(), 0.85, 1e-3);
+  EXPECT_NEAR(pd["top"].get<double>(), 0.0999, 1e-4);
+  EXPECT_NEAR(pd["plane"].get<double>(), 0.0499, 1e-4);
+  // Nine (nearly) half spheres in 0.6 x 0.6 x 0.0499 m: 0.131. (Under the flier's top the
+  // plane would be at 0.8 m and the density ~0.017.)
+  EXPECT_NEAR(pd["value"].get<double>(), 9 * 0.5 * (4.0 / 3.0) * M_PI * 0.05 * 0.05 * 0.05 /
+                                             (0.36 * 0.0499), 0.005);
 }
 
 TEST(MgcdPack, ThreadRule) {

@@ -1,0 +1,30 @@
+#include "bed_density.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+namespace mgcd::apps {
+
+BedDensity bed_density(const dem::Simulation& sim, double below_top) {
+  const dem::ParticleStore& p = sim.particles();
+  const std::vector<std::uint32_t> contacts = sim.coordination();  // wall contacts included
+  double highest = -std::numeric_limits<double>::infinity();
+  double bed_top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double top = p.position[i].z() + p.radius[i];
+    highest = std::max(highest, top);
+    if (contacts[i] > 0) bed_top = std::max(bed_top, top);
+  }
+  BedDensity out;
+  out.highest_top = p.size() > 0 ? highest : 0.0;
+  if (bed_top == -std::numeric_limits<double>::infinity()) bed_top = out.highest_top;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (contacts[i] == 0 && p.position[i].z() + p.radius[i] > bed_top) ++out.airborne;
+  out.bed.top = bed_top;
+  out.bed.plane = bed_top - below_top;
+  out.bed.density = out.bed.plane > 0.0 ? dem::slab_density(p, sim.box(), 0.0, out.bed.plane) : 0.0;
+  return out;
+}
+
+}  // namespace mgcd::apps
