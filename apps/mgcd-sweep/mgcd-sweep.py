@@ -371,7 +371,9 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
         if s is not None:
             pd = s.get("packing_density") or {}
             row.update({
-                "phi": pd.get("value"), "top": pd.get("top"), "end": s.get("end"),
+                "phi": pd.get("value"), "top": pd.get("top"),
+                "airborne": pd.get("airborne"), "highest_top": pd.get("highest_top"),
+                "end": s.get("end"),
                 "steps": s.get("steps"), "particles": s.get("particles"),
                 "threads": s.get("threads"), "wall_seconds": s.get("wall_seconds"),
                 "kinetic_energy": s.get("kinetic_energy"),
@@ -393,7 +395,8 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
         rows.append(row)
     if rows and write:
         sweep["folder"].mkdir(parents=True, exist_ok=True)
-        keys = list(dict.fromkeys(k for r in rows for k in r))
+        # The columns of the fullest row first (a point not run yet has no summary columns).
+        keys = list(dict.fromkeys(k for r in sorted(rows, key=len, reverse=True) for k in r))
         tmp = sweep["folder"] / "results.csv.tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=keys)
