@@ -26,8 +26,9 @@ struct PairForces {
 };
 
 /// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs and fills the
-/// dashpot coefficients and the pairs' smaller target radii. (Every listed pair's force is written by every force stage: skipping
-/// the zeros of pairs that stay apart was measured slower in a dense bed, no faster in a gas.)
+/// dashpot coefficients and the pairs' smaller target radii. (Every listed pair's force is written
+/// by every force stage: skipping the zeros of pairs that stay apart was measured slower in a dense
+/// bed, no faster in a gas.)
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
 
@@ -67,13 +68,15 @@ struct ContactTally {
 
 /// Forces stage: every listed pair, in parallel; updates the pairs' tangential history.
 /// grow_rate (1/s): dR/dt = grow_rate * R_target (1 / (growing_steps dt) while growing, else 0).
+/// `sparse`: few pairs touch (a gas), so the touching test branches (predictable then) instead
+/// of running branch free; the results are bitwise the same either way.
 ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_rate,
-                                 const ParticleStore& p,
-                                 const PackingBox& box, NeighborState& nb, PairForces& out);
+                                 const ParticleStore& p, const PackingBox& box, NeighborState& nb,
+                                 bool sparse, PairForces& out);
 
 /// The bottom wall's per-particle contact data (derived, except the history in the state).
 struct WallContacts {
-  std::vector<double> normal_force;   ///< Applied at the last evaluation (N); 0 when apart.
+  std::vector<double> normal_force;  ///< Applied at the last evaluation (N); 0 when apart.
   /// 1 when the particle touched the wall at the last evaluation: only then has a contact that
   /// opened anything to clear (most particles never touch the wall).
   std::vector<std::uint8_t> touching;
@@ -90,9 +93,8 @@ struct GatherTally {
 /// contact (own history per particle), then gravity (m g, along -z); then, when `kick`, the
 /// closing half kick of the step (close_kick), so the particle is touched once. Without it
 /// (priming a run) only p.force and p.torque are written.
-GatherTally gather_and_kick(const ContactLaw& law, double mu_wall, double grow_rate,
-                            double gravity, bool kick, double dt, double max_speed,
-                            const Incidence& inc,
+GatherTally gather_and_kick(const ContactLaw& law, double mu_wall, double grow_rate, double gravity,
+                            bool kick, double dt, double max_speed, const Incidence& inc,
                             const PairForces& pf, ParticleStore& p,
                             std::vector<Vec3d>& wall_history, WallContacts& wall);
 

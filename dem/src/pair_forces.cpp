@@ -43,6 +43,36 @@ struct Inputs {
 /// a dense bed about every other listed pair touches: a branch on it would be mispredicted that
 /// often). Every pair's force is zeroed (pass 2 writes those that touch); pairs apart lose their
 /// history (the contact has opened). Returns the number of touching pairs.
+/// Pass 1 where few pairs touch (a gas): one pair at a time with a branch on the touching test,
+/// which is then predictable; only the pairs apart are zeroed. Same results as below.
+std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
+  const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
+  std::size_t nt = 0;
+  for (std::size_t q = b0; q < b1; ++q) {
+    const Pair pr = in.pairs[q];
+    V3 d = load(in.x, pr.i) - load(in.x, pr.j);
+    d.x -= static_cast<double>(pr.shift[0]) * in.lx;  // shift 0 subtracts +0.0: no change
+    d.y -= static_cast<double>(pr.shift[1]) * in.ly;
+    const double d2 = dot(d, d), sum = in.rad[pr.i] + in.rad[pr.j];
+    if (d2 < sum * sum) {
+      const std::size_t s = q - b0;
+      t.dx[s] = d.x;
+      t.dy[s] = d.y;
+      t.dz[s] = d.z;
+      t.d2[s] = d2;
+      t.sum[s] = sum;
+      t.touching[nt++] = static_cast<std::uint32_t>(s);
+    } else {
+      const V3 zero{0.0, 0.0, 0.0};
+      store(in.hist, q, zero);
+      store(in.force, q, zero);
+      store(in.ncf, q, zero);
+    }
+  }
+  if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
+  return nt;
+}
+
 std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
   const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0, s = 0;
@@ -180,14 +210,16 @@ template <bool kDashpot, bool kFriction>
 
 template <bool kDashpot, bool kFriction>
 ContactTally run_pairs(const ContactLaw& c, double mu, double grow_rate, const Inputs& inputs,
-                       std::size_t np) {
+                       std::size_t np, bool sparse) {
   return par::reduce(
       std::size_t{0}, np, kPairGrain, ContactTally{},
       [&](std::size_t b, std::size_t e, ContactTally acc) {
         Block t;
         const Inputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
         for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
-          const std::size_t nt = select_touching(in, b0, std::min(e, b0 + kBlock), t);
+          const std::size_t b1 = std::min(e, b0 + kBlock);
+          const std::size_t nt =
+              sparse ? select_touching_sparse(in, b0, b1, t) : select_touching(in, b0, b1, t);
           for (std::size_t s = 0; s < nt; s += 2)
             respond2<kDashpot, kFriction>(c, mu, grow_rate, in, t, b0, s, s + 1 < nt, acc);
         }
@@ -200,7 +232,7 @@ ContactTally run_pairs(const ContactLaw& c, double mu, double grow_rate, const I
 
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 PairForces& out) {
+                                 bool sparse, PairForces& out) {
   const Inputs in{raw(p.position),
                   raw(p.velocity),
                   raw(p.omega),
@@ -218,10 +250,10 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
   const bool dashpot = c.damping == DampingModel::kLinearDashpot;
   const bool friction = mu != 0.0;  // law::spring: mu = 0 zeroes the tangential spring
   if (dashpot)
-    return friction ? run_pairs<true, true>(c, mu, grow_rate, in, np)
-                    : run_pairs<true, false>(c, mu, grow_rate, in, np);
-  return friction ? run_pairs<false, true>(c, mu, grow_rate, in, np)
-                  : run_pairs<false, false>(c, mu, grow_rate, in, np);
+    return friction ? run_pairs<true, true>(c, mu, grow_rate, in, np, sparse)
+                    : run_pairs<true, false>(c, mu, grow_rate, in, np, sparse);
+  return friction ? run_pairs<false, true>(c, mu, grow_rate, in, np, sparse)
+                  : run_pairs<false, false>(c, mu, grow_rate, in, np, sparse);
 }
 
 }  // namespace mgcd::dem::detail

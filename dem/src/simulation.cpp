@@ -136,10 +136,13 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // While growing: radii ramp at dR/dt = R_target / (growing_steps dt), gravity is off.
   const double grow_rate =
       growing ? 1.0 / (static_cast<double>(params_.growing_steps) * params_.dt) : 0.0;
+  // Fewer than a quarter of the listed pairs touched in the last step: the sparse touching test
+  // (bitwise the same result, only faster there).
+  const bool sparse = 4 * last_.contacts < state_.neighbors.pairs.size();
   Clock::time_point t = Clock::now();
   const detail::ContactTally pairs =
       detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles, state_.box,
-                                  state_.neighbors, *pair_forces_);
+                                  state_.neighbors, sparse, *pair_forces_);
   seconds_.forces += seconds_since(t);
   const detail::GatherTally g =
       detail::gather_and_kick(law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity,
