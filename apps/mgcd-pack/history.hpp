@@ -1,18 +1,18 @@
 #pragma once
 // history.csv: one row every output.history_interval steps (and one at the end; the statistics
-// are those of the step just made, so there is no row for step 0) with what a
-// user watches while a bed settles -- kinetic energy, contacts, overlap and the Eq. 17 packing
-// density -- so that "has it settled, and would stopping earlier change phi?" is answered from
-// the run folder. The file is rewritten atomically after each row (a few hundred rows of ~200
-// bytes): a killed run leaves a complete file. A run resumed in its own folder keeps the rows
-// up to its checkpoint's step and drops any written after it.
+// are those of the step just made, so there is no row for step 0) with what a user watches
+// while a bed settles -- kinetic energy, contacts, overlap and the Eq. 17 packing density -- so
+// that "has it settled, and would stopping earlier change phi?" is answered from the run
+// folder. The file is rewritten atomically after each row (a few hundred rows of ~200 bytes): a
+// killed run leaves a complete file. A run resumed in its own folder keeps the rows up to its
+// checkpoint's step and drops any written after it.
 //
 // Columns: step, time (s), stage (growing while the radii are below their targets, then
-// settling), kinetic_energy, kinetic_translational,
-// kinetic_rotational (J), contacts, wall_contacts, max_overlap (m), max_overlap_ratio,
-// packing_density (Eq. 17 under the bed's top, bed_density.hpp; 0 while the bed is lower than
-// measure.below_top), top (the bed's, m), neighbor_builds, highest_top (all spheres, m),
-// airborne (spheres without contact above the bed's top).
+// settling), kinetic_energy, kinetic_translational, kinetic_rotational (J), contacts,
+// wall_contacts, max_overlap (m), max_overlap_ratio, packing_density (Eq. 17 under the bed's
+// top, bed_density.hpp; 0 while the bed is lower than measure.below_top), top (the bed's, m),
+// neighbor_builds, highest_top (all spheres, m), airborne (spheres without contact above the
+// bed's top).
 
 #include <cstdint>
 #include <filesystem>
@@ -32,8 +32,6 @@ class History {
 
   /// Appends the row for the simulation's current step (once per step) and rewrites the file.
   void record(const dem::Simulation& sim, const io::Scenario& sc);
-  [[nodiscard]] std::uint64_t last_step() const noexcept { return last_step_; }
-  [[nodiscard]] bool empty() const noexcept { return rows_.empty(); }
 
  private:
   void write() const;
