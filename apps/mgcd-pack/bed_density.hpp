@@ -18,9 +18,9 @@
 namespace mgcd::apps {
 
 struct BedDensity {
-  dem::PackingDensity bed;      ///< Eq. 17 under the bed's top (top = bed top).
-  double highest_top = 0.0;     ///< max(z + R) over all spheres, airborne ones included (m).
-  std::size_t airborne = 0;     ///< Spheres without contact whose top is above the bed's top.
+  dem::PackingDensity bed;   ///< Eq. 17 under the bed's top (top = bed top).
+  double highest_top = 0.0;  ///< max(z + R) over all spheres, airborne ones included (m).
+  std::size_t airborne = 0;  ///< Spheres without contact whose top is above the bed's top.
 };
 
 [[nodiscard]] BedDensity bed_density(const dem::Simulation& sim, double below_top);

@@ -41,8 +41,7 @@ void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
   const BedDensity bd = bed_density(sim, sc.measure.below_top);
   rows_.push_back(fmt::format(
       "{},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6f},{:.9g},{},{:.9g},{}", step,
-      sim.time(),
-      sim.stage() == dem::Stage::kGrowing ? "growing" : "settling",
+      sim.time(), sim.stage() == dem::Stage::kGrowing ? "growing" : "settling",
       st.kinetic_translational + st.kinetic_rotational, st.kinetic_translational,
       st.kinetic_rotational, st.contacts, st.wall_contacts, st.max_overlap, st.max_overlap_ratio,
       bd.bed.density, bd.bed.top, sim.rebuilds(), bd.highest_top, bd.airborne));
