@@ -88,7 +88,8 @@ struct Multigrid::Impl {
     // A coarse level is queried by every finer object: when its grid is small (at most two
     // cells per object of the input: O(N) memory), a dense table makes each query one load.
     if (!hashed && levels.end(m) < levels.total() &&
-        w.geometry.cell_count() <= 2.0 * static_cast<double>(levels.total()))
+        w.geometry.cell_count() <=
+            detail::kDenseCellsPerObject * static_cast<double>(levels.total()))
       w.native.build_dense(w.geometry);
     record(m, w, false);
     w.seconds_bin += t.lap();

@@ -15,14 +15,19 @@ namespace {
 // Per-item costs in seconds, measured on the development machine (one core, warm buffers,
 // N = 1e6, the branch-free scans): binning one object on a level, one stencil window (cursor
 // step + key checks), one box test (a query's test reads a coarse slot far from the last one:
-// a cache miss more often than not), one query of a coarser level (its reach, four columns'
-// table loads), and a fixed cost per level (parallel launches, geometry). Only their ratios
-// matter.
+// a cache miss more often than not), one query of a coarser level, the reach of a query into a
+// coarse level with a dense cell table (its 2 x 2 columns' range loads; without the table, a
+// cursor window per column), and a fixed cost per level (parallel launches, geometry). Only
+// their ratios matter. kTest, kQueryTest and kDenseReach were set by ranking plans on power
+// laws n(s) ~ s^-3 of size ratios 2 ... 1000 (N = 1e6, CPU time per warm call): with them the
+// plan picked is within a few per cent of the fastest of ~15 tried at every ratio (before: 1.7x
+// off at ratio 5, 1.14x at ratio 20).
 constexpr double kBin = 22e-9;
 constexpr double kWindow = 7e-9;
-constexpr double kTest = 3e-9;
-constexpr double kQueryTest = 6e-9;
+constexpr double kTest = 4e-9;
+constexpr double kQueryTest = 9e-9;
 constexpr double kQuery = 5e-9;
+constexpr double kDenseReach = 30e-9;
 constexpr double kLevel = 20e-6;
 
 // Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
@@ -139,10 +144,14 @@ double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, doubl
         for (std::size_t c = 0; c < m; ++c) {
           // Each native of m queries the coarse cells its box, grown by the coarse reach C/2,
           // touches: an interval of length s + C meets (s + C)/C + 1 cells of edge C on
-          // average, so about span^2 columns, and every native in span^3 cells is a candidate.
+          // average, so about span^2 columns (a cursor window each, or range loads from a
+          // dense table), and every native in span^3 cells is a candidate.
           const double span = (l.cell + lv[c].cell) / lv[c].cell + 1.0;
-          const double cells = span * span * span * std::pow(lv[c].cell, 3.0);
-          cost += l.n * (kQuery + span * span * kWindow + kQueryTest * (lv[c].n / V) * cells);
+          const double coarse3 = std::pow(lv[c].cell, 3.0);
+          const double cells = span * span * span * coarse3;
+          const bool dense = V / coarse3 <= kDenseCellsPerObject * total_n;
+          const double reach = dense ? kDenseReach : span * span * kWindow;
+          cost += l.n * (kQuery + reach + kQueryTest * (lv[c].n / V) * cells);
         }
         break;
       case Strategy::kBoxing:

@@ -14,6 +14,9 @@
 namespace mgcd::detail {
 
 inline constexpr int kHistBinsPerOctave = 4;
+// A coarse level of the single insert gets a dense cell table (each query's columns are range
+// loads, no cursor) when its grid has at most this many cells per object of the input.
+inline constexpr double kDenseCellsPerObject = 2.0;
 inline constexpr int kHistMaxBins = 256;
 
 struct SizeHistogram {
