@@ -36,9 +36,11 @@ class BoxCheck {
     if (ok && any_periodic_) {
       for (int k = 0; k < 3; ++k) {
         if (!d_.periodic[k]) continue;
-        if (!(b.hi[k] - b.lo[k] < half_[k])) return false;
-        const double w = std::floor((center(b, k) - d_.lo[k]) / d_.period(k));
-        if (std::fabs(w) > kMaxWrap) return false;
+        // |floor(t)| <= kMaxWrap, as validate_input() checks it, without the libm floor call:
+        // floor(t) >= -K iff t >= -K, and floor(t) <= K iff t < K + 1 (K an integer).
+        const double t = (center(b, k) - d_.lo[k]) / d_.period(k);
+        ok &= (b.hi[k] - b.lo[k] < half_[k]) & (t >= -double{kMaxWrap}) &
+              (t < double{kMaxWrap} + 1.0);
       }
     }
     return ok;

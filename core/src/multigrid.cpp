@@ -40,6 +40,7 @@ struct Multigrid::Impl {
   std::vector<LevelStats> level_stats;  // one per level, each written by its own level's task
   std::vector<int> active;              // levels with natives, coarse to fine
   std::vector<std::size_t> level_pairs;
+  std::vector<std::uint32_t> columns;   // scratch of the coarse-side scans
   detail::PairSink sink;
 
   void record(int m, const LevelWork& w, bool with_finer) {
@@ -147,14 +148,25 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
     for (int m : active) group.run([&, m] { im.bin_level(m, boxes, domain, work_of(m)); });
     group.wait();
     const bool hashed = im.options.storage == CellStorage::kHash;
+    // The scans run one after another: the pairs each adds are counted on its coarser level
+    // (what pairs_per_level() would count, without a pass over the pairs).
+    im.level_pairs.assign(static_cast<std::size_t>(M), 0);
+    std::size_t found = im.sink.count();
+    auto count_on = [&](int m) {
+      const std::size_t now = im.sink.count();
+      im.level_pairs[static_cast<std::size_t>(m)] += now - found;
+      found = now;
+    };
     for (std::size_t f = 0; f < active.size(); ++f) {
       LevelWork& wf = work_of(active[f]);
       detail::CallTimer t;
       detail::scan_self(wf.geometry, wf.native, hashed ? &wf.native_hash : nullptr, im.sink);
+      count_on(active[f]);
       for (std::size_t c = 0; c < f; ++c) {
         LevelWork& wc = work_of(active[c]);
-        detail::scan_coarse(wc.geometry, wc.native, hashed ? &wc.native_hash : nullptr, wf.native,
-                            im.sink);
+        detail::scan_coarse(wc.geometry, wc.native, hashed ? &wc.native_hash : nullptr,
+                            wf.geometry, wf.native, im.columns, im.sink);
+        count_on(active[c]);
       }
       wf.seconds_scan += t.lap();
     }
@@ -171,7 +183,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   stats_.pairs = out.size();
   stats_.seconds.merge = timer.lap();
 
-  if (M > 0) im.levels.pairs_per_level(out, /*finer_side=*/false, im.level_pairs);
+  if (M > 0 && im.binning == MultigridBinning::kRebin)
+    im.levels.pairs_per_level(out, /*finer_side=*/false, im.level_pairs);
   const std::vector<std::size_t>& per_level = im.level_pairs;
   for (int m : active) {
     LevelStats ls = im.level_stats[static_cast<std::size_t>(m)];
@@ -179,7 +192,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
     stats_.levels.push_back(ls);
   }
   stats_.seconds.total = timer.total();
-  std::size_t bytes = im.levels.bytes() + im.sink.bytes() + out.capacity() * sizeof(Pair);
+  std::size_t bytes = im.levels.bytes() + im.sink.bytes() + out.capacity() * sizeof(Pair) +
+                      im.columns.capacity() * sizeof(std::uint32_t);
   for (const LevelWork& w : im.work) bytes += w.bytes();
   stats_.peak_bytes = bytes;
   return Status::Ok();

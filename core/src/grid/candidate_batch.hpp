@@ -59,6 +59,10 @@ struct CandidateBatch {
   static constexpr unsigned kSlack = 96;
   std::uint64_t at[kCap];  // anchor << 32 | candidate
   unsigned n = 0;
+  // Periodic: do the pairs' shifts (the members' wrap differences) need computing? Not when no
+  // member of either grid is wrapped: the shift is zero and the open test gives the same verdict
+  // (b.hi + 0.0 compares as b.hi) and the same pair.
+  bool shifted = Periodic;
 
   // Before an anchor's windows: test the batch if it may not hold them.
   void make_room(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out) {
@@ -134,13 +138,17 @@ struct CandidateBatch {
     out.candidates += m;
     const Slot* sa = A.slot.data();
     const Slot* sb = B.slot.data();
-    for (unsigned i = 0; i < m; ++i) {
-      const Slot& x = sa[at[i] >> 32];
-      const Slot& y = sb[at[i] & 0xffffffffu];
-      if constexpr (Periodic) {
+    if (Periodic && shifted) {
+      for (unsigned i = 0; i < m; ++i) {
+        const Slot& x = sa[at[i] >> 32];
+        const Slot& y = sb[at[i] & 0xffffffffu];
         const int sh[3] = {x.wrap[0] - y.wrap[0], x.wrap[1] - y.wrap[1], x.wrap[2] - y.wrap[2]};
         out.put(overlap_shifted_flat(x.box, y.box, sh, period), x.id, y.id, sh);
-      } else {
+      }
+    } else {
+      for (unsigned i = 0; i < m; ++i) {
+        const Slot& x = sa[at[i] >> 32];
+        const Slot& y = sb[at[i] & 0xffffffffu];
         out.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
       }
     }

@@ -1,6 +1,7 @@
 #include "grid/cell_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #include "mgcd/core/parallel.hpp"
 
@@ -21,19 +22,25 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
                      std::size_t count, bool with_cells) {
   items_.resize(count);
   const bool open = !(g.ax[0].periodic || g.ax[1].periodic || g.ax[2].periodic);
-  par::parallel_for(0, count, kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) {
-      const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
-      Item& it = items_[k];
-      it.id = i;
-      if (open) {
-        it.key = member_key_open(g, boxes[i]);
-        it.wrap = {0, 0, 0, 0};
-      } else {
-        it.key = member_key(g, boxes[i], it.wrap);
-      }
-    }
-  });
+  wrapped_ = par::reduce(
+      std::size_t{0}, count, kGrain, false,
+      [&](std::size_t b, std::size_t e, bool any) {
+        std::uint32_t wraps = 0;
+        for (std::size_t k = b; k < e; ++k) {
+          const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
+          Item& it = items_[k];
+          it.id = i;
+          if (open) {
+            it.key = member_key_open(g, boxes[i]);
+            it.wrap = {0, 0, 0, 0};
+          } else {
+            it.key = member_key(g, boxes[i], it.wrap);
+            wraps |= std::bit_cast<std::uint32_t>(it.wrap);
+          }
+        }
+        return any || wraps != 0;
+      },
+      [](bool l, bool r) { return l || r; });
   radix_sort(
       items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
 

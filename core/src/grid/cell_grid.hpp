@@ -52,6 +52,9 @@ struct CellGrid {
   // Builds dense_start for geometry g (after build()).
   void build_dense(const GridGeometry& g);
   [[nodiscard]] std::size_t size() const noexcept { return slot.size(); }
+  // Does some member's centre lie outside the periodic domain (a non-zero wrap)? When neither
+  // grid of a scan has one, the shift of a pair found without a cell shift is zero.
+  [[nodiscard]] bool wrapped() const noexcept { return wrapped_; }
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
@@ -64,6 +67,7 @@ struct CellGrid {
   std::vector<Item> items_, items_tmp_;
   std::vector<std::uint32_t> block_heads_;
   std::size_t cell_count_ = 0;
+  bool wrapped_ = false;
   RadixScratch radix_;
 };
 

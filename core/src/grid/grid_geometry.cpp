@@ -15,6 +15,15 @@ double cell_size_for(double s_max, double max_abs, double extent) noexcept {
   return c;
 }
 
+namespace {
+// Bits of an axis' key field. An open y or z axis keeps one value beyond its cells (-1 and n
+// then fall into no member's cell: the half-stencil scans need no clipping at those faces).
+int field_bits(const AxisCells& a, int k) {
+  const auto n = static_cast<std::uint64_t>(a.n);
+  return bits_for(k > 0 && !a.periodic ? n + 1 : n);
+}
+}  // namespace
+
 GridGeometry make_geometry(double cell, const Vec3& cmin, const Vec3& cmax, const Domain& d) {
   GridGeometry g;
   constexpr double kMaxCells = 0x1p61;
@@ -36,15 +45,15 @@ GridGeometry make_geometry(double cell, const Vec3& cmin, const Vec3& cmax, cons
         a.edge = cell;
       }
       a.inv_edge = 1.0 / a.edge;
-      bits += bits_for(static_cast<std::uint64_t>(a.n));
+      bits += field_bits(a, k);
     }
     if (bits <= 62) break;
     cell *= 2.0;
   }
   g.cell_size = cell;
-  g.bits_y = bits_for(static_cast<std::uint64_t>(g.ax[1].n));
-  g.bits_z = bits_for(static_cast<std::uint64_t>(g.ax[2].n));
-  g.key_bits = bits_for(static_cast<std::uint64_t>(g.ax[0].n)) + g.bits_y + g.bits_z;
+  g.bits_y = field_bits(g.ax[1], 1);
+  g.bits_z = field_bits(g.ax[2], 2);
+  g.key_bits = field_bits(g.ax[0], 0) + g.bits_y + g.bits_z;
   return g;
 }
 

@@ -34,7 +34,9 @@ struct AxisCells {
 }
 
 // Cell keys are bit fields x | y | z (z lowest), each field wide enough for its axis, so that
-// a column (x, y) is one contiguous key range and decoding is shifts, not divisions.
+// a column (x, y) is one contiguous key range and decoding is shifts, not divisions. The y and
+// z fields of open axes hold one value more than the axis has cells: the keys of the cells -1
+// and n beside a face (as unsigned key arithmetic forms them) belong to no member.
 struct GridGeometry {
   std::array<AxisCells, 3> ax{};
   double cell_size = 0.0;   // requested edge (the largest native side, with margin)

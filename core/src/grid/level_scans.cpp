@@ -1,6 +1,9 @@
 #include "grid/level_scans.hpp"
 
+#include <algorithm>
+
 #include "grid/cell_lookup.hpp"
+#include "grid/scan_covers.hpp"
 #include "grid/scan.hpp"
 #include "grid/scan_slots.hpp"
 #include "mgcd/core/parallel.hpp"
@@ -10,6 +13,7 @@ namespace mgcd::detail {
 namespace {
 constexpr std::size_t kCellGrain = 256;
 constexpr std::size_t kSlotGrain = 1024;
+constexpr std::size_t kCoverGrain = 8;  // coarse objects per block: each covers many cells
 
 // Runs fn(out, begin, end) over fixed blocks of [0, count), each with its worker's buffer.
 template <class Fn>
@@ -60,10 +64,53 @@ void scan_cross(const GridGeometry& g, const CellGrid& A, const CellGrid& B,
   });
 }
 
+bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometry& gf,
+                    const CellGrid& F) {
+  // A column table of F (one entry per column) must stay O(N).
+  const double columns = static_cast<double>(gf.ax[0].n) * static_cast<double>(gf.ax[1].n);
+  if (columns > 4.0 * static_cast<double>(F.size()) + 4096.0) return false;
+  // Cells per axis that a finer query reaches on C, and a coarse cover reaches on F: a box of
+  // side <= the level's cell grown by the other's half cell on each side.
+  const double grown = gc.cell_size + gf.cell_size;
+  double q_cols = 1.0, q_cells = 1.0, c_cols = 1.0, c_cells = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double a = std::min(grown / gc.ax[k].edge + 1.0, static_cast<double>(gc.ax[k].n));
+    const double b = std::min(grown / gf.ax[k].edge + 1.0, static_cast<double>(gf.ax[k].n));
+    q_cells *= a;
+    c_cells *= b;
+    if (k < 2) {
+      q_cols *= a;
+      c_cols *= b;
+    }
+  }
+  // Relative costs (ns, as in cost_model.cpp): a query or cover's setup, a column read (a
+  // dense-table column; a cover's column is two short searches), a candidate test.
+  constexpr double kSetup = 5.0, kQueryColumn = 7.0, kCoverColumn = 12.0, kTest = 6.0;
+  const double nc = static_cast<double>(C.size()), nf = static_cast<double>(F.size());
+  const double queries = nf * (kSetup + q_cols * kQueryColumn +
+                               q_cells * (nc / gc.cell_count()) * kTest);
+  const double covers = nc * (kSetup + c_cols * kCoverColumn +
+                              c_cells * (nf / gf.cell_count()) * kTest);
+  return covers < queries;
+}
+
 void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash_c,
-                 const CellGrid& F, PairSink& sink) {
+                 const GridGeometry& gf, const CellGrid& F, std::vector<std::uint32_t>& columns,
+                 PairSink& sink) {
   if (C.size() == 0 || F.size() == 0) return;
   const bool periodic = is_periodic(gc);
+  if (hash_c == nullptr && covers_cheaper(gc, C, gf, F)) {
+    column_starts(gf, F, columns);
+    const std::uint32_t* cols = columns.data();
+    const bool periodic_f = is_periodic(gf);
+    for_blocks(C.size(), kCoverGrain, sink, [&](WorkerPairs& out, std::size_t b, std::size_t e) {
+      if (periodic_f)
+        scan_covers<true>(gf, F, cols, C, b, e, out);
+      else
+        scan_covers<false>(gf, F, cols, C, b, e, out);
+    });
+    return;
+  }
   const double reach = 0.5 * gc.cell_size;
   for_blocks(F.size(), kSlotGrain, sink, [&](WorkerPairs& out, std::size_t b, std::size_t e) {
     if (hash_c != nullptr) {

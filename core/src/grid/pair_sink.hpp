@@ -59,6 +59,12 @@ class PairSink {
     });
   }
   [[nodiscard]] WorkerPairs& local() { return workers_.local(); }
+  // Pairs held by all workers (call between scans, not during one).
+  [[nodiscard]] std::size_t count() const {
+    std::size_t n = 0;
+    workers_.for_each([&](const WorkerPairs& w) { n += w.count; });
+    return n;
+  }
 
   // Gathers every worker's pairs into out, sorted by (i, j); returns the candidate count.
   std::uint64_t merge(PairList& out, std::size_t n_boxes);

@@ -76,18 +76,24 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
   bool fast_ready = false;
   const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
   CandidateBatch<Periodic> cand;
+  cand.shifted = Periodic && (A.wrapped() || B.wrapped());
 
   std::size_t cursor[9] = {};
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   std::uint64_t prev_key = ~std::uint64_t{0};
   int nxs = 0, nys = 0, nr = 0;
+  // The half stencil's windows lie at x and x + 1, and their keys beside an open y or z face
+  // fall into no member's cell (see GridGeometry): only periodic axes have faces to take the
+  // general path (their neighbours across the face are images). The full stencil reads x - 1.
+  const bool ox = Self && !g.ax[0].periodic, oy = Self && !g.ax[1].periodic,
+             oz = Self && !g.ax[2].periodic;
   for (std::size_t a = a0; a < a1; ++a) {
     const std::uint64_t ka = KA[a];
     std::int64_t x, y, z;
     g.decode(ka, x, y, z);
-    const bool interior =
-        (x >= 1) & (x + 1 < nx) & (y >= 1) & (y + 1 < ny) & (z >= 1) & (z + 1 < nz);
+    const bool interior = (ox | ((x >= 1) & (x + 1 < nx))) & (oy | ((y >= 1) & (y + 1 < ny))) &
+                          (oz | ((z >= 1) & (z + 1 < nz)));
     if (interior) [[likely]] {
       if (!fast_ready) [[unlikely]] {
         for (int w = 0; w < kWindows; ++w)
