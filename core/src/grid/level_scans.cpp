@@ -66,9 +66,8 @@ void scan_cross(const GridGeometry& g, const CellGrid& A, const CellGrid& B,
 
 bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometry& gf,
                     const CellGrid& F) {
-  // A column table of F (one entry per column) must stay O(N).
-  const double columns = static_cast<double>(gf.ax[0].n) * static_cast<double>(gf.ax[1].n);
-  if (columns > 4.0 * static_cast<double>(F.size()) + 4096.0) return false;
+  // A dense cell table of F (one entry per cell) must stay O(N).
+  if (gf.cell_count() > 4.0 * static_cast<double>(F.size()) + 4096.0) return false;
   // Cells per axis that a finer query reaches on C, and a coarse cover reaches on F: a box of
   // side <= the level's cell grown by the other's half cell on each side.
   const double grown = gc.cell_size + gf.cell_size;
@@ -84,7 +83,7 @@ bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometr
     }
   }
   // Relative costs (ns, as in cost_model.cpp): a query or cover's setup, a column read (a
-  // dense-table column; a cover's column is two short searches), a candidate test.
+  // dense-table column; a cover's column: table loads and a run's setup), a candidate test.
   constexpr double kSetup = 5.0, kQueryColumn = 7.0, kCoverColumn = 12.0, kTest = 6.0;
   const double nc = static_cast<double>(C.size()), nf = static_cast<double>(F.size());
   const double queries = nf * (kSetup + q_cols * kQueryColumn +
@@ -100,7 +99,7 @@ void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash
   if (C.size() == 0 || F.size() == 0) return;
   const bool periodic = is_periodic(gc);
   if (hash_c == nullptr && covers_cheaper(gc, C, gf, F)) {
-    column_starts(gf, F, columns);
+    cell_starts(gf, F, columns);
     const std::uint32_t* cols = columns.data();
     const bool periodic_f = is_periodic(gf);
     for_blocks(C.size(), kCoverGrain, sink, [&](WorkerPairs& out, std::size_t b, std::size_t e) {

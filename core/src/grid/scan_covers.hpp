@@ -22,34 +22,19 @@
 
 namespace mgcd::detail {
 
-// First slot of each column (x, y) of F (index x * ny + y), and the end: size nx * ny + 1.
-inline void column_starts(const GridGeometry& gf, const CellGrid& F,
-                          std::vector<std::uint32_t>& start) {
-  const std::int64_t nx = gf.ax[0].n, ny = gf.ax[1].n;
-  start.resize(static_cast<std::size_t>(nx * ny) + 1);
-  const std::uint64_t* K = F.keys.data();
-  const std::uint64_t* end = K + F.size();
-  const std::uint64_t* p = K;
-  for (std::int64_t x = 0; x < nx; ++x)
-    for (std::int64_t y = 0; y < ny; ++y) {
-      p = std::lower_bound(p, end, gf.column(x, y));
-      start[static_cast<std::size_t>(x * ny + y)] = static_cast<std::uint32_t>(p - K);
-    }
-  start.back() = static_cast<std::uint32_t>(F.size());
-}
-
-// First index in [b, e) whose key is >= k (keys sorted), without branches on the keys.
-inline std::uint32_t lower_key(const std::uint64_t* K, std::uint32_t b, std::uint32_t e,
-                               std::uint64_t k) {
-  std::uint32_t len = e - b;
-  const std::uint64_t* base = K + b;
-  while (len > 0) {
-    const std::uint32_t half = len / 2;
-    const bool right = base[half] < k;
-    base += right ? half + 1 : 0;
-    len = right ? len - half - 1 : half;
+// First slot of every cell of F (dense row-major index, GridGeometry::dense), and the end:
+// size cell_count + 1 (slots are in key order, which is the dense order).
+inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
+                        std::vector<std::uint32_t>& start) {
+  const auto cells = static_cast<std::size_t>(gf.cell_count());
+  start.assign(cells + 1, 0);
+  // Counts, then an exclusive scan (no branch per slot: a fill loop per slot mispredicts).
+  for (std::size_t s = 0; s < F.size(); ++s) {
+    std::int64_t x, y, z;
+    gf.decode(F.keys[s], x, y, z);
+    ++start[static_cast<std::size_t>(gf.dense(x, y, z)) + 1];
   }
-  return static_cast<std::uint32_t>(base - K);
+  for (std::size_t d = 1; d <= cells; ++d) start[d] += start[d - 1];
 }
 
 // Cell span [lo, hi] of one axis of F that a coarse box's wrapped extent [l, h], grown by
@@ -72,15 +57,61 @@ inline void cover_span(const AxisCells& a, double l, double h, double reach, std
   hi = ch < 0.0 ? -1 : static_cast<std::int64_t>(ch);
 }
 
-// Coarse slots [c0, c1) of C against the finer grid F (geometry gf, column starts `cols`).
+// The candidates of a cover, gathered without a branch per run of cells (a run holds a few
+// slots: a loop per run mispredicts its exit) and tested in one loop. An entry is a run (its
+// shift and the coarse box's faces shifted by it) and a finer slot.
+struct CoverBatch {
+  static constexpr unsigned kCap = 2048, kRuns = 256, kStore = 8;
+  struct Run {
+    double lo[3], hi[3];  // the coarse box's faces, shifted: b.lo + off, b.hi + off
+    int sh[3];            // the cell shift seen from the finer object (the pair shift less wraps)
+  };
+  std::uint64_t at[kCap];  // run << 32 | finer slot
+  Run runs[kRuns];
+  unsigned n = 0, nr = 0;
+};
+
+// Tests the gathered candidates against the coarse slot cs and empties the batch. Unwrapped
+// finer members (F.wrapped() false): the pair shift is the run's for every candidate and the
+// shifted faces are precomputed, by overlap_shifted_flat's expressions.
 template <bool Periodic>
-void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* cols,
+void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapped,
+                const double* period, WorkerPairs& out) {
+  const unsigned m = cb.n;
+  out.reserve_more(m);
+  out.candidates += m;
+  if (Periodic && finer_wrapped) {
+    for (unsigned i = 0; i < m; ++i) {
+      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
+      const Slot& f = fs[cb.at[i] & 0xffffffffu];
+      const int sh[3] = {r.sh[0] + f.wrap[0] - cs.wrap[0], r.sh[1] + f.wrap[1] - cs.wrap[1],
+                         r.sh[2] + f.wrap[2] - cs.wrap[2]};
+      out.put(overlap_shifted_flat(f.box, cs.box, sh, period), f.id, cs.id, sh);
+    }
+  } else {
+    for (unsigned i = 0; i < m; ++i) {
+      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
+      const Slot& f = fs[cb.at[i] & 0xffffffffu];
+      const bool keep = (f.box.lo[0] <= r.hi[0]) & (r.lo[0] <= f.box.hi[0]) &
+                        (f.box.lo[1] <= r.hi[1]) & (r.lo[1] <= f.box.hi[1]) &
+                        (f.box.lo[2] <= r.hi[2]) & (r.lo[2] <= f.box.hi[2]);
+      out.put(keep, f.id, cs.id, r.sh);
+    }
+  }
+  cb.n = 0;
+  cb.nr = 0;
+}
+
+// Coarse slots [c0, c1) of C against the finer grid F (geometry gf, cell starts `start`).
+template <bool Periodic>
+void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* start,
                  const CellGrid& C, std::size_t c0, std::size_t c1, WorkerPairs& out) {
   const double reach = 0.5 * gf.cell_size;
   const double period[3] = {gf.ax[0].period, gf.ax[1].period, gf.ax[2].period};
-  const std::uint64_t* K = F.keys.data();
   const Slot* fs = F.slot.data();
+  const bool finer_wrapped = F.wrapped();
   const std::int64_t ny = gf.ax[1].n, nz = gf.ax[2].n;
+  CoverBatch cb;
   for (std::size_t c = c0; c < c1; ++c) {
     const Slot& cs = C.slot[c];
     std::int64_t lo[3], hi[3];
@@ -110,10 +141,8 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
           sy = floor_div(y, ny);
           cy = y - sy * ny;
         }
-        const std::size_t col = static_cast<std::size_t>(cx * ny + cy);
-        const std::uint32_t b0 = cols[col], b1 = cols[col + 1];
-        if (b0 == b1) continue;
-        const std::uint64_t base = gf.column(cx, cy);
+        const std::uint32_t* col = start + (cx * ny + cy) * nz;
+        if (col[0] == col[nz]) continue;
         // Runs of z cells with one image shift (one run on an open axis).
         std::int64_t s_lo = 0, s_hi = 0;
         if constexpr (Periodic) {
@@ -125,44 +154,45 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
         for (std::int64_t sz = s_lo; sz <= s_hi; ++sz) {
           const std::int64_t z0 = std::max<std::int64_t>(lo[2] - sz * nz, 0);
           const std::int64_t z1 = std::min<std::int64_t>(hi[2] - sz * nz, nz - 1);
-          const std::uint32_t e0 = lower_key(K, b0, b1, base + static_cast<std::uint64_t>(z0));
-          const std::uint32_t e1 = lower_key(K, e0, b1, base + static_cast<std::uint64_t>(z1) + 1);
-          if (e0 == e1) continue;
-          out.reserve_more(e1 - e0);
-          out.candidates += e1 - e0;
+          const std::uint32_t e0 = col[z0], e1 = col[z1 + 1];
+          if (cb.nr == CoverBatch::kRuns || cb.n + CoverBatch::kStore > CoverBatch::kCap)
+              [[unlikely]]
+            test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
           // The image shift of the coarse box seen from the finer object: -(sx, sy, sz).
-          const int s[3] = {static_cast<int>(-sx), static_cast<int>(-sy), static_cast<int>(-sz)};
-          if (!F.wrapped()) {
-            // One pair shift for the run: the coarse box's shifted faces are computed once, by
-            // the expressions of overlap_shifted_flat (b.hi + off, b.lo + off).
-            const int sh[3] = {s[0] - cs.wrap[0], s[1] - cs.wrap[1], s[2] - cs.wrap[2]};
-            double blo[3], bhi[3];
-            for (int k = 0; k < 3; ++k) {
-              const double off = static_cast<double>(sh[k]) * period[k];
-              blo[k] = cs.box.lo[k] + off;
-              bhi[k] = cs.box.hi[k] + off;
-            }
-            for (std::uint32_t b = e0; b < e1; ++b) {
-              const Slot& f = fs[b];
-              const bool keep = (f.box.lo[0] <= bhi[0]) & (blo[0] <= f.box.hi[0]) &
-                                (f.box.lo[1] <= bhi[1]) & (blo[1] <= f.box.hi[1]) &
-                                (f.box.lo[2] <= bhi[2]) & (blo[2] <= f.box.hi[2]);
-              out.put(keep, f.id, cs.id, sh);
-            }
-            continue;
+          CoverBatch::Run& r = cb.runs[cb.nr];
+          r.sh[0] = static_cast<int>(-sx) - (finer_wrapped ? 0 : cs.wrap[0]);
+          r.sh[1] = static_cast<int>(-sy) - (finer_wrapped ? 0 : cs.wrap[1]);
+          r.sh[2] = static_cast<int>(-sz) - (finer_wrapped ? 0 : cs.wrap[2]);
+          for (int k = 0; k < 3; ++k) {
+            const double off = static_cast<double>(r.sh[k]) * period[k];
+            r.lo[k] = cs.box.lo[k] + off;
+            r.hi[k] = cs.box.hi[k] + off;
           }
-          for (std::uint32_t b = e0; b < e1; ++b) {
-            const Slot& f = fs[b];
-            const int sh[3] = {s[0] + f.wrap[0] - cs.wrap[0], s[1] + f.wrap[1] - cs.wrap[1],
-                               s[2] + f.wrap[2] - cs.wrap[2]};
-            if constexpr (Periodic)
-              out.put(overlap_shifted_flat(f.box, cs.box, sh, period), f.id, cs.id, sh);
-            else
-              out.put_open(overlap_open_flat(f.box, cs.box), f.id, cs.id);
+          // kStore entries stored unconditionally (counted by the run's length), the rest of a
+          // long run in a loop.
+          const std::uint32_t count = e1 - e0;
+          const std::uint64_t e = (std::uint64_t{cb.nr} << 32) | e0;
+          std::uint64_t* p = cb.at + cb.n;
+#pragma GCC unroll 8
+          for (unsigned k = 0; k < CoverBatch::kStore; ++k) p[k] = e + k;
+          cb.n += std::min<std::uint32_t>(count, CoverBatch::kStore);
+          ++cb.nr;
+          if (count > CoverBatch::kStore) [[unlikely]] {
+            for (std::uint32_t k = CoverBatch::kStore; k < count; ++k) {
+              if (cb.n == CoverBatch::kCap) {
+                // The run stays: keep it as the batch's only run after the flush.
+                const CoverBatch::Run keep = cb.runs[cb.nr - 1];
+                test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
+                cb.runs[0] = keep;
+                cb.nr = 1;
+              }
+              cb.at[cb.n++] = (std::uint64_t{cb.nr - 1} << 32) | (e0 + k);
+            }
           }
         }
       }
     }
+    test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
   }
 }
 
