@@ -1,0 +1,199 @@
+#pragma once
+// The coarse side of a single-insert level pair: each native of a coarse grid C scans the cells
+// of the finer grid F that its box, grown by half F's cell, covers. The forward way (every finer
+// object queries C, scan_slot_queries) costs a query, ~4 column reads and ~(1 + s/C)^3 coarse
+// candidates per finer object; when the coarse objects are few (a binary mixture: 200 big
+// spheres among 60,000 small ones) their covers hold far fewer windows and candidates in all.
+//
+// The same pairs with the same verdicts, bit for bit: each candidate is tested as the forward
+// query tests it — the finer box first, the coarse box shifted by the image shift seen from the
+// finer object (the negated shift of the finer cell's image seen from the coarse one) — and
+// stored by the same put(). A box is under half a period, so one image of a pair at most
+// overlaps, and each image of a finer cell is visited once. Internal to mgcd::core.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "grid/cell_grid.hpp"
+#include "grid/grid_geometry.hpp"
+#include "grid/overlap.hpp"
+#include "grid/pair_sink.hpp"
+
+namespace mgcd::detail {
+
+// First slot of every cell of F (dense row-major index, GridGeometry::dense), and the end:
+// size cell_count + 1 (slots are in key order, which is the dense order).
+inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
+                        std::vector<std::uint32_t>& start) {
+  const auto cells = static_cast<std::size_t>(gf.cell_count());
+  start.assign(cells + 1, 0);
+  // Counts, then an exclusive scan (no branch per slot: a fill loop per slot mispredicts).
+  for (std::size_t s = 0; s < F.size(); ++s) {
+    std::int64_t x, y, z;
+    gf.decode(F.keys[s], x, y, z);
+    ++start[static_cast<std::size_t>(gf.dense(x, y, z)) + 1];
+  }
+  for (std::size_t d = 1; d <= cells; ++d) start[d] += start[d - 1];
+}
+
+// Cell span [lo, hi] of one axis of F that a coarse box's wrapped extent [l, h], grown by
+// reach, can reach: unwrapped coordinates on a periodic axis (images: lo may be negative, hi
+// may pass n), clipped to the grid on an open one (empty when lo > hi).
+inline void cover_span(const AxisCells& a, double l, double h, double reach, std::int64_t& lo,
+                       std::int64_t& hi) {
+  const double tl = (l - reach - a.origin) * a.inv_edge;
+  const double th = (h + reach - a.origin) * a.inv_edge;
+  if (a.periodic) {
+    // A box is under half a period and the centre is wrapped: |t| < 2 n, in range.
+    lo = floor_int(tl);
+    hi = floor_int(th);
+    return;
+  }
+  const double top = static_cast<double>(a.n - 1);
+  const double cl = std::min(std::max(tl, 0.0), top + 1.0);
+  const double ch = std::min(std::max(th, -1.0), top);
+  lo = static_cast<std::int64_t>(cl);
+  hi = ch < 0.0 ? -1 : static_cast<std::int64_t>(ch);
+}
+
+// The candidates of a cover, gathered without a branch per run of cells (a run holds a few
+// slots: a loop per run mispredicts its exit) and tested in one loop. An entry is a run (its
+// shift and the coarse box's faces shifted by it) and a finer slot.
+struct CoverBatch {
+  static constexpr unsigned kCap = 2048, kRuns = 256, kStore = 8;
+  struct Run {
+    double lo[3], hi[3];  // the coarse box's faces, shifted: b.lo + off, b.hi + off
+    int sh[3];            // the cell shift seen from the finer object (the pair shift less wraps)
+  };
+  std::uint64_t at[kCap];  // run << 32 | finer slot
+  Run runs[kRuns];
+  unsigned n = 0, nr = 0;
+};
+
+// Tests the gathered candidates against the coarse slot cs and empties the batch. Unwrapped
+// finer members (F.wrapped() false): the pair shift is the run's for every candidate and the
+// shifted faces are precomputed, by overlap_shifted_flat's expressions.
+template <bool Periodic>
+void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapped,
+                const double* period, WorkerPairs& out) {
+  const unsigned m = cb.n;
+  out.reserve_more(m);
+  out.candidates += m;
+  if (Periodic && finer_wrapped) {
+    for (unsigned i = 0; i < m; ++i) {
+      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
+      const Slot& f = fs[cb.at[i] & 0xffffffffu];
+      const int sh[3] = {r.sh[0] + f.wrap[0] - cs.wrap[0], r.sh[1] + f.wrap[1] - cs.wrap[1],
+                         r.sh[2] + f.wrap[2] - cs.wrap[2]};
+      out.put(overlap_shifted_flat(f.box, cs.box, sh, period), f.id, cs.id, sh);
+    }
+  } else {
+    for (unsigned i = 0; i < m; ++i) {
+      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
+      const Slot& f = fs[cb.at[i] & 0xffffffffu];
+      const bool keep = (f.box.lo[0] <= r.hi[0]) & (r.lo[0] <= f.box.hi[0]) &
+                        (f.box.lo[1] <= r.hi[1]) & (r.lo[1] <= f.box.hi[1]) &
+                        (f.box.lo[2] <= r.hi[2]) & (r.lo[2] <= f.box.hi[2]);
+      out.put(keep, f.id, cs.id, r.sh);
+    }
+  }
+  cb.n = 0;
+  cb.nr = 0;
+}
+
+// Coarse slots [c0, c1) of C against the finer grid F (geometry gf, cell starts `start`).
+template <bool Periodic>
+void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* start,
+                 const CellGrid& C, std::size_t c0, std::size_t c1, WorkerPairs& out) {
+  const double reach = 0.5 * gf.cell_size;
+  const double period[3] = {gf.ax[0].period, gf.ax[1].period, gf.ax[2].period};
+  const Slot* fs = F.slot.data();
+  const bool finer_wrapped = F.wrapped();
+  const std::int64_t ny = gf.ax[1].n, nz = gf.ax[2].n;
+  CoverBatch cb;
+  for (std::size_t c = c0; c < c1; ++c) {
+    const Slot& cs = C.slot[c];
+    std::int64_t lo[3], hi[3];
+    bool empty = false;
+    for (int k = 0; k < 3; ++k) {
+      double l = cs.box.lo[k], h = cs.box.hi[k];
+      if constexpr (Periodic) {
+        if (gf.ax[k].periodic) {
+          const double w = static_cast<double>(cs.wrap[k]) * gf.ax[k].period;
+          l -= w;
+          h -= w;
+        }
+      }
+      cover_span(gf.ax[k], l, h, reach, lo[k], hi[k]);
+      empty |= lo[k] > hi[k];
+    }
+    if (empty) continue;
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
+      std::int64_t cx = x, sx = 0;
+      if constexpr (Periodic) {
+        sx = floor_div(x, gf.ax[0].n);
+        cx = x - sx * gf.ax[0].n;
+      }
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        std::int64_t cy = y, sy = 0;
+        if constexpr (Periodic) {
+          sy = floor_div(y, ny);
+          cy = y - sy * ny;
+        }
+        const std::uint32_t* col = start + (cx * ny + cy) * nz;
+        if (col[0] == col[nz]) continue;
+        // Runs of z cells with one image shift (one run on an open axis).
+        std::int64_t s_lo = 0, s_hi = 0;
+        if constexpr (Periodic) {
+          if (gf.ax[2].periodic) {
+            s_lo = floor_div(lo[2], nz);
+            s_hi = floor_div(hi[2], nz);
+          }
+        }
+        for (std::int64_t sz = s_lo; sz <= s_hi; ++sz) {
+          const std::int64_t z0 = std::max<std::int64_t>(lo[2] - sz * nz, 0);
+          const std::int64_t z1 = std::min<std::int64_t>(hi[2] - sz * nz, nz - 1);
+          const std::uint32_t e0 = col[z0], e1 = col[z1 + 1];
+          if (cb.nr == CoverBatch::kRuns || cb.n + CoverBatch::kStore > CoverBatch::kCap)
+              [[unlikely]]
+            test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
+          // The image shift of the coarse box seen from the finer object: -(sx, sy, sz).
+          CoverBatch::Run& r = cb.runs[cb.nr];
+          r.sh[0] = static_cast<int>(-sx) - (finer_wrapped ? 0 : cs.wrap[0]);
+          r.sh[1] = static_cast<int>(-sy) - (finer_wrapped ? 0 : cs.wrap[1]);
+          r.sh[2] = static_cast<int>(-sz) - (finer_wrapped ? 0 : cs.wrap[2]);
+          for (int k = 0; k < 3; ++k) {
+            const double off = static_cast<double>(r.sh[k]) * period[k];
+            r.lo[k] = cs.box.lo[k] + off;
+            r.hi[k] = cs.box.hi[k] + off;
+          }
+          // kStore entries stored unconditionally (counted by the run's length), the rest of a
+          // long run in a loop.
+          const std::uint32_t count = e1 - e0;
+          const std::uint64_t e = (std::uint64_t{cb.nr} << 32) | e0;
+          std::uint64_t* p = cb.at + cb.n;
+#pragma GCC unroll 8
+          for (unsigned k = 0; k < CoverBatch::kStore; ++k) p[k] = e + k;
+          cb.n += std::min<std::uint32_t>(count, CoverBatch::kStore);
+          ++cb.nr;
+          if (count > CoverBatch::kStore) [[unlikely]] {
+            for (std::uint32_t k = CoverBatch::kStore; k < count; ++k) {
+              if (cb.n == CoverBatch::kCap) {
+                // The run stays: keep it as the batch's only run after the flush.
+                const CoverBatch::Run keep = cb.runs[cb.nr - 1];
+                test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
+                cb.runs[0] = keep;
+                cb.nr = 1;
+              }
+              cb.at[cb.n++] = (std::uint64_t{cb.nr - 1} << 32) | (e0 + k);
+            }
+          }
+        }
+      }
+    }
+    test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
+  }
+}
+
+}  // namespace mgcd::detail
