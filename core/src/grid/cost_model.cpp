@@ -18,16 +18,19 @@ namespace {
 // a cache miss more often than not), one query of a coarser level, the reach of a query into a
 // coarse level with a dense cell table (its 2 x 2 columns' range loads; without the table, a
 // cursor window per column), and a fixed cost per level (parallel launches, geometry). Only
-// their ratios matter. kTest, kQueryTest and kDenseReach were set by ranking plans on power
-// laws n(s) ~ s^-3 of size ratios 2 ... 1000 (N = 1e6, CPU time per warm call): with them the
-// plan picked is within a few per cent of the fastest of ~15 tried at every ratio (before: 1.7x
-// off at ratio 5, 1.14x at ratio 20).
+// their ratios matter. kDenseReach: a query's 2 x 2 dense-table columns cost less than the
+// span^2 cursor windows the estimate charged before (which made a power law n(s) ~ s^-3 of size
+// ratio 5, N = 1e6, stay on one level: two levels measured 1.4-1.7x faster there, in three
+// interleaved runs); the other ratios' plans are the same up to 1000 but at 100 (cells 32 / 10
+// instead of 24 / 6, within the run-to-run scatter). The estimate knows only the queries; the
+// detector scans a coarse level from its natives instead where that is cheaper
+// (level_scans.cpp), which only makes a plan faster than estimated.
 constexpr double kBin = 22e-9;
 constexpr double kWindow = 7e-9;
-constexpr double kTest = 4e-9;
-constexpr double kQueryTest = 9e-9;
+constexpr double kTest = 3e-9;
+constexpr double kQueryTest = 6e-9;
 constexpr double kQuery = 5e-9;
-constexpr double kDenseReach = 30e-9;
+constexpr double kDenseReach = 35e-9;
 constexpr double kLevel = 20e-6;
 
 // Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
