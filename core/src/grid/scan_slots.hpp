@@ -40,6 +40,92 @@ inline void test_slot_pair(const CellGrid& A, std::size_t a, const CellGrid& B, 
   }
 }
 
+// Index of the first key >= k at or after the cursor's last answer, or before it (a jump back
+// to an earlier column): forward counted steps, backward a binary search. Updates cur.
+inline std::size_t seek_packed(const std::uint64_t* K, std::size_t n, std::size_t& cur,
+                               std::uint64_t k) {
+  if (cur > 0 && K[cur - 1] >= k) [[unlikely]]
+    cur = static_cast<std::size_t>(std::lower_bound(K, K + cur, k) - K);
+  else
+    cur = advance_key(K, n, cur, k);
+  return cur;
+}
+
+// A face anchor a of a half-stencil scan (key ka, cell x, y, z), every periodic axis of 3
+// cells or more: its 9 neighbour columns with their images, each column's z window as one or
+// two runs (a periodic z face), the runs wholly below the anchor's key skipped and its own run
+// begun after it — the candidates, tests and pairs of the general path below, without its
+// branch per candidate. cursor: one per column (dx, dy).
+template <bool Periodic>
+void scan_face_anchor(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a,
+                      std::uint64_t ka, std::int64_t x, std::int64_t y, std::int64_t z,
+                      std::size_t* cursor, const double* period, WorkerPairs& out) {
+  const std::uint64_t* K = B.keys.data();
+  const std::size_t nb = B.size();
+  const Slot& sa = A.slot[a];
+  const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
+  // z runs: cells [lo, hi] with shift s.
+  std::int64_t zl[2], zh[2];
+  int zs[2], nzr = 0;
+  if (g.ax[2].periodic && z == 0) {
+    zl[nzr] = nz - 1, zh[nzr] = nz - 1, zs[nzr++] = -1;
+    zl[nzr] = 0, zh[nzr] = 1, zs[nzr++] = 0;
+  } else if (g.ax[2].periodic && z == nz - 1) {
+    zl[nzr] = nz - 2, zh[nzr] = nz - 1, zs[nzr++] = 0;
+    zl[nzr] = 0, zh[nzr] = 0, zs[nzr++] = 1;
+  } else {
+    zl[nzr] = std::max<std::int64_t>(z - 1, 0), zh[nzr] = std::min(z + 1, nz - 1), zs[nzr++] = 0;
+  }
+  for (int dx = -1; dx <= 1; ++dx) {
+    std::int64_t cx = x + dx;
+    int sx = 0;
+    if (cx < 0 || cx >= nx) {
+      if (!g.ax[0].periodic) continue;
+      sx = cx < 0 ? -1 : 1;
+      cx -= sx * nx;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      std::int64_t cy = y + dy;
+      int sy = 0;
+      if (cy < 0 || cy >= ny) {
+        if (!g.ax[1].periodic) continue;
+        sy = cy < 0 ? -1 : 1;
+        cy -= sy * ny;
+      }
+      const std::uint64_t base = g.column(cx, cy);
+      std::size_t& cur = cursor[(dx + 1) * 3 + (dy + 1)];
+      for (int r = 0; r < nzr; ++r) {
+        const std::uint64_t klo = base + static_cast<std::uint64_t>(zl[r]);
+        const std::uint64_t khi = base + static_cast<std::uint64_t>(zh[r]);
+        if (khi < ka) continue;
+        std::size_t b = seek_packed(K, nb, cur, klo);
+        if (klo <= ka) b = a + 1;  // the anchor's own run (shift 0): the slots after it
+        // The run's end: eight keys counted without a branch (the padding's kKeyEnd stops
+        // a count past the end), a longer run in a loop.
+        std::size_t e = b;
+#pragma GCC unroll 8
+        for (int k = 0; k < 8; ++k) e += std::size_t{K[b + k] <= khi};
+        if (e == b + 8) [[unlikely]]
+          while (K[e] <= khi) ++e;
+        if (e == b) continue;
+        out.reserve_more(e - b);
+        out.candidates += e - b;
+        const int s[3] = {sx, sy, zs[r]};
+        for (; b < e; ++b) {
+          const Slot& sb = B.slot[b];
+          if constexpr (Periodic) {
+            const int sh[3] = {s[0] + sa.wrap[0] - sb.wrap[0], s[1] + sa.wrap[1] - sb.wrap[1],
+                               s[2] + sa.wrap[2] - sb.wrap[2]};
+            out.put(overlap_shifted_flat(sa.box, sb.box, sh, period), sa.id, sb.id, sh);
+          } else {
+            out.put_open(overlap_open_flat(sa.box, sb.box), sa.id, sb.id);
+          }
+        }
+      }
+    }
+  }
+}
+
 // Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
 // fast path: fixed key offsets per stencil column, forward-only cursors over the packed keys,
 // the candidates gathered branch-free. The rest (faces, periodic wraps, grids of one or two
@@ -79,6 +165,11 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
   cand.shifted = Periodic && (A.wrapped() || B.wrapped());
 
   std::size_t cursor[9] = {};
+  // Face anchors of a half stencil take scan_face_anchor when every periodic axis has 3 cells
+  // or more (no cell is then its own neighbour's image).
+  bool faces_direct = Self;
+  for (int k = 0; k < 3; ++k) faces_direct &= !g.ax[k].periodic || g.ax[k].n >= 3;
+  std::size_t face_cursor[9] = {};
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   std::uint64_t prev_key = ~std::uint64_t{0};
@@ -109,6 +200,12 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
         cand.take(A, B, period, out, a, KB, fast[w], klo + 2);
       }
       continue;
+    }
+    if constexpr (Self) {
+      if (faces_direct) {
+        scan_face_anchor<Periodic>(g, A, B, a, ka, x, y, z, face_cursor, period, out);
+        continue;
+      }
     }
     if (ka != prev_key) {  // neighbours of a new cell
       prev_key = ka;
