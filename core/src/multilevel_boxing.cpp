@@ -36,12 +36,18 @@ inline Span axis_span(const detail::GridGeometry& g, int k, const Aabb& b, doubl
   int w = 0;
   (void)g.wrapped(k, center(b, k), w);
   const double off = g.ax[k].periodic ? static_cast<double>(w) * g.ax[k].period : 0.0;
+  if (g.ax[k].periodic) {
+    // Unwrapped image coordinates, not GridGeometry::coord (it saturates below -2 and above
+    // n + 1: a big box reaching several fine cells across the face lost its images there). The
+    // box is under half a period and its centre wrapped: |t| < 2 n, in range.
+    const detail::AxisCells& a = g.ax[k];
+    return Span{detail::floor_int((b.lo[k] - off - reach - a.origin) * a.inv_edge),
+                detail::floor_int((b.hi[k] - off + reach - a.origin) * a.inv_edge), w};
+  }
   std::int64_t lo = g.coord(k, b.lo[k] - off - reach);
   std::int64_t hi = g.coord(k, b.hi[k] - off + reach);
-  if (!g.ax[k].periodic) {
-    lo = std::max<std::int64_t>(lo, 0);
-    hi = std::min<std::int64_t>(hi, g.ax[k].n - 1);
-  }
+  lo = std::max<std::int64_t>(lo, 0);
+  hi = std::min<std::int64_t>(hi, g.ax[k].n - 1);
   return Span{lo, hi, w};
 }
 

@@ -2,6 +2,7 @@
 // randomized and degenerate inputs.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -185,6 +186,76 @@ TEST(DetectorsMatchBruteForce, EmptyAndSingle) {
   expect_all_match(none, Domain::open(), "empty");
   std::vector<Aabb> one{Aabb{{0, 0, 0}, {1, 1, 1}}};
   expect_all_match(one, Domain::open(), "single");
+}
+
+// Few coarse objects among many finer ones (a binary mixture, size ratio 10 and 1000): single
+// insert may then scan the coarse level from its natives' side (covers of the finer cells).
+TEST(DetectorsMatchBruteForce, FewBigAmongManySmall) {
+  const std::array<std::array<bool, 3>, 4> axes = {
+      {{false, false, false}, {true, true, false}, {true, true, true}, {false, true, false}}};
+  for (auto seed : kSeeds)
+    for (double ratio : {10.0, 1000.0})
+      for (const auto& per : axes) {
+        auto w = wl::scatter(wl::bimodal(6, ratio, 3000, 1.0), ratio > 100.0 ? 0.02 : 0.4, seed,
+                             per);
+        std::string what = "few big ratio=" + std::to_string(ratio) + " ";
+        for (int k = 0; k < 3; ++k) what += per[k] ? "xyz"[k] : '-';
+        expect_all_match(w.boxes, w.domain, what);
+      }
+}
+
+// Two explicit levels on a unit periodic domain whose grids have 2 or 3 cells per periodic
+// axis (every cell a face cell, images of one cell side by side), centres inside and several
+// periods outside the domain, an open axis of one cell; the finer level dense enough for the
+// coarse-side scan. Every multigrid variant against the oracle, and the per-level pair counts
+// summing to the pairs.
+TEST(DetectorsMatchBruteForce, TwoLevelsOnFewPeriodicCells) {
+  struct Case {
+    double big, small, threshold;
+    int n_big, n_small;
+  };
+  // Coarse cells per axis: floor(1 / big); finer: floor(1 / small).
+  const Case cases[] = {{0.45, 0.05, 0.2, 4, 1500},   // 2 coarse cells, 20 finer
+                        {0.3, 0.05, 0.2, 5, 1500},    // 3 coarse cells
+                        {0.45, 0.3, 0.4, 4, 60},      // 2 coarse, 3 finer cells
+                        {0.48, 0.36, 0.42, 3, 40}};   // 2 and 2
+  const std::array<std::array<bool, 3>, 3> axes = {
+      {{true, true, false}, {true, true, true}, {true, false, true}}};
+  for (auto seed : kSeeds)
+    for (const Case& c : cases)
+      for (const auto& per : axes)
+        for (bool outside : {false, true}) {
+          wl::Rng rng(seed);
+          std::vector<Aabb> boxes;
+          for (int i = 0; i < c.n_big + c.n_small; ++i) {
+            const double e = (i < c.n_big ? c.big : c.small) * rng.uniform(0.9, 1.0);
+            Vec3 lo;
+            for (int k = 0; k < 3; ++k) {
+              lo[k] = per[k] ? rng.uniform(0, 1) : rng.uniform(0, 0.01);  // open: one cell
+              if (outside && per[k]) lo[k] += std::floor(rng.uniform(-3, 4));
+            }
+            boxes.push_back(Aabb{lo, {lo[0] + e, lo[1] + e, lo[2] + e}});
+          }
+          const Domain d{{0, 0, 0}, {1, 1, 1}, per};
+          const PairList want = testing::oracle(boxes, d);
+          std::string what = "big " + std::to_string(c.big) + " small " + std::to_string(c.small);
+          for (int k = 0; k < 3; ++k) what += per[k] ? "xyz"[k] : '-';
+          if (outside) what += " outside";
+          for (Method m : {Method::kMultigridSingleInsert, Method::kMultigrid})
+            for (CellStorage st : {CellStorage::kSorted, CellStorage::kHash}) {
+              DetectorOptions o;
+              o.storage = st;
+              o.plan.thresholds = {c.threshold};
+              auto det = make_detector(m, o);
+              PairList got;
+              ASSERT_TRUE(det->detect(boxes, d, got).ok()) << what;
+              const std::string diff = testing::first_difference(got, want);
+              EXPECT_TRUE(diff.empty()) << what << " / " << method_name(m) << ": " << diff;
+              std::size_t sum = 0;
+              for (const LevelStats& ls : det->stats().levels) sum += ls.pairs;
+              EXPECT_EQ(sum, want.size()) << what << " / " << method_name(m);
+            }
+        }
 }
 
 TEST(DetectorsDeterminism, SameOutputFor1248Threads) {
