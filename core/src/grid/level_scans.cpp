@@ -64,10 +64,21 @@ void scan_cross(const GridGeometry& g, const CellGrid& A, const CellGrid& B,
   });
 }
 
+namespace {
+// Is a table of every cell of F (scan_covers' dense mode) O(N)?
+bool dense_cover_table(const GridGeometry& gf, const CellGrid& F) {
+  return gf.cell_count() <= 4.0 * static_cast<double>(F.size()) + 4096.0;
+}
+}  // namespace
+
 bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometry& gf,
                     const CellGrid& F) {
-  // A dense cell table of F (one entry per cell) must stay O(N).
-  if (gf.cell_count() > 4.0 * static_cast<double>(F.size()) + 4096.0) return false;
+  // F's runs come from a table of every cell or, too many cells for that, of every column
+  // (and a search in the column); either table must stay O(N).
+  const double limit = 4.0 * static_cast<double>(F.size()) + 4096.0;
+  const bool dense = dense_cover_table(gf, F);
+  if (!dense && static_cast<double>(gf.ax[0].n) * static_cast<double>(gf.ax[1].n) > limit)
+    return false;
   // Cells per axis that a finer query reaches on C, and a coarse cover reaches on F: a box of
   // side <= the level's cell grown by the other's half cell on each side.
   const double grown = gc.cell_size + gf.cell_size;
@@ -84,7 +95,8 @@ bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometr
   }
   // Relative costs (ns, as in cost_model.cpp): a query or cover's setup, a column read (a
   // dense-table column; a cover's column: table loads and a run's setup), a candidate test.
-  constexpr double kSetup = 5.0, kQueryColumn = 7.0, kCoverColumn = 12.0, kTest = 6.0;
+  constexpr double kSetup = 5.0, kQueryColumn = 7.0, kTest = 6.0;
+  const double kCoverColumn = dense ? 12.0 : 30.0;
   const double nc = static_cast<double>(C.size()), nf = static_cast<double>(F.size());
   const double queries = nf * (kSetup + q_cols * kQueryColumn +
                                q_cells * (nc / gc.cell_count()) * kTest);
@@ -99,14 +111,18 @@ void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash
   if (C.size() == 0 || F.size() == 0) return;
   const bool periodic = is_periodic(gc);
   if (hash_c == nullptr && covers_cheaper(gc, C, gf, F)) {
-    cell_starts(gf, F, columns);
+    const bool dense = dense_cover_table(gf, F);
+    if (dense)
+      cell_starts(gf, F, columns);
+    else
+      column_starts(gf, F, columns);
     const std::uint32_t* cols = columns.data();
     const bool periodic_f = is_periodic(gf);
     for_blocks(C.size(), kCoverGrain, sink, [&](WorkerPairs& out, std::size_t b, std::size_t e) {
       if (periodic_f)
-        scan_covers<true>(gf, F, cols, C, b, e, out);
+        scan_covers<true>(gf, F, cols, dense, C, b, e, out);
       else
-        scan_covers<false>(gf, F, cols, C, b, e, out);
+        scan_covers<false>(gf, F, cols, dense, C, b, e, out);
     });
     return;
   }

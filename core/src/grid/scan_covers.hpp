@@ -37,6 +37,37 @@ inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
   for (std::size_t d = 1; d <= cells; ++d) start[d] += start[d - 1];
 }
 
+// First slot of each column (x, y) of F (index x * ny + y), and the end: size nx * ny + 1. For
+// a finer grid too sparse for a table of every cell.
+inline void column_starts(const GridGeometry& gf, const CellGrid& F,
+                          std::vector<std::uint32_t>& start) {
+  const std::int64_t nx = gf.ax[0].n, ny = gf.ax[1].n;
+  start.resize(static_cast<std::size_t>(nx * ny) + 1);
+  const std::uint64_t* K = F.keys.data();
+  const std::uint64_t* end = K + F.size();
+  const std::uint64_t* p = K;
+  for (std::int64_t x = 0; x < nx; ++x)
+    for (std::int64_t y = 0; y < ny; ++y) {
+      p = std::lower_bound(p, end, gf.column(x, y));
+      start[static_cast<std::size_t>(x * ny + y)] = static_cast<std::uint32_t>(p - K);
+    }
+  start.back() = static_cast<std::uint32_t>(F.size());
+}
+
+// First index in [b, e) whose key is >= k (keys sorted), the halving without a branch.
+inline std::uint32_t lower_key(const std::uint64_t* K, std::uint32_t b, std::uint32_t e,
+                               std::uint64_t k) {
+  if (b == e) return b;
+  std::uint32_t len = e - b;
+  const std::uint64_t* base = K + b;
+  while (len > 1) {
+    const std::uint32_t half = len / 2;
+    base += half & (0u - static_cast<std::uint32_t>(base[half - 1] < k));
+    len -= half;
+  }
+  return static_cast<std::uint32_t>(base - K) + (base[0] < k ? 1u : 0u);
+}
+
 // Cell span [lo, hi] of one axis of F that a coarse box's wrapped extent [l, h], grown by
 // reach, can reach: unwrapped coordinates on a periodic axis (images: lo may be negative, hi
 // may pass n), clipped to the grid on an open one (empty when lo > hi).
@@ -102,10 +133,14 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
   cb.nr = 0;
 }
 
-// Coarse slots [c0, c1) of C against the finer grid F (geometry gf, cell starts `start`).
+// Coarse slots [c0, c1) of C against the finer grid F (geometry gf): `start` holds the cell
+// starts (cell_starts) when `dense`, else the column starts (column_starts), the runs then
+// found by a search in their column.
 template <bool Periodic>
 void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* start,
-                 const CellGrid& C, std::size_t c0, std::size_t c1, WorkerPairs& out) {
+                 bool dense, const CellGrid& C, std::size_t c0, std::size_t c1,
+                 WorkerPairs& out) {
+  const std::uint64_t* K = F.keys.data();
   const double reach = 0.5 * gf.cell_size;
   const double period[3] = {gf.ax[0].period, gf.ax[1].period, gf.ax[2].period};
   const Slot* fs = F.slot.data();
@@ -141,8 +176,9 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
           sy = floor_div(y, ny);
           cy = y - sy * ny;
         }
-        const std::uint32_t* col = start + (cx * ny + cy) * nz;
-        if (col[0] == col[nz]) continue;
+        const std::uint32_t* col = start + (cx * ny + cy) * (dense ? nz : 1);
+        if (col[0] == col[dense ? nz : 1]) continue;
+        const std::uint64_t base = gf.column(cx, cy);
         // Runs of z cells with one image shift (one run on an open axis).
         std::int64_t s_lo = 0, s_hi = 0;
         if constexpr (Periodic) {
@@ -154,7 +190,14 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
         for (std::int64_t sz = s_lo; sz <= s_hi; ++sz) {
           const std::int64_t z0 = std::max<std::int64_t>(lo[2] - sz * nz, 0);
           const std::int64_t z1 = std::min<std::int64_t>(hi[2] - sz * nz, nz - 1);
-          const std::uint32_t e0 = col[z0], e1 = col[z1 + 1];
+          std::uint32_t e0, e1;
+          if (dense) {
+            e0 = col[z0];
+            e1 = col[z1 + 1];
+          } else {
+            e0 = lower_key(K, col[0], col[1], base + static_cast<std::uint64_t>(z0));
+            e1 = lower_key(K, e0, col[1], base + static_cast<std::uint64_t>(z1) + 1);
+          }
           if (cb.nr == CoverBatch::kRuns || cb.n + CoverBatch::kStore > CoverBatch::kCap)
               [[unlikely]]
             test_cover<Periodic>(cb, fs, cs, finer_wrapped, period, out);
