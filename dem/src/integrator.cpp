@@ -1,5 +1,7 @@
 #include "integrator.hpp"
 
+#include <cmath>
+
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
@@ -8,9 +10,8 @@ namespace {
 constexpr std::size_t kGrain = 4096;
 }  // namespace
 
-bool kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                double skin) {
-  const double half = 0.5 * dt, half_skin = 0.5 * skin;
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb) {
+  const double half = 0.5 * dt;
   const bool grow = grow_fraction >= 0.0;
   double* __restrict pos = raw(p.position);
   double* __restrict vel = raw(p.velocity);
@@ -23,9 +24,15 @@ bool kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neighbo
   const double* __restrict target = p.target_radius.data();
   const double* __restrict ref_x = raw(nb.ref_position);
   const double* __restrict ref_r = nb.ref_radius.data();
-  const int moved = par::reduce(
-      std::size_t{0}, p.size(), kGrain, 0,
-      [&](std::size_t b, std::size_t e, int acc) {
+  // Particles whose radius has not changed since the build (all of them once settling) rank
+  // by squared displacement: sqrt is monotone, so only the two winners need one.
+  struct Moved {
+    TopTwo squared;  ///< |u|^2 of particles with R = R(build).
+    TopTwo linear;   ///< |u| + (R - R(build)) of the others.
+  };
+  const Moved moved = par::reduce(
+      std::size_t{0}, p.size(), kGrain, Moved{},
+      [&](std::size_t b, std::size_t e, Moved acc) {
         for (std::size_t i = b; i < e; ++i) {
           const V3 v = load(vel, i) + (half * inv_m[i]) * load(force, i);
           store(vel, i, v);
@@ -33,16 +40,25 @@ bool kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neighbo
           const V3 x = load(pos, i) + dt * v;
           store(pos, i, x);
           if (grow) rad[i] = grow_fraction * target[i];
-          // The list holds every pair within R_i + R_j + skin at the build: it stays valid while
-          // each particle's displacement plus radius growth is at most skin / 2.
-          const double room = half_skin - (rad[i] - ref_r[i]);
+          const double growth = rad[i] - ref_r[i];
           const V3 u = x - load(ref_x, i);
-          acc |= (room < 0.0 || dot(u, u) > room * room) ? 1 : 0;
+          const double u2 = dot(u, u);
+          if (growth == 0.0)
+            acc.squared.add(u2);
+          else
+            acc.linear.add(std::sqrt(u2) + growth);
         }
         return acc;
       },
-      [](int a, int b) { return a | b; });
-  return moved != 0;
+      [](Moved a, const Moved& b) {
+        a.squared = TopTwo::join(a.squared, b.squared);
+        a.linear = TopTwo::join(a.linear, b.linear);
+        return a;
+      });
+  TopTwo d = moved.linear;
+  d.add(std::sqrt(moved.squared.first));
+  d.add(std::sqrt(moved.squared.second));
+  return d;
 }
 
 }  // namespace mgcd::dem::detail

@@ -18,11 +18,37 @@
 
 namespace mgcd::dem::detail {
 
+/// The two largest values of a multiset (0 when there are fewer, or all are below 0). Exact
+/// maxima: any split into pieces joined in any order gives the same two numbers.
+struct TopTwo {
+  double first = 0.0;   ///< Largest.
+  double second = 0.0;  ///< Second largest (== first when the largest occurs twice).
+
+  void add(double v) noexcept {
+    if (v > first) {
+      second = first;
+      first = v;
+    } else if (v > second) {
+      second = v;
+    }
+  }
+  static TopTwo join(TopTwo a, const TopTwo& b) noexcept {
+    a.add(b.first);
+    a.add(b.second);
+    return a;
+  }
+};
+
 /// First half step. `grow_fraction` < 0 leaves the radii alone; otherwise radius =
-/// fraction * target_radius. Returns true when some particle's displacement plus radius growth
-/// since the last neighbour build exceeds skin / 2 (the list must be rebuilt).
-bool kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                double skin);
+/// fraction * target_radius. Returns the two largest d_k = |x_k - x_k(build)| + (R_k -
+/// R_k(build)) (displacement plus radius growth since the last neighbour build), for
+/// list_expired.
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb);
+
+/// Whether the neighbour list must be rebuilt, given the two largest d_k of kick_drift.
+[[nodiscard]] inline bool list_expired(const TopTwo& d, double skin, RebuildTest test) noexcept {
+  return test == RebuildTest::kHalfSkin ? d.first > 0.5 * skin : d.first + d.second > skin;
+}
 
 struct KickTally {
   double kinetic_translational = 0.0;  ///< (J)

@@ -13,6 +13,10 @@ namespace {
 
 constexpr std::size_t kGrain = 4096;      // particles per parallel piece
 constexpr std::size_t kPairBlock = 8192;  // candidate pairs per filter/merge block
+// The incidence's counting sort: a piece per this many pairs, at most kIncidencePieces (each
+// piece clears and sweeps a row of n counters).
+constexpr std::size_t kIncidencePiece = 32768;
+constexpr std::size_t kIncidencePieces = 4;
 
 Aabb skin_box(const Vec3d& x, double r, double half_skin) {
   const double h = r + half_skin;
@@ -41,12 +45,16 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   const std::size_t n = p.size();
   const double half_skin = 0.5 * skin;
   boxes_.resize(n);
+  new_ref_position_.resize(n);
+  new_ref_radius_.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Vec3d& x = p.position[i];
       x.x() = wrap(x.x(), box.lx);
       x.y() = wrap(x.y(), box.ly);
       boxes_[i] = skin_box(x, p.radius[i], half_skin);
+      new_ref_position_[i] = x;
+      new_ref_radius_[i] = p.radius[i];
     }
   });
   Domain domain;
@@ -56,25 +64,28 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   if (Status st = detector_->detect(boxes_, domain, candidates_); !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
-  // Keep the candidates whose spheres are within R_i + R_j + skin; carry their history.
+  // Keep the candidates whose spheres are within R_i + R_j + skin, compacted in place to the
+  // front of their block (branch free: about half are dropped); then carry their history.
   const std::size_t c = candidates_.size();
   const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
-  keep_.resize(c);
   block_count_.assign(blocks + 1, 0);
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    Pair* __restrict cand = candidates_.data();
+    const double* __restrict x = p.position.data()->data();
+    const double* __restrict rad = p.radius.data();
     for (std::size_t b = b0; b < b1; ++b) {
-      std::uint32_t kept = 0;
-      const std::size_t e = std::min(c, (b + 1) * kPairBlock);
-      for (std::size_t q = b * kPairBlock; q < e; ++q) {
-        const Pair& pr = candidates_[q];
-        const Vec3d d = p.position[pr.i] - p.position[pr.j] -
-                        Vec3d(pr.shift[0] * box.lx, pr.shift[1] * box.ly, 0.0);
-        const double reach = p.radius[pr.i] + p.radius[pr.j] + skin;
-        const bool k = d.squaredNorm() <= reach * reach;
-        keep_[q] = k ? 1 : 0;
-        kept += k ? 1u : 0u;
+      const std::size_t s = b * kPairBlock, e = std::min(c, s + kPairBlock);
+      std::size_t kept = s;
+      for (std::size_t q = s; q < e; ++q) {
+        const Pair pr = cand[q];
+        const double dx = x[3 * pr.i] - x[3 * pr.j] - pr.shift[0] * box.lx;
+        const double dy = x[3 * pr.i + 1] - x[3 * pr.j + 1] - pr.shift[1] * box.ly;
+        const double dz = x[3 * pr.i + 2] - x[3 * pr.j + 2];
+        const double reach = rad[pr.i] + rad[pr.j] + skin;
+        cand[kept] = pr;
+        kept += (dx * dx + dy * dy + dz * dz <= reach * reach) ? 1 : 0;
       }
-      block_count_[b] = kept;
+      block_count_[b] = static_cast<std::uint32_t>(kept - s);
     }
   });
   const std::uint32_t total = par::exclusive_scan(block_count_);
@@ -85,26 +96,26 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   const PairList& old = state.pairs;
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t s = b * kPairBlock, e = std::min(c, (b + 1) * kPairBlock);
-      std::size_t out = block_count_[b];
+      const std::size_t s = b * kPairBlock, out0 = block_count_[b];
+      const std::size_t kept = block_count_[b + 1] - out0;
+      if (kept == 0) continue;
       auto it = std::lower_bound(old.begin(), old.end(), pair_key(candidates_[s]),
                                  [](const Pair& a, std::uint64_t k) { return pair_key(a) < k; });
       std::size_t o = static_cast<std::size_t>(it - old.begin());
-      for (std::size_t q = s; q < e; ++q) {
-        if (!keep_[q]) continue;
-        const std::uint64_t key = pair_key(candidates_[q]);
+      for (std::size_t a = 0; a < kept; ++a) {
+        const Pair pr = candidates_[s + a];
+        const std::uint64_t key = pair_key(pr);
         while (o < old.size() && pair_key(old[o]) < key) ++o;
-        new_pairs_[out] = candidates_[q];
-        new_history_[out] =
+        new_pairs_[out0 + a] = pr;
+        new_history_[out0 + a] =
             (o < old.size() && pair_key(old[o]) == key) ? state.history[o] : Vec3d::Zero();
-        ++out;
       }
     }
   });
   state.pairs.swap(new_pairs_);
   state.history.swap(new_history_);
-  state.ref_position = p.position;
-  state.ref_radius = p.radius;
+  state.ref_position.swap(new_ref_position_);
+  state.ref_radius.swap(new_ref_radius_);
   ++state.builds;
   state.detector_pairs = c;
   build_incidence(state.pairs, n);
@@ -116,35 +127,60 @@ void NeighborList::rebuild_incidence(const NeighborState& state, std::size_t n) 
 }
 
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
-  // Particle k's pairs where it is i are a contiguous run of the sorted list; those where it is
-  // j come from a stable radix sort of the pair indices by j. Run heads mark their particle
-  // (parallel), then particles without pairs take the next start (a serial O(n) sweep).
+  // Particle k's pairs where it is i are a contiguous run of the sorted list (run heads mark
+  // their particle); those where it is j come from a counting sort of the pair indices by j:
+  // each piece of the list counts its j's into its own row of n counters, one backward sweep
+  // over the particles turns the rows into cursors (and fills the starts of particles without
+  // an i-pair), and each piece scatters its pair indices. The stable order by (j, pair index)
+  // is unique, so neither the pieces nor the thread count change the result.
   const std::size_t np = pairs.size();
   std::vector<std::uint32_t>& by_j = incidence_.j_pairs;
   std::vector<std::uint32_t>& start_i = incidence_.i_start;
   std::vector<std::uint32_t>& start_j = incidence_.j_start;
+  const std::size_t pieces = std::clamp<std::size_t>(np / kIncidencePiece, 1, kIncidencePieces);
+  const std::size_t rows = n + 1;
   by_j.resize(np);
-  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) by_j[q] = static_cast<std::uint32_t>(q);
-  });
-  radix_sort(
-      by_j, by_j_tmp_, bits_for(n + 1),
-      [&pairs](std::uint32_t q) { return std::uint64_t{pairs[q].j}; }, radix_);
+  start_i.resize(n + 1);
+  start_j.resize(n + 1);
+  j_cursor_.resize(pieces * rows);
   constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  start_i.assign(n + 1, kNone);
-  start_j.assign(n + 1, kNone);
-  par::parallel_for(0, np, 16384, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) {
-      const std::uint32_t i = pairs[q].i, j = pairs[by_j[q]].j;
-      if (q == 0 || pairs[q - 1].i != i) start_i[i] = static_cast<std::uint32_t>(q);
-      if (q == 0 || pairs[by_j[q - 1]].j != j) start_j[j] = static_cast<std::uint32_t>(q);
+  auto piece_begin = [&](std::size_t b) { return np * b / pieces; };
+  par::parallel_for(0, pieces, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* __restrict count = j_cursor_.data() + b * rows;
+      std::fill(count, count + rows, 0u);
+      // This piece's slice of start_i: the particles after the previous piece's last i up to
+      // its own last i (the heads it can write), kNone first. Slices tile [0, n).
+      const std::size_t q0 = piece_begin(b), q1 = piece_begin(b + 1);
+      const std::size_t k0 = b == 0 ? 0 : std::size_t{pairs[q0 - 1].i} + 1;
+      const std::size_t k1 = b + 1 == pieces ? n : std::size_t{pairs[q1 - 1].i} + 1;
+      std::fill(start_i.data() + k0, start_i.data() + k1, kNone);
+      for (std::size_t q = q0; q < q1; ++q) {
+        const Pair& pr = pairs[q];
+        ++count[pr.j];
+        if (q == 0 || pairs[q - 1].i != pr.i) start_i[pr.i] = static_cast<std::uint32_t>(q);
+      }
     }
   });
   start_i[n] = start_j[n] = static_cast<std::uint32_t>(np);
+  std::uint32_t next_i = static_cast<std::uint32_t>(np), cursor = next_i;
   for (std::size_t k = n; k-- > 0;) {
-    if (start_i[k] == kNone) start_i[k] = start_i[k + 1];
-    if (start_j[k] == kNone) start_j[k] = start_j[k + 1];
+    if (start_i[k] == kNone) start_i[k] = next_i;
+    next_i = start_i[k];
+    for (std::size_t b = pieces; b-- > 0;) {
+      std::uint32_t& c = j_cursor_[b * rows + k];
+      cursor -= c;
+      c = cursor;
+    }
+    start_j[k] = cursor;
   }
+  par::parallel_for(0, pieces, 1, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* __restrict cur = j_cursor_.data() + b * rows;
+      for (std::size_t q = piece_begin(b), q1 = piece_begin(b + 1); q < q1; ++q)
+        by_j[cur[pairs[q].j]++] = static_cast<std::uint32_t>(q);
+    }
+  });
 }
 
 }  // namespace mgcd::dem

@@ -90,7 +90,7 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
   warnings_ = time_step_warnings(p, params_);
   // Prime the integrator: the first half kick needs the forces at t = 0.
   if (std::string e = build_list(); !e.empty()) throw std::invalid_argument(e);
-  prepare_derived();
+  wall_->prepare(state_.wall_history);
   (void)evaluate_forces(/*growing=*/params_.growing_steps > 0, /*kick=*/false);
 }
 
@@ -121,10 +121,16 @@ Stage Simulation::stage() const noexcept {
 
 std::string Simulation::build_list() {
   const std::uint32_t every = options_.reorder_every;
-  if (every > 0 && state_.neighbors.builds % every == 0)
+  const bool renumber = every > 0 && state_.neighbors.builds % every == 0;
+  if (renumber)
     detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
                               *reorder_);
-  return neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  if (!e.empty()) return e;
+  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  // The wall's per-particle data is indexed by slot: it only needs redoing when slots moved.
+  if (renumber) wall_->prepare(state_.wall_history);
+  return {};
 }
 
 void Simulation::prepare_derived() {
@@ -182,9 +188,11 @@ RunStatus Simulation::step() {
   ParticleStore& p = state_.particles;
 
   Clock::time_point t = Clock::now();
-  last_.rebuilt = detail::kick_drift(
-      p, params_.dt, k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0,
-      state_.neighbors, params_.skin);
+  last_.rebuilt = detail::list_expired(
+      detail::kick_drift(
+          p, params_.dt, k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0,
+          state_.neighbors),
+      params_.skin, options_.rebuild_test);
   seconds_.integrate += seconds_since(t);
 
   if (last_.rebuilt) {
@@ -192,7 +200,6 @@ RunStatus Simulation::step() {
       status_ = RunStatus{RunEnd::kError, "step " + std::to_string(k) + ": " + e};
       return status_;
     }
-    prepare_derived();  // (a renumbering also moved the wall contacts)
   }
   seconds_.detect += seconds_since(t);
 
@@ -248,10 +255,7 @@ RunStatus Simulation::run_to_end() {
 std::string Simulation::rebuild_neighbors() {
   Clock::time_point t = Clock::now();
   std::string e = build_list();
-  if (e.empty()) {
-    prepare_derived();  // (a renumbering also moved the wall contacts)
-    pair_forces_valid_ = false;
-  }
+  if (e.empty()) pair_forces_valid_ = false;
   seconds_.detect += seconds_since(t);
   return e;
 }

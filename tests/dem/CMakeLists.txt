@@ -6,6 +6,7 @@ add_executable(mgcd_dem_tests
   test_measures.cpp
   test_neighbors_determinism.cpp
   test_periodic_and_energy.cpp
+  test_rebuild_criterion.cpp
   test_run_control.cpp
 )
 target_link_libraries(mgcd_dem_tests PRIVATE mgcd::dem mgcd_warnings GTest::gtest_main)

@@ -5,6 +5,8 @@
 //   mgcd_dem_throughput --data data.M --skin 0.005 --windows early:0:5000,late:80000:5000
 //   mgcd_dem_throughput --grow 10000 --windows settled:300000:5000
 //   (--binning rebin|single, --storage sorted|hash: the multigrid's variant; same results)
+//   (--rebuild pair|half: the list's rebuild test, SimulationOptions::rebuild_test; --reorder-every
+//   N: SimulationOptions::reorder_every; both change the results)
 //
 // --data reads the LAMMPS data files of ../shared/peers/gen_init.py (atom_style sphere:
 // id type diameter density x y z; Velocities: id vx vy vz wx wy wz). The project's readers
@@ -200,7 +202,13 @@ int main(int argc, char** argv) {
       if (b != "sorted" && b != "hash") throw std::runtime_error("--storage sorted|hash");
       options.detector.storage =
           b == "hash" ? mgcd::CellStorage::kHash : mgcd::CellStorage::kSorted;
-    } else if (k == "--grow")
+    } else if (k == "--rebuild") {
+      const std::string b = val();
+      if (b != "pair" && b != "half") throw std::runtime_error("--rebuild pair|half");
+      options.rebuild_test = b == "half" ? RebuildTest::kHalfSkin : RebuildTest::kTwoLargest;
+    } else if (k == "--reorder-every")
+      options.reorder_every = static_cast<std::uint32_t>(std::stoul(val()));
+    else if (k == "--grow")
       grow = std::stoul(val());
     else if (k == "--skin")
       p.skin = std::stod(val());

@@ -3,9 +3,10 @@
 /// listed pair and the CSR incidence the force gather walks.
 ///
 /// A build grows each sphere's box by skin/2 per side, so the detector reports every pair
-/// whose spheres are within R_i + R_j + skin (and some more, which the build drops). The list
-/// stays valid while every particle's displacement plus radius growth since the build is at
-/// most skin/2. History is carried from the old list to the new one by merging the two
+/// whose spheres are within R_i + R_j + skin (and some more, which the build drops). With d_k
+/// particle k's displacement plus radius growth since the build, a pair not listed has a gap
+/// above skin - d_i - d_j > 0 (triangle inequality), so the list stays valid while d_i + d_j <=
+/// skin for every pair: while the two largest d_k sum to at most the skin (RebuildTest). History is carried from the old list to the new one by merging the two
 /// (i, j)-sorted lists (O(P), parallel over fixed blocks).
 ///
 /// Threading contract: one caller at a time; the work inside runs on the caller's arena through
@@ -19,11 +20,20 @@
 #include "mgcd/core/detector.hpp"
 #include "mgcd/core/multigrid.hpp"
 #include "mgcd/core/pair.hpp"
-#include "mgcd/core/radix_sort.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/particle_store.hpp"
 
 namespace mgcd::dem {
+
+/// When the neighbour list is rebuilt (d_k: particle k's displacement plus radius growth since
+/// the last build). Both keep every touching pair listed; the first is the exact bound.
+enum class RebuildTest : std::uint8_t {
+  /// The two largest d_k sum to more than the skin: no pair can have closed its skin before.
+  /// A few fast particles (a rattler, a ball shot into a bed) then cost half as many builds.
+  kTwoLargest,
+  /// Some d_k exceeds skin / 2 (the classic Verlet test; sufficient, earlier).
+  kHalfSkin,
+};
 
 /// The list's part of a run's state: plain vectors, what a checkpoint must store.
 struct NeighborState {
@@ -73,12 +83,12 @@ class NeighborList {
   std::unique_ptr<Detector> detector_;
   std::vector<Aabb> boxes_;
   PairList candidates_;
-  std::vector<std::uint8_t> keep_;
   std::vector<std::uint32_t> block_count_;
   PairList new_pairs_;
   std::vector<Vec3d> new_history_;
-  std::vector<std::uint32_t> by_j_tmp_;
-  RadixScratch radix_;
+  std::vector<Vec3d> new_ref_position_;  ///< Filled by the wrap pass, swapped in on success.
+  std::vector<double> new_ref_radius_;
+  std::vector<std::uint32_t> j_cursor_;  ///< Counting sort by j: a row of n + 1 per piece.
   Incidence incidence_;
 };
 

@@ -41,8 +41,8 @@ struct DemParams {
   // --- time stepping and protocol (paper Sec. IV.B) ---
   double dt = 1.0e-5;  ///< Time step (s), > 0.
   /// Verlet skin (m), > 0: candidate pairs are those within R_i + R_j + skin; the list is
-  /// rebuilt when a particle's displacement plus radius growth since the last build exceeds
-  /// skin / 2.
+  /// rebuilt when the two largest displacements plus radius growths since the last build sum
+  /// to more than the skin (SimulationOptions::rebuild_test).
   double skin = 0.005;
   /// Steps of the growing stage (radii ramp linearly 0 -> target, gravity off). 0: no growing
   /// stage (the run starts at the target radii with gravity on, e.g. from a peer's state).

@@ -5,7 +5,8 @@
 /// One step (velocity Verlet; DESIGN.md "Data flow of one DEM step"):
 ///   integrate  first half kick v += dt/2 F/m, w += dt/2 T/I, drift x += dt v; radius ramp;
 ///              the neighbour list's validity test on the fly
-///   detect     if some particle moved (+ grew) more than skin/2: wrap x, y into the box,
+///   detect     if two particles' displacements (+ growth) since the build sum to more than
+///              the skin (SimulationOptions::rebuild_test): wrap x, y into the box,
 ///              rebuild the neighbour list with the multigrid detector, carry the histories
 ///   forces     per listed pair, in parallel: normal, damping, tangential spring (history)
 ///   gather     per particle, in CSR incidence order: pair forces and torques, the bottom wall
@@ -111,6 +112,9 @@ struct SimulationOptions {
   /// slots change, ids do not (output and restart go by id). Part of the run's definition:
   /// a resumed run must use the same value to continue bitwise.
   std::uint32_t reorder_every = 10;
+  /// When the neighbour list is rebuilt (neighbor_list.hpp). Part of the run's definition too:
+  /// a resumed run must use the same test to continue bitwise.
+  RebuildTest rebuild_test = RebuildTest::kTwoLargest;
 };
 
 /// One touching contact, for output (contact network).
@@ -175,7 +179,10 @@ class Simulation {
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
 
  private:
+  /// Per-pair and per-particle derived data of the current list (after a resume).
   void prepare_derived();
+  /// Renumbers (every reorder_every-th build), rebuilds the list, and redoes the derived data
+  /// the build invalidated.
   [[nodiscard]] std::string build_list();
   detail::KickTally evaluate_forces(bool growing, bool kick);
 
