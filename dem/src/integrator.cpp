@@ -7,7 +7,7 @@
 namespace mgcd::dem::detail {
 
 namespace {
-constexpr std::size_t kGrain = 4096;
+constexpr std::size_t kGrain = 2048;  // particles per piece: 8 pieces for 10^4 (two threads balance)
 }  // namespace
 
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb) {

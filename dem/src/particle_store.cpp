@@ -1,15 +1,20 @@
 #include "mgcd/dem/particle_store.hpp"
 
+#include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/params.hpp"
 
 namespace mgcd::dem {
 
 namespace {
 
+constexpr std::size_t kGrain = 4096;
+
 template <class T>
 void gather(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
   tmp.resize(v.size());
-  for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
+  par::parallel_for(0, order.size(), kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) tmp[k] = v[order[k]];
+  });
   v.swap(tmp);
 }
 

@@ -77,7 +77,9 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
   radix_sort(s.order, s.order_tmp, 3 * kBits, [&](std::uint32_t i) { return s.key[i]; },
              s.radix);
   s.inverse.resize(n);
-  for (std::size_t k = 0; k < n; ++k) s.inverse[s.order[k]] = static_cast<std::uint32_t>(k);
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) s.inverse[s.order[k]] = static_cast<std::uint32_t>(k);
+  });
 
   p.permute(s.order);
   std::vector<Vec3d> t3;
@@ -104,7 +106,9 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
     }
   });
   s.pair_order.resize(np);
-  for (std::size_t q = 0; q < np; ++q) s.pair_order[q] = static_cast<std::uint32_t>(q);
+  par::parallel_for(0, np, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) s.pair_order[q] = static_cast<std::uint32_t>(q);
+  });
   const int b = bits_for(n);
   radix_sort(s.pair_order, s.pair_order_tmp, 2 * b,
              [&](std::uint32_t q) {

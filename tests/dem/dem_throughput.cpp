@@ -272,7 +272,7 @@ int main(int argc, char** argv) {
   const double n = static_cast<double>(sim.particles().size());
   std::printf(
       "window,threads,n,steps,seconds,cpu_seconds,Mps_per_s,detect_s,forces_s,gather_s,integrate_s,"
-      "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash\n");
+      "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash,candidates_per_particle\n");
   for (const Window& w : windows) {
     if (w.start < sim.step_count()) throw std::runtime_error("windows must be in order");
     const RunStatus st = sim.run(w.start - sim.step_count());
@@ -299,12 +299,13 @@ int main(int argc, char** argv) {
       const StageSeconds& s = run.seconds();
       const StepStats& l = run.last_step();
       std::printf(
-          "%s,%d,%.0f,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%llu,%.3f,%.3f,%.9g,%016llx\n",
+          "%s,%d,%.0f,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%llu,%.3f,%.3f,%.9g,%016llx,%.3f\n",
           w.name.c_str(), t, n, static_cast<unsigned long long>(w.steps), sec, cpu,
           n * static_cast<double>(w.steps) / sec / 1e6, s.detect, s.forces, s.gather, s.integrate,
           static_cast<unsigned long long>(run.rebuilds() - b0),
           static_cast<double>(l.listed_pairs) / n, static_cast<double>(l.contacts) / n,
-          l.kinetic_translational, static_cast<unsigned long long>(state_hash(run.state())));
+          l.kinetic_translational, static_cast<unsigned long long>(state_hash(run.state())),
+          static_cast<double>(run.state().neighbors.detector_pairs) / n);
       std::fflush(stdout);
       after = run.state();
     }
