@@ -26,6 +26,22 @@ struct alignas(64) Slot {
 };
 static_assert(sizeof(Slot) == 64);
 
+// The interval of slot s's box on axis k in the frame where its centre lies in the grid: on a
+// periodic axis of g, moved back by the slot's whole periods (its wrap).
+template <bool Periodic>
+inline void slot_interval(const GridGeometry& g, const Slot& s, int k, double& lo,
+                          double& hi) noexcept {
+  lo = s.box.lo[k];
+  hi = s.box.hi[k];
+  if constexpr (Periodic) {
+    if (g.ax[k].periodic) {
+      const double w = static_cast<double>(s.wrap[k]) * g.ax[k].period;
+      lo -= w;
+      hi -= w;
+    }
+  }
+}
+
 // The slot keys again, packed (eight to a cache line) for the scans' window searches, followed
 // by kKeyPad copies of kKeyEnd (above every key: keys have at most 62 bits), so a search may
 // read a few keys past the end without a bounds check.

@@ -141,14 +141,8 @@ template <bool Periodic>
 inline bool query_images(const GridGeometry& gc, const Slot& q, double reach,
                          AxisImage (&img)[3][4], int* counts) {
   for (int k = 0; k < 3; ++k) {
-    double lo = q.box.lo[k], hi = q.box.hi[k];
-    if constexpr (Periodic) {
-      if (gc.ax[k].periodic) {
-        const double w = static_cast<double>(q.wrap[k]) * gc.ax[k].period;
-        lo -= w;
-        hi -= w;
-      }
-    }
+    double lo, hi;
+    slot_interval<Periodic>(gc, q, k, lo, hi);
     const std::int64_t clo = gc.coord(k, lo - reach);
     const std::int64_t chi = std::min(gc.coord(k, hi + reach), clo + 3);
     counts[k] = axis_images(gc.ax[k], clo, chi, img[k]);

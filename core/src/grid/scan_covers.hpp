@@ -137,9 +137,8 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
 // starts (cell_starts) when `dense`, else the column starts (column_starts), the runs then
 // found by a search in their column.
 template <bool Periodic>
-void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* start,
-                 bool dense, const CellGrid& C, std::size_t c0, std::size_t c1,
-                 WorkerPairs& out) {
+void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t* start, bool dense,
+                 const CellGrid& C, std::size_t c0, std::size_t c1, WorkerPairs& out) {
   const std::uint64_t* K = F.keys.data();
   const double reach = 0.5 * gf.cell_size;
   const double period[3] = {gf.ax[0].period, gf.ax[1].period, gf.ax[2].period};
@@ -152,14 +151,8 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
     std::int64_t lo[3], hi[3];
     bool empty = false;
     for (int k = 0; k < 3; ++k) {
-      double l = cs.box.lo[k], h = cs.box.hi[k];
-      if constexpr (Periodic) {
-        if (gf.ax[k].periodic) {
-          const double w = static_cast<double>(cs.wrap[k]) * gf.ax[k].period;
-          l -= w;
-          h -= w;
-        }
-      }
+      double l, h;
+      slot_interval<Periodic>(gf, cs, k, l, h);
       cover_span(gf.ax[k], l, h, reach, lo[k], hi[k]);
       empty |= lo[k] > hi[k];
     }
