@@ -51,6 +51,16 @@ inline std::size_t seek_packed(const std::uint64_t* K, std::size_t n, std::size_
   return cur;
 }
 
+// A stencil neighbour's cell coordinate c (one step outside [0, n) at most) mapped onto the grid:
+// on a periodic axis wrapped by one period, its shift in s; false when it lies off an open axis.
+inline bool neighbour_image(bool periodic, std::int64_t n, std::int64_t& c, int& s) {
+  if (c >= 0 && c < n) return true;
+  if (!periodic) return false;
+  s = c < 0 ? -1 : 1;
+  c -= s * n;
+  return true;
+}
+
 // A face anchor a of a half-stencil scan (key ka, cell x, y, z), every periodic axis of 3
 // cells or more: its 9 neighbour columns with their images, each column's z window as one or
 // two runs (a periodic z face), the runs wholly below the anchor's key skipped and its own run
@@ -79,19 +89,11 @@ void scan_face_anchor(const GridGeometry& g, const CellGrid& A, const CellGrid& 
   for (int dx = -1; dx <= 1; ++dx) {
     std::int64_t cx = x + dx;
     int sx = 0;
-    if (cx < 0 || cx >= nx) {
-      if (!g.ax[0].periodic) continue;
-      sx = cx < 0 ? -1 : 1;
-      cx -= sx * nx;
-    }
+    if (!neighbour_image(g.ax[0].periodic, nx, cx, sx)) continue;
     for (int dy = -1; dy <= 1; ++dy) {
       std::int64_t cy = y + dy;
       int sy = 0;
-      if (cy < 0 || cy >= ny) {
-        if (!g.ax[1].periodic) continue;
-        sy = cy < 0 ? -1 : 1;
-        cy -= sy * ny;
-      }
+      if (!neighbour_image(g.ax[1].periodic, ny, cy, sy)) continue;
       const std::uint64_t base = g.column(cx, cy);
       std::size_t& cur = cursor[(dx + 1) * 3 + (dy + 1)];
       for (int r = 0; r < nzr; ++r) {
