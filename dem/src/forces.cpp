@@ -20,6 +20,11 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   out.r_min.resize(np);
   const bool dashpot = law.damping == DampingModel::kLinearDashpot;
   out.eta.resize(dashpot ? np : 0);
+  out.touched.resize(np);
+  if (out.sum_force.size() != p.size()) {
+    out.sum_force.assign(p.size(), Vec3d::Zero());
+    out.sum_ncf.assign(p.size(), Vec3d::Zero());
+  }
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t q = b; q < e; ++q) {
       const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
@@ -79,6 +84,8 @@ struct GatherArrays {
   const std::uint32_t* __restrict j_pairs;
   const double* __restrict force;
   const double* __restrict ncf;
+  double* __restrict sum_force;  ///< Scatter mode: the sums made by the forces stage (else null).
+  double* __restrict sum_ncf;
   const double* __restrict x;
   const double* __restrict rad;
   const double* __restrict mass;
@@ -89,13 +96,21 @@ struct GatherArrays {
 
 GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rate, double gravity,
                             bool kick, double dt, double max_speed, const Incidence& inc,
-                            const PairForces& pf, ParticleStore& p,
-                            std::vector<Vec3d>& wall_history, WallContacts& wall) {
+                            PairForces& pf, ParticleStore& p, std::vector<Vec3d>& wall_history,
+                            WallContacts& wall) {
   const std::size_t n = p.size();
   const double half_dt = 0.5 * dt, limit2 = max_speed * max_speed;
-  const GatherArrays arrays{inc.i_start.data(), inc.j_start.data(), inc.j_pairs.data(),
-                            raw(pf.force),      raw(pf.n_cross_ft), raw(p.position),
-                            p.radius.data(),    p.mass.data(),      wall.touching.data()};
+  const GatherArrays arrays{inc.i_start.data(),
+                            inc.j_start.data(),
+                            inc.j_pairs.data(),
+                            raw(pf.force),
+                            raw(pf.n_cross_ft),
+                            pf.scattered ? raw(pf.sum_force) : nullptr,
+                            pf.scattered ? raw(pf.sum_ncf) : nullptr,
+                            raw(p.position),
+                            p.radius.data(),
+                            p.mass.data(),
+                            wall.touching.data()};
   const WallArgs wall_args{c, mu_wall, grow_rate, p, wall_history, wall};
   return par::reduce(
       std::size_t{0}, n, kParticleGrain, GatherTally{},
@@ -111,18 +126,29 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
           // same additions per component, in the same order.
           D2 fxy = splat(0.0), txy = splat(0.0);
           double fz = 0.0, tz = 0.0;
-          for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
-            const std::size_t q = g.j_pairs[a];
-            fxy -= load2(g.force + 3 * q);
-            fz -= g.force[3 * q + 2];
-            txy += load2(g.ncf + 3 * q);
-            tz += g.ncf[3 * q + 2];
-          }
-          for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
-            fxy += load2(g.force + 3 * q);
-            fz += g.force[3 * q + 2];
-            txy += load2(g.ncf + 3 * q);
-            tz += g.ncf[3 * q + 2];
+          if (g.sum_force != nullptr) {  // scatter mode: the sums are made; zero them after
+            fxy = load2(g.sum_force + 3 * k);
+            fz = g.sum_force[3 * k + 2];
+            txy = load2(g.sum_ncf + 3 * k);
+            tz = g.sum_ncf[3 * k + 2];
+            store2(g.sum_force + 3 * k, splat(0.0));
+            g.sum_force[3 * k + 2] = 0.0;
+            store2(g.sum_ncf + 3 * k, splat(0.0));
+            g.sum_ncf[3 * k + 2] = 0.0;
+          } else {
+            for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
+              const std::size_t q = g.j_pairs[a];
+              fxy -= load2(g.force + 3 * q);
+              fz -= g.force[3 * q + 2];
+              txy += load2(g.ncf + 3 * q);
+              tz += g.ncf[3 * q + 2];
+            }
+            for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
+              fxy += load2(g.force + 3 * q);
+              fz += g.force[3 * q + 2];
+              txy += load2(g.ncf + 3 * q);
+              tz += g.ncf[3 * q + 2];
+            }
           }
           V3 f{fxy[0], fxy[1], fz}, t{txy[0], txy[1], tz};
           const double r = g.rad[k];

@@ -23,9 +23,23 @@ struct PairForces {
   std::vector<double> eta;
   /// Smaller target radius of each listed pair (the overlap guard's scale).
   std::vector<double> r_min;
+
+  // Scatter mode (one thread): the forces stage adds each touching pair's force straight into
+  // its two particles' sums, in the gather's order, and the gather only reads them (bitwise the
+  // same result, without writing and re-reading a force per listed pair). `force` then holds the
+  // force of the pairs that touched only (`touched`); n_cross_ft is not written.
+  bool scattered = false;             ///< The last forces stage ran in scatter mode.
+  std::vector<Vec3d> sum_force;       ///< Per particle (n); all zero outside a step.
+  std::vector<Vec3d> sum_ncf;         ///< Per particle (n): sum of n x F_t; zero outside.
+  std::vector<std::uint8_t> touched;  ///< Per listed pair: 1 if it touched (scatter mode).
+
+  /// Whether force[q] is the force of listed pair q at the last forces stage (else the pair did
+  /// not touch and its force was zero).
+  [[nodiscard]] bool has_force(std::size_t q) const noexcept { return !scattered || touched[q]; }
 };
 
-/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs and fills the
+/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs (and the
+/// per-particle sums for p, zeroed when their size changes) and fills the
 /// dashpot coefficients and the pairs' smaller target radii. (Every listed pair's force is written
 /// by every force stage: skipping the zeros of pairs that stay apart was measured slower in a dense
 /// bed, no faster in a gas.)
@@ -69,10 +83,11 @@ struct ContactTally {
 /// Forces stage: every listed pair, in parallel; updates the pairs' tangential history.
 /// grow_rate (1/s): dR/dt = grow_rate * R_target (1 / (growing_steps dt) while growing, else 0).
 /// `sparse`: few pairs touch (a gas), so the touching test branches (predictable then) instead
-/// of running branch free; the results are bitwise the same either way.
+/// of running branch free; the results are bitwise the same either way. `scatter`: scatter
+/// mode (see PairForces; on the calling thread only -- for runs on one thread).
 ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 bool sparse, PairForces& out);
+                                 bool sparse, bool scatter, PairForces& out);
 
 /// The bottom wall's per-particle contact data (derived, except the history in the state).
 struct WallContacts {
@@ -89,13 +104,14 @@ struct GatherTally {
   KickTally kick;
 };
 
-/// Gather stage: per particle, the sum of its pair forces in incidence order, then the wall
+/// Gather stage: per particle, the sum of its pair forces in incidence order (in scatter mode the
+/// sums the forces stage made, which it zeroes for the next step), then the wall
 /// contact (own history per particle), then gravity (m g, along -z); then, when `kick`, the
 /// closing half kick of the step (close_kick), so the particle is touched once. Without it
 /// (priming a run) only p.force and p.torque are written.
 GatherTally gather_and_kick(const ContactLaw& law, double mu_wall, double grow_rate, double gravity,
                             bool kick, double dt, double max_speed, const Incidence& inc,
-                            const PairForces& pf, ParticleStore& p,
-                            std::vector<Vec3d>& wall_history, WallContacts& wall);
+                            PairForces& pf, ParticleStore& p, std::vector<Vec3d>& wall_history,
+                            WallContacts& wall);
 
 }  // namespace mgcd::dem::detail

@@ -36,6 +36,9 @@ struct Inputs {
   double* __restrict hist;
   double* __restrict force;
   double* __restrict ncf;
+  double* __restrict acc_f;          ///< Scatter mode: per-particle force sums (else null).
+  double* __restrict acc_t;          ///< Scatter mode: per-particle n x F_t sums (else null).
+  std::uint8_t* __restrict touched;  ///< Scatter mode: 1 where the pair touched (else null).
   double lx, ly;
 };
 
@@ -45,6 +48,9 @@ struct Inputs {
 /// history (the contact has opened). Returns the number of touching pairs.
 /// Pass 1 where few pairs touch (a gas): one pair at a time with a branch on the touching test,
 /// which is then predictable; only the pairs apart are zeroed. Same results as below.
+/// kScatter: the forces go straight into the particles' sums, so only the history of a pair
+/// apart is zeroed, and each pair's touched flag is written instead of zero forces.
+template <bool kScatter>
 std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
   const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0;
@@ -62,17 +68,23 @@ std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::si
       t.d2[s] = d2;
       t.sum[s] = sum;
       t.touching[nt++] = static_cast<std::uint32_t>(s);
+      if constexpr (kScatter) in.touched[q] = 1;
     } else {
       const V3 zero{0.0, 0.0, 0.0};
       store(in.hist, q, zero);
-      store(in.force, q, zero);
-      store(in.ncf, q, zero);
+      if constexpr (kScatter) {
+        in.touched[q] = 0;
+      } else {
+        store(in.force, q, zero);
+        store(in.ncf, q, zero);
+      }
     }
   }
   if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
   return nt;
 }
 
+template <bool kScatter>
 std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
   const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0, s = 0;
@@ -107,11 +119,16 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     store2(h, keep(load2(h), __builtin_shufflevector(touch, touch, 0, 0)));
     store2(h + 2, keep(load2(h + 2), touch));
     store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(touch, touch, 1, 1)));
-    double* f = in.force + 3 * q;
-    double* c = in.ncf + 3 * q;
-    for (int k = 0; k < 6; k += 2) {
-      store2(f + k, splat(0.0));
-      store2(c + k, splat(0.0));
+    if constexpr (kScatter) {
+      in.touched[q] = static_cast<std::uint8_t>(tb & 1u);
+      in.touched[q + 1] = static_cast<std::uint8_t>(tb >> 1);
+    } else {
+      double* f = in.force + 3 * q;
+      double* c = in.ncf + 3 * q;
+      for (int k = 0; k < 6; k += 2) {
+        store2(f + k, splat(0.0));
+        store2(c + k, splat(0.0));
+      }
     }
   }
   if (s < n) {  // an odd block (the end of the list): its last pair alone
@@ -131,8 +148,12 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     nt += touch ? 1 : 0;
     const V3 zero{0.0, 0.0, 0.0};
     if (!touch) store(in.hist, q, zero);
-    store(in.force, q, zero);
-    store(in.ncf, q, zero);
+    if constexpr (kScatter) {
+      in.touched[q] = touch ? 1 : 0;
+    } else {
+      store(in.force, q, zero);
+      store(in.ncf, q, zero);
+    }
   }
   if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
   return nt;
@@ -140,7 +161,31 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
 
 /// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
 /// output for touching pairs s and s + 1 of the block, then the tally (in pair order).
-template <bool kDashpot, bool kFriction>
+/// Scatter mode: pair (i, j)'s lane `l` force f and n x F_t c added to the particles' sums,
+/// j's first (F_j -= f, then F_i += f): the gather's per-particle order (see run_pairs).
+[[gnu::always_inline]] inline void add_to_sums(const Inputs& in, std::uint32_t i, std::uint32_t j,
+                                               const W3& f, const W3& c, int l) noexcept {
+  double* fi = in.acc_f + 3 * std::size_t{i};
+  double* fj = in.acc_f + 3 * std::size_t{j};
+  double* ti = in.acc_t + 3 * std::size_t{i};
+  double* tj = in.acc_t + 3 * std::size_t{j};
+  const double fx = f.x[l], fy = f.y[l], fz = f.z[l];
+  const double cx = c.x[l], cy = c.y[l], cz = c.z[l];
+  fj[0] -= fx;
+  fj[1] -= fy;
+  fj[2] -= fz;
+  tj[0] += cx;
+  tj[1] += cy;
+  tj[2] += cz;
+  fi[0] += fx;
+  fi[1] += fy;
+  fi[2] += fz;
+  ti[0] += cx;
+  ti[1] += cy;
+  ti[2] += cz;
+}
+
+template <bool kDashpot, bool kFriction, bool kScatter>
 [[gnu::always_inline]] inline void respond2(const ContactLaw& c, double mu, double grow_rate,
                                             const Inputs& in, const Block& t, std::size_t b0,
                                             std::size_t s, bool second, ContactTally& acc) {
@@ -199,8 +244,14 @@ template <bool kDashpot, bool kFriction>
   }
   // law::output
   const W3 f{fn * n.x + ft.x, fn * n.y + ft.y, fn * n.z + ft.z};
+  const W3 ncf = cross(n, ft);
   scatter3(in.force, q0, q1, f);
-  scatter3(in.ncf, q0, q1, cross(n, ft));
+  if constexpr (kScatter) {
+    add_to_sums(in, i0, j0, f, ncf, 0);
+    if (second) add_to_sums(in, i1, j1, f, ncf, 1);
+  } else {
+    scatter3(in.ncf, q0, q1, ncf);
+  }
   scatter3(in.hist, q0, q1, h);
 
   const D2 energy = splat(0.5 * c.k_n) * overlap * overlap + splat(0.5 * c.k_s) * dot(h, h);
@@ -208,31 +259,51 @@ template <bool kDashpot, bool kFriction>
   if (second) acc.add(overlap[1], in.rmin[q1], energy[1], i1);
 }
 
-template <bool kDashpot, bool kFriction>
+/// Scatter mode runs the pieces in order on one thread: the pairs are sorted by (i, j) with
+/// i < j, so particle k receives the pairs where it is j (all with i < k) before those where it
+/// is i, each in pair order -- the order in which the gather sums them through the incidence.
+/// The pairs apart add nothing there, where the gather adds their +0.0: a sum that starts at
+/// +0.0 never becomes -0.0 under additions, and x + 0.0 = x for every other x, so the sums are
+/// bitwise the gather's.
+template <bool kDashpot, bool kFriction, bool kScatter>
 ContactTally run_pairs(const ContactLaw& c, double mu, double grow_rate, const Inputs& inputs,
                        std::size_t np, bool sparse) {
-  return par::reduce(
-      std::size_t{0}, np, kPairGrain, ContactTally{},
-      [&](std::size_t b, std::size_t e, ContactTally acc) {
-        Block t;
-        const Inputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
-        for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
-          const std::size_t b1 = std::min(e, b0 + kBlock);
-          const std::size_t nt =
-              sparse ? select_touching_sparse(in, b0, b1, t) : select_touching(in, b0, b1, t);
-          for (std::size_t s = 0; s < nt; s += 2)
-            respond2<kDashpot, kFriction>(c, mu, grow_rate, in, t, b0, s, s + 1 < nt, acc);
-        }
-        return acc;
-      },
-      ContactTally::join);
+  auto body = [&](std::size_t b, std::size_t e, ContactTally acc) {
+    Block t;
+    const Inputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
+    for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
+      const std::size_t b1 = std::min(e, b0 + kBlock);
+      const std::size_t nt = sparse ? select_touching_sparse<kScatter>(in, b0, b1, t)
+                                    : select_touching<kScatter>(in, b0, b1, t);
+      for (std::size_t s = 0; s < nt; s += 2)
+        respond2<kDashpot, kFriction, kScatter>(c, mu, grow_rate, in, t, b0, s, s + 1 < nt, acc);
+    }
+    return acc;
+  };
+  if constexpr (kScatter)
+    return par::reduce_in_order(std::size_t{0}, np, kPairGrain, ContactTally{}, body,
+                                ContactTally::join);
+  else
+    return par::reduce(std::size_t{0}, np, kPairGrain, ContactTally{}, body, ContactTally::join);
+}
+
+template <bool kScatter>
+ContactTally run_law(const ContactLaw& c, double mu, double grow_rate, const Inputs& in,
+                     std::size_t np, bool sparse) {
+  const bool dashpot = c.damping == DampingModel::kLinearDashpot;
+  const bool friction = mu != 0.0;  // law::spring: mu = 0 zeroes the tangential spring
+  if (dashpot)
+    return friction ? run_pairs<true, true, kScatter>(c, mu, grow_rate, in, np, sparse)
+                    : run_pairs<true, false, kScatter>(c, mu, grow_rate, in, np, sparse);
+  return friction ? run_pairs<false, true, kScatter>(c, mu, grow_rate, in, np, sparse)
+                  : run_pairs<false, false, kScatter>(c, mu, grow_rate, in, np, sparse);
 }
 
 }  // namespace
 
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 bool sparse, PairForces& out) {
+                                 bool sparse, bool scatter, PairForces& out) {
   const Inputs in{raw(p.position),
                   raw(p.velocity),
                   raw(p.omega),
@@ -244,16 +315,15 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
                   raw(nb.history),
                   raw(out.force),
                   raw(out.n_cross_ft),
+                  scatter ? raw(out.sum_force) : nullptr,
+                  scatter ? raw(out.sum_ncf) : nullptr,
+                  scatter ? out.touched.data() : nullptr,
                   box.lx,
                   box.ly};
+  out.scattered = scatter;
   const std::size_t np = nb.pairs.size();
-  const bool dashpot = c.damping == DampingModel::kLinearDashpot;
-  const bool friction = mu != 0.0;  // law::spring: mu = 0 zeroes the tangential spring
-  if (dashpot)
-    return friction ? run_pairs<true, true>(c, mu, grow_rate, in, np, sparse)
-                    : run_pairs<true, false>(c, mu, grow_rate, in, np, sparse);
-  return friction ? run_pairs<false, true>(c, mu, grow_rate, in, np, sparse)
-                  : run_pairs<false, false>(c, mu, grow_rate, in, np, sparse);
+  return scatter ? run_law<true>(c, mu, grow_rate, in, np, sparse)
+                 : run_law<false>(c, mu, grow_rate, in, np, sparse);
 }
 
 }  // namespace mgcd::dem::detail

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "forces.hpp"
+#include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
 #include "reorder.hpp"
@@ -145,10 +146,12 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // Fewer than a quarter of the listed pairs touched in the last step: the sparse touching test
   // (bitwise the same result, only faster there).
   const bool sparse = 4 * last_.contacts < state_.neighbors.pairs.size();
+  // On one thread the forces go straight into the particles' sums (bitwise the gather's).
+  const bool scatter = par::max_threads() == 1;
   Clock::time_point t = Clock::now();
   const detail::ContactTally pairs =
       detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles, state_.box,
-                                  state_.neighbors, sparse, *pair_forces_);
+                                  state_.neighbors, sparse, scatter, *pair_forces_);
   seconds_.forces += seconds_since(t);
   const detail::GatherTally g =
       detail::gather_and_kick(law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity,
@@ -267,6 +270,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   // After rebuild_neighbors() the per-pair forces of the last step are indexed by the old
   // list: recompute the normal force then (a pure function, on a copy of the history).
   const bool have_forces = pair_forces_valid_;
+  const detail::PairForces& pf = *pair_forces_;
   for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
     const Pair& pr = nb.pairs[q];
     const Vec3d d = branch(p, state_.box, pr);
@@ -280,8 +284,8 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.j = pr.j;
     c.shift = pr.shift;
     c.overlap = sum - dist;
-    if (have_forces) {
-      c.normal_force = pair_forces_->force[q].dot(n);
+    if (have_forces && pf.has_force(q)) {
+      c.normal_force = pf.force[q].dot(n);
     } else {
       Vec3d h = nb.history[q];
       ContactForce cf;

@@ -166,17 +166,30 @@ TEST(NeighborList, RenumberingKeepsThePhysics) {
   EXPECT_GT(moved, sa.size() / 2) << "the renumbering should have moved most slots";
 }
 
+// One thread runs the scatter mode (forces added straight into the particles' sums), more run
+// the gather through the incidence: the same state bitwise, and the same contact forces.
 TEST(Determinism, BitwiseForOneTwoFourThreads) {
   std::vector<std::uint64_t> hashes;
+  std::vector<std::vector<ContactRecord>> contacts;
   for (int threads : {1, 2, 4}) {
     par::ThreadLimit limit(threads);
     Simulation sim(mixed_params(), mixed_state());
     testing::expect_ok(sim.run(9000));
     hashes.push_back(state_hash(sim.state()));
+    contacts.push_back(sim.contacts());
     EXPECT_GT(sim.rebuilds(), 5u);
   }
   EXPECT_EQ(hashes[0], hashes[1]);
   EXPECT_EQ(hashes[0], hashes[2]);
+  ASSERT_GT(contacts[0].size(), 50u);
+  for (std::size_t t = 1; t < contacts.size(); ++t) {
+    ASSERT_EQ(contacts[t].size(), contacts[0].size());
+    for (std::size_t c = 0; c < contacts[0].size(); ++c) {
+      EXPECT_EQ(contacts[t][c].i, contacts[0][c].i);
+      EXPECT_EQ(contacts[t][c].j, contacts[0][c].j);
+      EXPECT_EQ(contacts[t][c].normal_force, contacts[0][c].normal_force) << "contact " << c;
+    }
+  }
 }
 
 TEST(Determinism, ResumedRunIsBitwiseIdentical) {

@@ -108,6 +108,18 @@ template <class T, class Body, class Join>
 #endif
 }
 
+/// reduce() run on the calling thread, its pieces in order (left to right): the same pieces and
+/// join tree, so the same result bitwise, for a body whose pieces may not run at the same time
+/// (one that scatters into shared arrays and relies on the order of its pieces).
+template <class T, class Body, class Join>
+[[nodiscard]] T reduce_in_order(std::size_t begin, std::size_t end, std::size_t grain, T identity,
+                                Body&& body, Join&& join) {
+  if (end <= begin) return identity;
+  if (grain == 0) grain = 1;
+  auto leaf = [&](std::size_t lo, std::size_t hi) { return body(lo, hi, T(identity)); };
+  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
+}
+
 /// Runs the callables, possibly at the same time, and returns when all are done.
 template <class... F>
 void invoke(F&&... fs) {
