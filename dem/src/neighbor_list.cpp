@@ -40,21 +40,53 @@ NeighborList& NeighborList::operator=(NeighborList&&) noexcept = default;
 
 const DetectStats& NeighborList::detect_stats() const noexcept { return detector_->stats(); }
 
+double NeighborList::reference_speed(const ParticleStore& p, const SpeedMargins& margins) {
+  const std::size_t n = p.size();
+  if (!(margins.quantile > 0.0 && margins.quantile < 1.0) || !(margins.max_ratio > 1.0) || n < 2)
+    return -1.0;
+  speed_.resize(n);
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const double v = p.velocity[i].norm();
+      speed_[i] = std::isfinite(v) ? v : 0.0;  // (a NaN speed is the stability guard's to report)
+    }
+  });
+  const auto k = static_cast<std::size_t>(margins.quantile * static_cast<double>(n - 1));
+  std::nth_element(speed_.begin(), speed_.begin() + static_cast<std::ptrdiff_t>(k), speed_.end());
+  return speed_[k];
+}
+
 std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, double skin,
-                                  NeighborState& state) {
+                                  NeighborState& state, const SpeedMargins& margins) {
   const std::size_t n = p.size();
   const double half_skin = 0.5 * skin;
   boxes_.resize(n);
   new_ref_position_.resize(n);
   new_ref_radius_.resize(n);
+  const double v_ref = reference_speed(p, margins);
+  const bool with_margins = v_ref >= 0.0;
+  // Listed radii R + m + skin/2 stay below a quarter of the shorter periodic side, so that two
+  // listed spheres reach less than half a side (one image per pair, as check_state demands of
+  // the radii alone).
+  const double l_cap = 0.24 * std::min(box.lx, box.ly) - half_skin;
+  const double max_margin = (margins.max_ratio - 1.0) * half_skin;
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Vec3d& x = p.position[i];
       x.x() = wrap(x.x(), box.lx);
       x.y() = wrap(x.y(), box.ly);
-      boxes_[i] = skin_box(x, p.radius[i], half_skin);
+      double m = 0.0;
+      if (with_margins) {
+        const double speed = p.velocity[i].norm();
+        if (speed > v_ref) {  // v_ref = 0 (most at rest): the moving ones get the largest margin
+          const double want = v_ref > 0.0 ? half_skin * (speed / v_ref - 1.0) : max_margin;
+          m = std::max(0.0, std::min({want, max_margin, l_cap - p.radius[i]}));
+        }
+      }
+      const double listed = p.radius[i] + m;
+      boxes_[i] = skin_box(x, listed, half_skin);
       new_ref_position_[i] = x;
-      new_ref_radius_[i] = p.radius[i];
+      new_ref_radius_[i] = listed;
     }
   });
   Domain domain;
@@ -64,15 +96,16 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   if (Status st = detector_->detect(boxes_, domain, candidates_); !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
-  // Keep the candidates whose spheres are within R_i + R_j + skin, compacted in place to the
-  // front of their block (branch free: about half are dropped); then carry their history.
+  // Keep the candidates whose listed spheres overlap (within R_i + m_i + R_j + m_j + skin),
+  // compacted in place to the front of their block (branch free: about half are dropped); then
+  // carry their history.
   const std::size_t c = candidates_.size();
   const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
   block_count_.assign(blocks + 1, 0);
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
     Pair* __restrict cand = candidates_.data();
     const double* __restrict x = p.position.data()->data();
-    const double* __restrict rad = p.radius.data();
+    const double* __restrict rad = new_ref_radius_.data();  // R_k + m_k
     for (std::size_t b = b0; b < b1; ++b) {
       const std::size_t s = b * kPairBlock, e = std::min(c, s + kPairBlock);
       std::size_t kept = s;

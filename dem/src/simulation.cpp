@@ -126,7 +126,8 @@ std::string Simulation::build_list() {
   if (renumber)
     detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
                               *reorder_);
-  std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors);
+  std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors,
+                                     options_.margins);
   if (!e.empty()) return e;
   detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
   // The wall's per-particle data is indexed by slot: it only needs redoing when slots moved.

@@ -6,7 +6,8 @@
 //   mgcd_dem_throughput --grow 10000 --windows settled:300000:5000
 //   (--binning rebin|single, --storage sorted|hash: the multigrid's variant; same results)
 //   (--rebuild pair|half: the list's rebuild test, SimulationOptions::rebuild_test; --reorder-every
-//   N: SimulationOptions::reorder_every; both change the results)
+//   N: SimulationOptions::reorder_every; --margin-quantile Q, --margin-ratio R:
+//   SimulationOptions::margins (Q = 0: uniform skin); all change the results)
 //
 // --data reads the LAMMPS data files of ../shared/peers/gen_init.py (atom_style sphere:
 // id type diameter density x y z; Velocities: id vx vy vz wx wy wz). The project's readers
@@ -206,7 +207,11 @@ int main(int argc, char** argv) {
       const std::string b = val();
       if (b != "pair" && b != "half") throw std::runtime_error("--rebuild pair|half");
       options.rebuild_test = b == "half" ? RebuildTest::kHalfSkin : RebuildTest::kTwoLargest;
-    } else if (k == "--reorder-every")
+    } else if (k == "--margin-quantile")
+      options.margins.quantile = std::stod(val());
+    else if (k == "--margin-ratio")
+      options.margins.max_ratio = std::stod(val());
+    else if (k == "--reorder-every")
       options.reorder_every = static_cast<std::uint32_t>(std::stoul(val()));
     else if (k == "--grow")
       grow = std::stoul(val());
@@ -272,7 +277,8 @@ int main(int argc, char** argv) {
   const double n = static_cast<double>(sim.particles().size());
   std::printf(
       "window,threads,n,steps,seconds,cpu_seconds,Mps_per_s,detect_s,forces_s,gather_s,integrate_s,"
-      "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash,candidates_per_particle\n");
+      "rebuilds,listed_per_particle,contacts_per_particle,ke_trans_J,hash,candidates_per_"
+      "particle\n");
   for (const Window& w : windows) {
     if (w.start < sim.step_count()) throw std::runtime_error("windows must be in order");
     const RunStatus st = sim.run(w.start - sim.step_count());

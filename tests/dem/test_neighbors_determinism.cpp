@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -26,8 +27,8 @@ DemParams mixed_params() {
 }
 
 InitialState mixed_state() {
-  InitialState s = make_growing_state(binary_radii(100, 0.04, 400, 0.02), 11,
-                                      binary_species(100, 400));
+  InitialState s =
+      make_growing_state(binary_radii(100, 0.04, 400, 0.02), 11, binary_species(100, 400));
   workloads::Rng rng(5);
   for (std::size_t i = 0; i < s.position.size(); ++i)
     s.velocity.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
@@ -42,27 +43,65 @@ Vec3d min_image(const Vec3d& a, const Vec3d& b, const PackingBox& box) {
   return d;
 }
 
+// The margins a build should give (neighbor_list.hpp, SpeedMargins), written out from the
+// particles' speeds: v_ref is the quantile of the sorted speeds.
+std::vector<double> expected_margins(const ParticleStore& p, const PackingBox& box, double skin,
+                                     const SpeedMargins& mg) {
+  std::vector<double> speed(p.size()), m(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) speed[i] = p.velocity[i].norm();
+  std::vector<double> sorted = speed;
+  std::sort(sorted.begin(), sorted.end());
+  const double v_ref =
+      sorted[static_cast<std::size_t>(mg.quantile * static_cast<double>(p.size() - 1))];
+  const double h = 0.5 * skin, cap = 0.24 * std::min(box.lx, box.ly) - h;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(speed[i] > v_ref)) continue;
+    const double want = v_ref > 0.0 ? h * (speed[i] / v_ref - 1.0) : (mg.max_ratio - 1.0) * h;
+    m[i] = std::max(0.0, std::min({want, (mg.max_ratio - 1.0) * h, cap - p.radius[i]}));
+  }
+  return m;
+}
+
+// After a build the list holds exactly the pairs whose listed spheres (radius R + m + skin/2,
+// m the speed margin) overlap, each with its minimum-image shift; with the margins off, exactly
+// the pairs within R_i + R_j + skin.
 TEST(NeighborList, EqualsBruteForceAfterBuild) {
-  Simulation sim(mixed_params(), mixed_state());
-  testing::expect_ok(sim.run(7500));
-  ASSERT_TRUE(sim.rebuild_neighbors().empty());
-  const ParticleStore& p = sim.particles();
-  const double skin = sim.params().skin;
-  std::vector<Pair> expect;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double reach = p.radius[i] + p.radius[j] + skin;
-      if (min_image(p.position[i], p.position[j], sim.box()).squaredNorm() <= reach * reach)
-        expect.push_back({i, j, {0, 0, 0}, 0});
+  for (const double quantile : {0.9, 0.0}) {
+    SCOPED_TRACE(::testing::Message() << "margin quantile " << quantile);
+    SimulationOptions options;
+    options.margins.quantile = quantile;
+    Simulation sim(mixed_params(), mixed_state(), options);
+    testing::expect_ok(sim.run(7500));
+    ASSERT_TRUE(sim.rebuild_neighbors().empty());
+    const ParticleStore& p = sim.particles();
+    const double skin = sim.params().skin;
+    const std::vector<double>& listed = sim.state().neighbors.ref_radius;
+    std::vector<double> m(p.size(), 0.0);
+    if (quantile > 0.0) m = expected_margins(p, sim.box(), skin, options.margins);
+    std::size_t with_margin = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(listed[i], p.radius[i] + m[i]) << "particle " << i;
+      with_margin += m[i] > 0.0 ? 1 : 0;
     }
-  const PairList& got = sim.state().neighbors.pairs;
-  ASSERT_EQ(got.size(), expect.size());
-  for (std::size_t q = 0; q < got.size(); ++q) {
-    ASSERT_EQ(got[q].i, expect[q].i);
-    ASSERT_EQ(got[q].j, expect[q].j);
-    const Vec3d d = branch(p, sim.box(), got[q]);
-    const Vec3d m = min_image(p.position[got[q].i], p.position[got[q].j], sim.box());
-    ASSERT_NEAR((d - m).norm(), 0.0, 1e-12) << "pair " << q << " has a wrong image shift";
+    if (quantile > 0.0) {
+      EXPECT_GT(with_margin, p.size() / 20) << "the fastest tenth has margins";
+    }
+    std::vector<Pair> expect;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        const double reach = listed[i] + listed[j] + skin;
+        if (min_image(p.position[i], p.position[j], sim.box()).squaredNorm() <= reach * reach)
+          expect.push_back({i, j, {0, 0, 0}, 0});
+      }
+    const PairList& got = sim.state().neighbors.pairs;
+    ASSERT_EQ(got.size(), expect.size());
+    for (std::size_t q = 0; q < got.size(); ++q) {
+      ASSERT_EQ(got[q].i, expect[q].i);
+      ASSERT_EQ(got[q].j, expect[q].j);
+      const Vec3d d = branch(p, sim.box(), got[q]);
+      const Vec3d mi = min_image(p.position[got[q].i], p.position[got[q].j], sim.box());
+      ASSERT_NEAR((d - mi).norm(), 0.0, 1e-12) << "pair " << q << " has a wrong image shift";
+    }
   }
 }
 
@@ -131,8 +170,7 @@ TEST(NeighborList, HistorySurvivesRebuildUnchanged) {
   testing::expect_ok(b.run(100));
   const auto sa = testing::slots_by_id(a.particles()), sb = testing::slots_by_id(b.particles());
   for (std::size_t id = 0; id < sa.size(); ++id)
-    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0,
-                1e-9)
+    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0, 1e-9)
         << "id " << id;
 }
 
@@ -159,8 +197,7 @@ TEST(NeighborList, RenumberingKeepsThePhysics) {
     ASSERT_NEAR((a.particles().position[sa[id]] - b.particles().position[sb[id]]).norm(), 0.0,
                 1e-12)
         << "id " << id;
-    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0,
-                1e-9)
+    ASSERT_NEAR((a.particles().velocity[sa[id]] - b.particles().velocity[sb[id]]).norm(), 0.0, 1e-9)
         << "id " << id;
   }
   EXPECT_GT(moved, sa.size() / 2) << "the renumbering should have moved most slots";

@@ -24,8 +24,8 @@ Vec3d min_image(const Vec3d& a, const Vec3d& b, const PackingBox& box) {
 }
 
 struct Checked {
-  std::uint64_t builds = 0;    ///< Builds during the run (the first one not counted).
-  std::uint64_t touching = 0;  ///< Touching pairs seen, summed over the steps.
+  std::uint64_t builds = 0;      ///< Builds during the run (the first one not counted).
+  std::uint64_t touching = 0;    ///< Touching pairs seen, summed over the steps.
   std::set<std::uint64_t> ever;  ///< Pairs (by id) that touched at some step.
 };
 
@@ -58,9 +58,11 @@ Checked run_checked(Simulation& sim, int steps) {
   return c;
 }
 
+// The rebuild test alone: every particle listed with skin/2 (no speed margins).
 SimulationOptions with_test(RebuildTest t) {
   SimulationOptions o;
   o.rebuild_test = t;
+  o.margins.quantile = 0.0;
   return o;
 }
 
@@ -114,6 +116,38 @@ TEST(RebuildTest, FastSphereIntoRestingBedBuildsLessAndMissesNothing) {
   std::printf("exact bound: %llu builds, half skin: %llu builds; %zu pairs touched\n",
               static_cast<unsigned long long>(e.builds), static_cast<unsigned long long>(h.builds),
               e.ever.size());
+}
+
+// Speed margins (SpeedMargins): the same shot with the shooter listed with a wide margin (the
+// bed is at rest, v_ref = 0) builds far less often, and still misses no touching pair, before
+// and after the bed is set in motion.
+TEST(RebuildTest, SpeedMarginsBuildLessAndMissNothing) {
+  DemParams prm = testing::test_params();
+  prm.skin = 0.002;
+  prm.mu_pp = 0.3;
+  std::vector<Ball> balls;
+  const double r = 0.01, pitch = 0.0215;
+  for (int a = 0; a < 5; ++a)
+    for (int b = 0; b < 5; ++b)
+      for (int c = 0; c < 3; ++c)
+        balls.push_back(Ball{{0.9 + a * pitch, 0.9 + b * pitch, 1.0 + c * pitch}, r});
+  balls.push_back(Ball{{0.85, 0.9 + 2.5 * pitch, 1.0 + pitch}, r, {4.0, 0.0, 0.0}});
+  const InitialState init = testing::scene(balls);
+  SimulationOptions with = with_test(RebuildTest::kTwoLargest);
+  with.margins = SpeedMargins{};  // the defaults: quantile 0.9, up to 8 skin/2
+  Simulation plain(prm, init, with_test(RebuildTest::kTwoLargest));
+  Simulation margins(prm, init, with);
+  const std::vector<double>& listed = margins.state().neighbors.ref_radius;
+  const auto slot = testing::slots_by_id(margins.particles());  // the build renumbers
+  EXPECT_EQ(listed[slot.back()], r + 7.0 * 0.5 * prm.skin) << "the shooter's margin: 7 skin/2";
+  EXPECT_EQ(listed[slot.front()], r) << "a bed sphere at rest has none";
+  const Checked p = run_checked(plain, 4000);
+  const Checked m = run_checked(margins, 4000);
+  EXPECT_GT(m.ever.size(), 4u) << "the shooter should have set the bed in motion";
+  EXPECT_LT(static_cast<double>(m.builds), 0.5 * static_cast<double>(p.builds))
+      << "margins " << m.builds << " builds, none " << p.builds;
+  std::printf("speed margins: %llu builds, none: %llu builds\n",
+              static_cast<unsigned long long>(m.builds), static_cast<unsigned long long>(p.builds));
 }
 
 }  // namespace

@@ -2,12 +2,14 @@
 /// Verlet neighbour list over the core multigrid detector, with the tangential history of every
 /// listed pair and the CSR incidence the force gather walks.
 ///
-/// A build grows each sphere's box by skin/2 per side, so the detector reports every pair
-/// whose spheres are within R_i + R_j + skin (and some more, which the build drops). With d_k
-/// particle k's displacement plus radius growth since the build, a pair not listed has a gap
+/// A build lists each sphere k with a listed radius L_k = R_k + m_k + skin/2 (m_k >= 0: its speed
+/// margin, SpeedMargins; 0 for most particles): its box is the cube of half-side L_k, and a pair
+/// is listed when the listed spheres overlap. ref_radius keeps R_k + m_k. With d_k = particle
+/// k's displacement plus radius growth since the build, less m_k, a pair not listed has a gap
 /// above skin - d_i - d_j > 0 (triangle inequality), so the list stays valid while d_i + d_j <=
-/// skin for every pair: while the two largest d_k sum to at most the skin (RebuildTest). History is carried from the old list to the new one by merging the two
-/// (i, j)-sorted lists (O(P), parallel over fixed blocks).
+/// skin for every pair: while the two largest d_k sum to at most the skin (RebuildTest). History
+/// is carried from the old list to the new one by merging the two (i, j)-sorted lists (O(P),
+/// parallel over fixed blocks).
 ///
 /// Threading contract: one caller at a time; the work inside runs on the caller's arena through
 /// mgcd::par, and every result is the same for any thread count.
@@ -35,12 +37,26 @@ enum class RebuildTest : std::uint8_t {
   kHalfSkin,
 };
 
+/// Speed margins: a particle faster than the reference speed v_ref (the `quantile` of all
+/// speeds at the build) is listed with the margin m_k = skin/2 (|v_k| / v_ref - 1) on top of the
+/// skin/2 every particle has, so it needs as long as a particle at v_ref to use its margin up, and
+/// a few fast particles (falling grains, rattlers) do not expire the list of the whole bed.
+/// (v_ref = 0, most particles at rest: every moving one gets the largest margin.) m_k is capped
+/// at (max_ratio - 1) skin/2, and so that the listed radius stays below a quarter of the shorter
+/// periodic side (one image per listed pair). Every touching pair stays listed whatever the
+/// margins are (they only trade listed pairs against builds); quantile <= 0 or >= 1, or
+/// max_ratio <= 1, lists every particle with skin/2 alone.
+struct SpeedMargins {
+  double quantile = 0.9;
+  double max_ratio = 8.0;
+};
+
 /// The list's part of a run's state: plain vectors, what a checkpoint must store.
 struct NeighborState {
   PairList pairs;                    ///< Sorted by (i, j), i < j; shift = periodic image of j.
   std::vector<Vec3d> history;        ///< Tangential spring xi_s per pair (m); 0 when not touching.
   std::vector<Vec3d> ref_position;   ///< Positions at the last build (after wrapping).
-  std::vector<double> ref_radius;    ///< Radii at the last build.
+  std::vector<double> ref_radius;    ///< R_k + m_k at the last build (listed radius - skin/2).
   std::uint64_t builds = 0;          ///< Builds so far (the first one included).
   std::uint64_t detector_pairs = 0;  ///< Box pairs the detector reported at the last build.
 };
@@ -68,7 +84,7 @@ class NeighborList {
   /// that were listed before, and rebuilds the incidence. On a detector error the state is left
   /// as it was and the message says why.
   [[nodiscard]] std::string rebuild(ParticleStore& particles, const PackingBox& box, double skin,
-                                    NeighborState& state);
+                                    NeighborState& state, const SpeedMargins& margins = {});
 
   /// Rebuilds only the incidence of state.pairs (after a checkpoint is loaded).
   void rebuild_incidence(const NeighborState& state, std::size_t n);
@@ -79,6 +95,8 @@ class NeighborList {
 
  private:
   void build_incidence(const PairList& pairs, std::size_t n);
+  /// v_ref of the margins (< 0: no margins).
+  double reference_speed(const ParticleStore& p, const SpeedMargins& margins);
 
   std::unique_ptr<Detector> detector_;
   std::vector<Aabb> boxes_;
@@ -88,6 +106,7 @@ class NeighborList {
   std::vector<Vec3d> new_history_;
   std::vector<Vec3d> new_ref_position_;  ///< Filled by the wrap pass, swapped in on success.
   std::vector<double> new_ref_radius_;
+  std::vector<double> speed_;  ///< The speeds at a build, for the margins' reference speed.
   std::vector<std::uint32_t> j_cursor_;  ///< Counting sort by j: a row of n + 1 per piece.
   Incidence incidence_;
 };

@@ -115,6 +115,10 @@ struct SimulationOptions {
   /// When the neighbour list is rebuilt (neighbor_list.hpp). Part of the run's definition too:
   /// a resumed run must use the same test to continue bitwise.
   RebuildTest rebuild_test = RebuildTest::kTwoLargest;
+  /// Per-particle list margins for fast particles (neighbor_list.hpp). They change which pairs
+  /// are listed, not which touch: a run is the same physics with any margins, though not
+  /// bitwise (the renumbering and the sums follow the list). Part of the run's definition.
+  SpeedMargins margins;
 };
 
 /// One touching contact, for output (contact network).
