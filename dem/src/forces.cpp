@@ -1,6 +1,7 @@
 #include "forces.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #include "lanes.hpp"
 #include "mgcd/core/parallel.hpp"
@@ -21,6 +22,14 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   const bool dashpot = law.damping == DampingModel::kLinearDashpot;
   out.eta.resize(dashpot ? np : 0);
   out.touched.resize(np);
+  par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t q = b; q < e; ++q) {
+      // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
+      const Vec3d& h = nb.history[q];
+      const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+      out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
+    }
+  });
   if (out.sum_force.size() != p.size()) {
     out.sum_force.assign(p.size(), Vec3d::Zero());
     out.sum_ncf.assign(p.size(), Vec3d::Zero());
@@ -84,6 +93,7 @@ struct GatherArrays {
   const std::uint32_t* __restrict j_pairs;
   const double* __restrict force;
   const double* __restrict ncf;
+  const std::uint8_t* __restrict touched;  ///< Only the pairs flagged here count (else null).
   double* __restrict sum_force;  ///< Scatter mode: the sums made by the forces stage (else null).
   double* __restrict sum_ncf;
   const double* __restrict x;
@@ -105,6 +115,7 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
                             inc.j_pairs.data(),
                             raw(pf.force),
                             raw(pf.n_cross_ft),
+                            pf.check_touched ? pf.touched.data() : nullptr,
                             pf.scattered ? raw(pf.sum_force) : nullptr,
                             pf.scattered ? raw(pf.sum_ncf) : nullptr,
                             raw(p.position),
@@ -120,10 +131,11 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
         const double grav = gravity, hdt = half_dt, lim2 = limit2;
         const bool do_kick = kick;
         for (std::size_t k = b; k < e; ++k) {
-          // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once. Branch
-          // free: pairs that do not touch hold zeros (a branch on them would be mispredicted
-          // about every other pair in a dense bed). x and y in one D2 lane pair, z alone: the
-          // same additions per component, in the same order.
+          // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once. After a
+          // dense pass branch free: pairs that do not touch hold zeros (a branch on them would
+          // be mispredicted about every other pair in a dense bed); after a sparse one the pairs
+          // apart are skipped (their +0.0 would change no sum). x and y in one D2 lane pair, z
+          // alone: the same additions per component, in the same order.
           D2 fxy = splat(0.0), txy = splat(0.0);
           double fz = 0.0, tz = 0.0;
           if (g.sum_force != nullptr) {  // scatter mode: the sums are made; zero them after
@@ -135,6 +147,22 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
             g.sum_force[3 * k + 2] = 0.0;
             store2(g.sum_ncf + 3 * k, splat(0.0));
             g.sum_ncf[3 * k + 2] = 0.0;
+          } else if (g.touched != nullptr) {  // after a sparse pass: skip the pairs apart
+            for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
+              const std::size_t q = g.j_pairs[a];
+              if (!g.touched[q]) continue;
+              fxy -= load2(g.force + 3 * q);
+              fz -= g.force[3 * q + 2];
+              txy += load2(g.ncf + 3 * q);
+              tz += g.ncf[3 * q + 2];
+            }
+            for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
+              if (!g.touched[q]) continue;
+              fxy += load2(g.force + 3 * q);
+              fz += g.force[3 * q + 2];
+              txy += load2(g.ncf + 3 * q);
+              tz += g.ncf[3 * q + 2];
+            }
           } else {
             for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
               const std::size_t q = g.j_pairs[a];

@@ -24,25 +24,28 @@ struct PairForces {
   /// Smaller target radius of each listed pair (the overlap guard's scale).
   std::vector<double> r_min;
 
+  /// Per listed pair: 1 if it touched at the last forces stage (after a build: if it has a
+  /// history). A pair whose flag is 0 has a zero history. force[q] is pair q's force where the
+  /// flag is 1; elsewhere it is zero only after a dense pass outside scatter mode (see
+  /// check_touched).
+  std::vector<std::uint8_t> touched;
   // Scatter mode (one thread): the forces stage adds each touching pair's force straight into
   // its two particles' sums, in the gather's order, and the gather only reads them (bitwise the
-  // same result, without writing and re-reading a force per listed pair). `force` then holds the
-  // force of the pairs that touched only (`touched`); n_cross_ft is not written.
-  bool scattered = false;             ///< The last forces stage ran in scatter mode.
-  std::vector<Vec3d> sum_force;       ///< Per particle (n); all zero outside a step.
-  std::vector<Vec3d> sum_ncf;         ///< Per particle (n): sum of n x F_t; zero outside.
-  std::vector<std::uint8_t> touched;  ///< Per listed pair: 1 if it touched (scatter mode).
+  // same result, without writing and re-reading a force per listed pair); n_cross_ft is not
+  // written.
+  bool scattered = false;        ///< The last forces stage ran in scatter mode.
+  bool check_touched = false;    ///< The gather must skip the pairs whose flag is 0.
+  std::vector<Vec3d> sum_force;  ///< Per particle (n); all zero outside a step.
+  std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside.
 
   /// Whether force[q] is the force of listed pair q at the last forces stage (else the pair did
-  /// not touch and its force was zero).
-  [[nodiscard]] bool has_force(std::size_t q) const noexcept { return !scattered || touched[q]; }
+  /// not touch).
+  [[nodiscard]] bool has_force(std::size_t q) const noexcept { return touched[q] != 0; }
 };
 
 /// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs (and the
-/// per-particle sums for p, zeroed when their size changes) and fills the
-/// dashpot coefficients and the pairs' smaller target radii. (Every listed pair's force is written
-/// by every force stage: skipping the zeros of pairs that stay apart was measured slower in a dense
-/// bed, no faster in a gas.)
+/// per-particle sums for p, zeroed when their size changes) and fills the dashpot coefficients,
+/// the pairs' smaller target radii and the touched flags (from the histories).
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
 

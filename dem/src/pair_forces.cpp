@@ -38,19 +38,18 @@ struct Inputs {
   double* __restrict ncf;
   double* __restrict acc_f;          ///< Scatter mode: per-particle force sums (else null).
   double* __restrict acc_t;          ///< Scatter mode: per-particle n x F_t sums (else null).
-  std::uint8_t* __restrict touched;  ///< Scatter mode: 1 where the pair touched (else null).
+  std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
   double lx, ly;
 };
 
-/// Pass 1 over pairs [b0, b1), two at a time: the touching test (law::normal's), branch free (in
-/// a dense bed about every other listed pair touches: a branch on it would be mispredicted that
-/// often). Every pair's force is zeroed (pass 2 writes those that touch); pairs apart lose their
-/// history (the contact has opened). Returns the number of touching pairs.
-/// Pass 1 where few pairs touch (a gas): one pair at a time with a branch on the touching test,
-/// which is then predictable; only the pairs apart are zeroed. Same results as below.
-/// kScatter: the forces go straight into the particles' sums, so only the history of a pair
-/// apart is zeroed, and each pair's touched flag is written instead of zero forces.
-template <bool kScatter>
+/// Pass 1 over pairs [b0, b1): the touching test (law::normal's). Pairs apart lose their history
+/// (the contact has opened) and their touched flag; the flags are kept up to date in every mode
+/// (PairForces::touched). Returns the number of touching pairs.
+///
+/// Where few pairs touch (a gas): one pair at a time with a branch on the touching test, which is
+/// then predictable; a pair apart only costs a store when it touched before (a pair whose flag
+/// is 0 has a zero history already), and its force is left as it was: the gather checks the
+/// flags after this pass (kScatter: the forces go straight into the particles' sums).
 std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
   const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0;
@@ -68,22 +67,19 @@ std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::si
       t.d2[s] = d2;
       t.sum[s] = sum;
       t.touching[nt++] = static_cast<std::uint32_t>(s);
-      if constexpr (kScatter) in.touched[q] = 1;
-    } else {
-      const V3 zero{0.0, 0.0, 0.0};
-      store(in.hist, q, zero);
-      if constexpr (kScatter) {
-        in.touched[q] = 0;
-      } else {
-        store(in.force, q, zero);
-        store(in.ncf, q, zero);
-      }
+      in.touched[q] = 1;
+    } else if (in.touched[q]) {  // the contact has opened
+      store(in.hist, q, V3{0.0, 0.0, 0.0});
+      in.touched[q] = 0;
     }
   }
   if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
   return nt;
 }
 
+/// Where many touch (a bed): two at a time, branch free (about every other listed pair touches:
+/// a branch on it would be mispredicted that often); outside scatter mode every pair's force is
+/// zeroed (pass 2 writes those that touch), so the gather reads every pair without a branch.
 template <bool kScatter>
 std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
   const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
@@ -119,10 +115,9 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     store2(h, keep(load2(h), __builtin_shufflevector(touch, touch, 0, 0)));
     store2(h + 2, keep(load2(h + 2), touch));
     store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(touch, touch, 1, 1)));
-    if constexpr (kScatter) {
-      in.touched[q] = static_cast<std::uint8_t>(tb & 1u);
-      in.touched[q + 1] = static_cast<std::uint8_t>(tb >> 1);
-    } else {
+    in.touched[q] = static_cast<std::uint8_t>(tb & 1u);
+    in.touched[q + 1] = static_cast<std::uint8_t>(tb >> 1);
+    if constexpr (!kScatter) {
       double* f = in.force + 3 * q;
       double* c = in.ncf + 3 * q;
       for (int k = 0; k < 6; k += 2) {
@@ -148,9 +143,8 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     nt += touch ? 1 : 0;
     const V3 zero{0.0, 0.0, 0.0};
     if (!touch) store(in.hist, q, zero);
-    if constexpr (kScatter) {
-      in.touched[q] = touch ? 1 : 0;
-    } else {
+    in.touched[q] = touch ? 1 : 0;
+    if constexpr (!kScatter) {
       store(in.force, q, zero);
       store(in.ncf, q, zero);
     }
@@ -273,8 +267,8 @@ ContactTally run_pairs(const ContactLaw& c, double mu, double grow_rate, const I
     const Inputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
     for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
       const std::size_t b1 = std::min(e, b0 + kBlock);
-      const std::size_t nt = sparse ? select_touching_sparse<kScatter>(in, b0, b1, t)
-                                    : select_touching<kScatter>(in, b0, b1, t);
+      const std::size_t nt =
+          sparse ? select_touching_sparse(in, b0, b1, t) : select_touching<kScatter>(in, b0, b1, t);
       for (std::size_t s = 0; s < nt; s += 2)
         respond2<kDashpot, kFriction, kScatter>(c, mu, grow_rate, in, t, b0, s, s + 1 < nt, acc);
     }
@@ -317,10 +311,11 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
                   raw(out.n_cross_ft),
                   scatter ? raw(out.sum_force) : nullptr,
                   scatter ? raw(out.sum_ncf) : nullptr,
-                  scatter ? out.touched.data() : nullptr,
+                  out.touched.data(),
                   box.lx,
                   box.ly};
   out.scattered = scatter;
+  out.check_touched = !scatter && sparse;
   const std::size_t np = nb.pairs.size();
   return scatter ? run_law<true>(c, mu, grow_rate, in, np, sparse)
                  : run_law<false>(c, mu, grow_rate, in, np, sparse);
