@@ -14,6 +14,7 @@ add_library(mgcd_core
   src/grid/cell_hash.cpp
   src/grid/cost_model.cpp
   src/grid/grid_geometry.cpp
+  src/grid/huge_alloc.cpp
   src/grid/level_scans.cpp
   src/grid/levels.cpp
   src/grid/pair_sink.cpp

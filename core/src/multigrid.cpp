@@ -40,7 +40,7 @@ struct Multigrid::Impl {
   std::vector<LevelStats> level_stats;  // one per level, each written by its own level's task
   std::vector<int> active;              // levels with natives, coarse to fine
   std::vector<std::size_t> level_pairs;
-  std::vector<std::uint32_t> columns;   // scratch of the coarse-side scans
+  detail::HugeVector<std::uint32_t> columns;  // scratch of the coarse-side scans
   detail::PairSink sink;
 
   void record(int m, const LevelWork& w, bool with_finer) {
@@ -194,7 +194,7 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   }
   stats_.seconds.total = timer.total();
   std::size_t bytes = im.levels.bytes() + im.sink.bytes() + out.capacity() * sizeof(Pair) +
-                      im.columns.capacity() * sizeof(std::uint32_t);
+                      detail::capacity_bytes(im.columns);
   for (const LevelWork& w : im.work) bytes += w.bytes();
   stats_.peak_bytes = bytes;
   return Status::Ok();

@@ -8,6 +8,7 @@
 #include "grid/call_timer.hpp"
 #include "grid/cell_grid.hpp"
 #include "grid/cell_lookup.hpp"
+#include "grid/huge_alloc.hpp"
 #include "grid/level_scans.hpp"
 #include "grid/levels.hpp"
 #include "grid/overlap.hpp"
@@ -57,18 +58,19 @@ struct MultilevelBoxing::Impl {
   DetectorOptions options;
   detail::LevelAssignment levels;
   detail::CellGrid fine;
-  std::vector<std::uint64_t> counts;
-  std::vector<Entry> entries, entries_tmp;
-  std::vector<std::uint64_t> entry_key;  // CSR over the registered cells
-  std::vector<std::uint32_t> entry_start;
+  detail::HugeVector<std::uint64_t> counts;
+  detail::HugeVector<Entry> entries, entries_tmp;
+  detail::HugeVector<std::uint64_t> entry_key;  // CSR over the registered cells
+  detail::HugeVector<std::uint32_t> entry_start;
   RadixScratch radix;
   detail::PairSink sink;
   std::vector<std::size_t> level_pairs;
 
   std::size_t bytes() const {
-    return levels.bytes() + fine.bytes() + counts.capacity() * 8 +
-           (entries.capacity() + entries_tmp.capacity()) * sizeof(Entry) +
-           entry_key.capacity() * 8 + entry_start.capacity() * 4 + radix.bytes() + sink.bytes();
+    return levels.bytes() + fine.bytes() + detail::capacity_bytes(counts) +
+           detail::capacity_bytes(entries) + detail::capacity_bytes(entries_tmp) +
+           detail::capacity_bytes(entry_key) + detail::capacity_bytes(entry_start) + radix.bytes() +
+           sink.bytes();
   }
 
   // Registers objects order[0, count) in the fine cells of g. Returns false if too many.

@@ -2,10 +2,13 @@ add_executable(mgcd_core_tests
   test_parallel.cpp
   test_radix_sort.cpp
   test_detectors.cpp
+  test_huge_alloc.cpp
   test_level_plan.cpp
   test_validate.cpp
 )
 target_link_libraries(mgcd_core_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
+# Internal headers of core, for the tests of its internals (test_huge_alloc.cpp).
+target_include_directories(mgcd_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(mgcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
 
 # Replaces global operator new to count allocations: its own executable, and not in sanitizer

@@ -1,5 +1,5 @@
 // Warm calls allocate nothing: every scratch buffer of a detector is reused (DESIGN.md, core).
-// Counts global operator new calls, so this test is an executable of its own.
+// Counts global operator new calls (plain and aligned), so this test is an executable of its own.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -21,6 +21,15 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The aligned forms too: over-aligned slots and the 2 MiB-aligned big buffers come from them.
+void* operator new(std::size_t n, std::align_val_t al) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(al);
+  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a + (n == 0 ? a : 0))) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace mgcd {
 namespace {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory_resource>
 #include <vector>
 
 #include "mgcd/core/workloads.hpp"
@@ -34,6 +35,31 @@ TEST_P(RadixSortTest, EqualsStableSort) {
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(v[i].key, expect[i].key) << i;
     ASSERT_EQ(v[i].tag, expect[i].tag) << i;  // stability
+  }
+}
+
+// The second buffer with another allocator type: the buffers cannot swap, so a sort that ends
+// in the second one copies the result back (an odd number of passes does, for some widths).
+TEST_P(RadixSortTest, OtherAllocatorForScratch) {
+  const auto [n, bits] = GetParam();
+  workloads::Rng rng(n * 17 + static_cast<std::size_t>(bits));
+  std::vector<Item> v(n);
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)),
+                static_cast<std::uint32_t>(i)};
+  std::vector<Item> expect = v;
+  std::stable_sort(expect.begin(), expect.end(),
+                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  const Item* const before = v.data();
+  std::pmr::vector<Item> tmp;
+  RadixScratch scratch;
+  radix_sort(
+      v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+  EXPECT_EQ(v.data(), before);  // data keeps its own buffer
+  ASSERT_EQ(v.size(), expect.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(v[i].key, expect[i].key) << i;
+    ASSERT_EQ(v[i].tag, expect[i].tag) << i;
   }
 }
 

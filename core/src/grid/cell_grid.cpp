@@ -11,11 +11,6 @@ namespace {
 constexpr std::size_t kGrain = 8192;
 constexpr std::size_t kBlock = 32768;
 constexpr std::size_t kPrefetch = 32;
-
-template <class V>
-std::size_t cap_bytes(const V& v) {
-  return v.capacity() * sizeof(typename V::value_type);
-}
 }  // namespace
 
 void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const std::uint32_t* ids,
@@ -108,9 +103,9 @@ void CellGrid::build_dense(const GridGeometry& g) {
 }
 
 std::size_t CellGrid::bytes() const noexcept {
-  return cap_bytes(cell_key) + cap_bytes(cell_start) + cap_bytes(slot) + cap_bytes(keys) +
-         cap_bytes(dense_start) + cap_bytes(items_) + cap_bytes(items_tmp_) +
-         cap_bytes(block_heads_) + radix_.bytes();
+  return capacity_bytes(cell_key) + capacity_bytes(cell_start) + capacity_bytes(slot) +
+         capacity_bytes(keys) + capacity_bytes(dense_start) + capacity_bytes(items_) +
+         capacity_bytes(items_tmp_) + capacity_bytes(block_heads_) + radix_.bytes();
 }
 
 }  // namespace mgcd::detail

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "grid/grid_geometry.hpp"
+#include "grid/huge_alloc.hpp"
 #include "mgcd/core/geometry.hpp"
 #include "mgcd/core/radix_sort.hpp"
 
@@ -50,14 +51,14 @@ inline constexpr std::uint64_t kKeyEnd = ~std::uint64_t{0};
 
 struct CellGrid {
   // CSR over the non-empty cells, in increasing key order (only when built with_cells).
-  std::vector<std::uint64_t> cell_key;
-  std::vector<std::uint32_t> cell_start;  // size cells() + 1
-  std::vector<Slot> slot;                 // objects in key order
-  std::vector<std::uint64_t> keys;        // slot[s].key at s, then kKeyPad x kKeyEnd
+  HugeVector<std::uint64_t> cell_key;
+  HugeVector<std::uint32_t> cell_start;  // size cells() + 1
+  HugeVector<Slot> slot;                 // objects in key order
+  HugeVector<std::uint64_t> keys;        // slot[s].key at s, then kKeyPad x kKeyEnd
   // Optional dense table over every cell (row-major, see GridGeometry::dense): the slots of
   // cell d are [dense_start[d], dense_start[d+1]). Built only for small coarse grids that are
   // queried at random (single insert), where it replaces a cursor seek by one load.
-  std::vector<std::uint32_t> dense_start;
+  HugeVector<std::uint32_t> dense_start;
 
   // Builds the cells of `count` objects: ids[k] if ids is not null, else k.
   void build(const GridGeometry& g, std::span<const Aabb> boxes, const std::uint32_t* ids,
@@ -80,8 +81,8 @@ struct CellGrid {
     std::array<std::int8_t, 4> wrap;
   };
   static_assert(sizeof(Item) == 16);
-  std::vector<Item> items_, items_tmp_;
-  std::vector<std::uint32_t> block_heads_;
+  HugeVector<Item> items_, items_tmp_;
+  std::vector<std::uint32_t> block_heads_;  // one per block of 32768 slots
   std::size_t cell_count_ = 0;
   bool wrapped_ = false;
   RadixScratch radix_;

@@ -4,7 +4,7 @@
 
 namespace mgcd::detail {
 
-void CellHash::build(const std::vector<std::uint64_t>& cell_keys) {
+void CellHash::build(const HugeVector<std::uint64_t>& cell_keys) {
   // Load factor <= 1/2.
   int bits = 1;
   while ((std::uint64_t{1} << bits) < 2 * cell_keys.size() + 2) ++bits;

@@ -7,13 +7,15 @@
 #include <limits>
 #include <vector>
 
+#include "grid/huge_alloc.hpp"
+
 namespace mgcd::detail {
 
 class CellHash {
  public:
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-  void build(const std::vector<std::uint64_t>& cell_keys);
+  void build(const HugeVector<std::uint64_t>& cell_keys);
 
   [[nodiscard]] std::uint32_t find(std::uint64_t key) const noexcept {
     std::uint64_t h = slot(key);
@@ -25,7 +27,7 @@ class CellHash {
     }
   }
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return keys_.capacity() * sizeof(std::uint64_t) + index_.capacity() * sizeof(std::uint32_t);
+    return capacity_bytes(keys_) + capacity_bytes(index_);
   }
 
  private:
@@ -33,8 +35,8 @@ class CellHash {
   [[nodiscard]] std::uint64_t slot(std::uint64_t key) const noexcept {
     return (key * 0x9E3779B97F4A7C15ull) >> shift_;
   }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> index_;
+  HugeVector<std::uint64_t> keys_;
+  HugeVector<std::uint32_t> index_;
   std::uint64_t mask_ = 0;
   int shift_ = 63;
 };

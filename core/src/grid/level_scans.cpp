@@ -106,7 +106,7 @@ bool covers_cheaper(const GridGeometry& gc, const CellGrid& C, const GridGeometr
 }
 
 void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash_c,
-                 const GridGeometry& gf, const CellGrid& F, std::vector<std::uint32_t>& columns,
+                 const GridGeometry& gf, const CellGrid& F, HugeVector<std::uint32_t>& columns,
                  PairSink& sink) {
   if (C.size() == 0 || F.size() == 0) return;
   const bool periodic = is_periodic(gc);

@@ -23,7 +23,7 @@ void scan_cross(const GridGeometry& g, const CellGrid& A, const CellGrid& B,
 // cheaper: few coarse objects) the coarse objects scan the cells of F they cover — the same
 // pairs either way. `columns` is scratch for the latter.
 void scan_coarse(const GridGeometry& gc, const CellGrid& C, const CellHash* hash_c,
-                 const GridGeometry& gf, const CellGrid& F, std::vector<std::uint32_t>& columns,
+                 const GridGeometry& gf, const CellGrid& F, HugeVector<std::uint32_t>& columns,
                  PairSink& sink);
 // Is scanning from the coarse side (scan_covers.hpp) estimated cheaper than the queries?
 [[nodiscard]] bool covers_cheaper(const GridGeometry& gc, const CellGrid& C,

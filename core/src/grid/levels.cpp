@@ -207,7 +207,7 @@ void LevelAssignment::pairs_per_level(const PairList& pairs, bool finer_side,
 }
 
 std::size_t LevelAssignment::bytes() const noexcept {
-  return level_.capacity() + (order_.capacity() + order_tmp_.capacity()) * sizeof(std::uint32_t) +
+  return capacity_bytes(level_) + capacity_bytes(order_) + capacity_bytes(order_tmp_) +
          radix_.bytes();
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grid/cost_model.hpp"
+#include "grid/huge_alloc.hpp"
 #include "mgcd/core/detector.hpp"
 #include "mgcd/core/domain.hpp"
 #include "mgcd/core/level_plan.hpp"
@@ -60,8 +61,8 @@ class LevelAssignment {
   LevelPlan plan_;
   SizeHistogram histogram_;
   std::vector<LevelInfo> info_;
-  std::vector<std::uint8_t> level_;
-  std::vector<std::uint32_t> order_, order_tmp_;
+  HugeVector<std::uint8_t> level_;
+  HugeVector<std::uint32_t> order_, order_tmp_;
   std::vector<std::size_t> begin_;
   std::vector<Vec3> suffix_min_, suffix_max_;
   double max_abs_ = 0.0;

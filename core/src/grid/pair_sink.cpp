@@ -26,8 +26,8 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
 }
 
 std::size_t PairSink::bytes() const {
-  std::size_t s = tmp_.capacity() * sizeof(Pair) + radix_.bytes();
-  workers_.for_each([&](const WorkerPairs& w) { s += w.buf.capacity() * sizeof(Pair); });
+  std::size_t s = capacity_bytes(tmp_) + radix_.bytes();
+  workers_.for_each([&](const WorkerPairs& w) { s += capacity_bytes(w.buf); });
   return s;
 }
 

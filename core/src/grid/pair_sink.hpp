@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "grid/huge_alloc.hpp"
 #include "mgcd/core/pair.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/core/radix_sort.hpp"
@@ -16,7 +17,7 @@ namespace mgcd::detail {
 // store a tested pair unconditionally and keep it by advancing count by the test's verdict:
 // no branch on the test (about a third of the candidates overlap, a branch on it mispredicts).
 struct WorkerPairs {
-  std::vector<Pair> buf;
+  HugeVector<Pair> buf;
   std::size_t count = 0;
   std::uint64_t candidates = 0;
 
@@ -73,7 +74,7 @@ class PairSink {
 
  private:
   par::WorkerLocal<WorkerPairs> workers_;
-  std::vector<Pair> tmp_;
+  HugeVector<Pair> tmp_;
   RadixScratch radix_;
 };
 

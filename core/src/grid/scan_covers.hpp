@@ -25,7 +25,7 @@ namespace mgcd::detail {
 // First slot of every cell of F (dense row-major index, GridGeometry::dense), and the end:
 // size cell_count + 1 (slots are in key order, which is the dense order).
 inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
-                        std::vector<std::uint32_t>& start) {
+                        HugeVector<std::uint32_t>& start) {
   const auto cells = static_cast<std::size_t>(gf.cell_count());
   start.assign(cells + 1, 0);
   // Counts, then an exclusive scan (no branch per slot: a fill loop per slot mispredicts).
@@ -40,7 +40,7 @@ inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
 // First slot of each column (x, y) of F (index x * ny + y), and the end: size nx * ny + 1. For
 // a finer grid too sparse for a table of every cell.
 inline void column_starts(const GridGeometry& gf, const CellGrid& F,
-                          std::vector<std::uint32_t>& start) {
+                          HugeVector<std::uint32_t>& start) {
   const std::int64_t nx = gf.ax[0].n, ny = gf.ax[1].n;
   start.resize(static_cast<std::size_t>(nx * ny) + 1);
   const std::uint64_t* K = F.keys.data();

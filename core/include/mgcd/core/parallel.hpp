@@ -206,8 +206,8 @@ class WorkerLocal {
 
 /// Exclusive prefix sum in place over counts; returns the total. Serial: it is memory-bound and
 /// only ever runs over per-block or per-cell counts here.
-template <class T>
-T exclusive_scan(std::vector<T>& v) {
+template <class T, class A>
+T exclusive_scan(std::vector<T, A>& v) {
   T run{};
   for (auto& x : v) {
     const T c = x;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "mgcd/core/parallel.hpp"
@@ -27,9 +28,10 @@ struct RadixScratch {
 }
 
 /// Sorts `data` stably by key(x) & (2^key_bits - 1). `tmp` is used as the second buffer (its
-/// contents are lost; it is resized to data.size()).
-template <class T, class KeyFn>
-void radix_sort(std::vector<T>& data, std::vector<T>& tmp, int key_bits, KeyFn key,
+/// contents are lost; it is resized to data.size()). With the same allocator type the two
+/// vectors may swap buffers; with different ones the result is copied back into data's.
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
                 RadixScratch& scratch) {
   const std::size_t n = data.size();
   if (n < 2 || key_bits <= 0) return;
@@ -104,7 +106,12 @@ void radix_sort(std::vector<T>& data, std::vector<T>& tmp, int key_bits, KeyFn k
     std::swap(src, dst);
     in_tmp = !in_tmp;
   }
-  if (in_tmp) data.swap(tmp);
+  if (in_tmp) {
+    if constexpr (std::is_same_v<A1, A2>)
+      data.swap(tmp);
+    else
+      std::copy(tmp.begin(), tmp.end(), data.begin());
+  }
 }
 
 }  // namespace mgcd
