@@ -147,31 +147,17 @@ GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rat
             g.sum_force[3 * k + 2] = 0.0;
             store2(g.sum_ncf + 3 * k, splat(0.0));
             g.sum_ncf[3 * k + 2] = 0.0;
-          } else if (g.touched != nullptr) {  // after a sparse pass: skip the pairs apart
+          } else {  // after a sparse pass (g.touched set) the pairs apart are skipped
             for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
               const std::size_t q = g.j_pairs[a];
-              if (!g.touched[q]) continue;
+              if (g.touched != nullptr && !g.touched[q]) continue;
               fxy -= load2(g.force + 3 * q);
               fz -= g.force[3 * q + 2];
               txy += load2(g.ncf + 3 * q);
               tz += g.ncf[3 * q + 2];
             }
             for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
-              if (!g.touched[q]) continue;
-              fxy += load2(g.force + 3 * q);
-              fz += g.force[3 * q + 2];
-              txy += load2(g.ncf + 3 * q);
-              tz += g.ncf[3 * q + 2];
-            }
-          } else {
-            for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
-              const std::size_t q = g.j_pairs[a];
-              fxy -= load2(g.force + 3 * q);
-              fz -= g.force[3 * q + 2];
-              txy += load2(g.ncf + 3 * q);
-              tz += g.ncf[3 * q + 2];
-            }
-            for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
+              if (g.touched != nullptr && !g.touched[q]) continue;
               fxy += load2(g.force + 3 * q);
               fz += g.force[3 * q + 2];
               txy += load2(g.ncf + 3 * q);

@@ -66,6 +66,21 @@ SimulationOptions with_test(RebuildTest t) {
   return o;
 }
 
+// A resting 5 x 5 x 3 cubic bed of spheres R = 1 cm with 1.5 mm gaps (neighbours listed, not
+// touching; ids 0..74) and a shooter (the last id) at 4 m/s along +x, aimed between two columns
+// of the bed's middle layer.
+constexpr double kBedRadius = 0.01;
+InitialState shot_into_bed() {
+  std::vector<Ball> balls;
+  const double r = kBedRadius, pitch = 0.0215;
+  for (int a = 0; a < 5; ++a)
+    for (int b = 0; b < 5; ++b)
+      for (int c = 0; c < 3; ++c)
+        balls.push_back(Ball{{0.9 + a * pitch, 0.9 + b * pitch, 1.0 + c * pitch}, r});
+  balls.push_back(Ball{{0.85, 0.9 + 2.5 * pitch, 1.0 + pitch}, r, {4.0, 0.0, 0.0}});
+  return testing::scene(balls);
+}
+
 // Two spheres just outside the list's reach (gap = skin + 1e-9 at the first build): none
 // listed, so the list must be rebuilt before they touch. One at rest and one flying at it,
 // then both flying at each other (the bound's tight case: d_i = d_j = skin / 2 at contact).
@@ -95,15 +110,7 @@ TEST(RebuildTest, FastSphereIntoRestingBedBuildsLessAndMissesNothing) {
   DemParams prm = testing::test_params();
   prm.skin = 0.002;
   prm.mu_pp = 0.3;
-  std::vector<Ball> balls;
-  const double r = 0.01, pitch = 0.0215;  // 1.5 mm gaps: neighbours listed, not touching
-  for (int a = 0; a < 5; ++a)
-    for (int b = 0; b < 5; ++b)
-      for (int c = 0; c < 3; ++c)
-        balls.push_back(Ball{{0.9 + a * pitch, 0.9 + b * pitch, 1.0 + c * pitch}, r});
-  // The shooter: 4 m/s along +x, aimed between two columns of the bed's middle layer.
-  balls.push_back(Ball{{0.85, 0.9 + 2.5 * pitch, 1.0 + pitch}, r, {4.0, 0.0, 0.0}});
-  const InitialState init = testing::scene(balls);
+  const InitialState init = shot_into_bed();
   Simulation exact(prm, init, with_test(RebuildTest::kTwoLargest));
   Simulation half(prm, init, with_test(RebuildTest::kHalfSkin));
   const int steps = 4000;  // 16 cm of flight: into the bed after about 750 steps
@@ -125,14 +132,8 @@ TEST(RebuildTest, SpeedMarginsBuildLessAndMissNothing) {
   DemParams prm = testing::test_params();
   prm.skin = 0.002;
   prm.mu_pp = 0.3;
-  std::vector<Ball> balls;
-  const double r = 0.01, pitch = 0.0215;
-  for (int a = 0; a < 5; ++a)
-    for (int b = 0; b < 5; ++b)
-      for (int c = 0; c < 3; ++c)
-        balls.push_back(Ball{{0.9 + a * pitch, 0.9 + b * pitch, 1.0 + c * pitch}, r});
-  balls.push_back(Ball{{0.85, 0.9 + 2.5 * pitch, 1.0 + pitch}, r, {4.0, 0.0, 0.0}});
-  const InitialState init = testing::scene(balls);
+  const double r = kBedRadius;
+  const InitialState init = shot_into_bed();
   SimulationOptions with = with_test(RebuildTest::kTwoLargest);
   with.margins = SpeedMargins{};  // the defaults: quantile 0.9, up to 8 skin/2
   Simulation plain(prm, init, with_test(RebuildTest::kTwoLargest));
