@@ -34,7 +34,7 @@ TEST(HugeAlloc, EnabledOnLinuxUnlessTurnedOff) {
 #endif
 }
 
-TEST(HugeAlloc, FootprintRoundsOnlyBigRequests) {
+TEST(HugeAlloc, FootprintRoundsOnlyBigRequestsAndOnlyWhereCheap) {
   EXPECT_EQ(huge_footprint(0), 0u);
   EXPECT_EQ(huge_footprint(100), 100u);
   EXPECT_EQ(huge_footprint(kHugePage - 1), kHugePage - 1);
@@ -43,8 +43,11 @@ TEST(HugeAlloc, FootprintRoundsOnlyBigRequests) {
     return;
   }
   EXPECT_EQ(huge_footprint(kHugePage), kHugePage);
-  EXPECT_EQ(huge_footprint(kHugePage + 1), 2 * kHugePage);
-  EXPECT_EQ(huge_footprint(5 * kHugePage - 7), 5 * kHugePage);
+  EXPECT_EQ(huge_footprint(5 * kHugePage - 7), 5 * kHugePage);  // waste 7 bytes: rounded
+  // Rounded only when that wastes at most an eighth of the request.
+  EXPECT_EQ(huge_footprint(kHugePage + 1), kHugePage + 1);
+  EXPECT_EQ(huge_footprint(7 * kHugePage + 1), 7 * kHugePage + 1);          // waste 2 MiB - 1 > 1/8
+  EXPECT_EQ(huge_footprint(9 * kHugePage - kHugePage / 2), 9 * kHugePage);  // 1 MiB of 17 MiB
 }
 
 TEST(HugeAlloc, BigRequestsAreAlignedToTwoMiB) {

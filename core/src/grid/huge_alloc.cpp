@@ -31,7 +31,9 @@ void* huge_allocate(std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   // Before the first touch, so the first fault of each 2 MiB can take a huge page. The result
   // is ignored: where the kernel says no, this is ordinary memory.
-  (void)::madvise(p, len, MADV_HUGEPAGE);
+  // Whole 2 MiB pages only: an unrounded tail (huge_footprint) stays in ordinary pages.
+  const std::size_t advised = len / kHugePage * kHugePage;
+  (void)::madvise(p, advised, MADV_HUGEPAGE);
 #endif
   return p;
 }

@@ -32,13 +32,18 @@ inline constexpr std::size_t kHugePage = std::size_t{1} << 21;
   return bytes >= kHugePage && huge_pages_enabled();
 }
 
-// Bytes reserved for a request of `bytes` (the 2 MiB rounding of big requests is real memory
-// once the tail's page is touched, so memory statistics count it).
+// Bytes reserved for a request of `bytes`. A big request is rounded up to whole 2 MiB pages when
+// that wastes at most an eighth of it (the rounding is real memory once the tail's huge page is
+// touched, so memory statistics count it); otherwise it is not rounded, and its tail short of a
+// whole 2 MiB stays in ordinary pages (huge_allocate advises the whole 2 MiB pages only).
 [[nodiscard]] inline std::size_t huge_footprint(std::size_t bytes) noexcept {
-  return huge_request(bytes) ? (bytes + kHugePage - 1) / kHugePage * kHugePage : bytes;
+  if (!huge_request(bytes)) return bytes;
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  return rounded - bytes <= bytes / 8 ? rounded : bytes;
 }
 
-// The huge-page path: huge_footprint(bytes) bytes aligned to kHugePage, advised. Throws
+// The huge-page path: huge_footprint(bytes) bytes aligned to kHugePage, its whole 2 MiB pages
+// advised. Throws
 // std::bad_alloc. Release with huge_deallocate(p, bytes), the same `bytes`.
 [[nodiscard]] void* huge_allocate(std::size_t bytes);
 void huge_deallocate(void* p, std::size_t bytes) noexcept;
