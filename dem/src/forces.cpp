@@ -22,23 +22,19 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   const bool dashpot = law.damping == DampingModel::kLinearDashpot;
   out.eta.resize(dashpot ? np : 0);
   out.touched.resize(np);
-  par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) {
-      // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
-      const Vec3d& h = nb.history[q];
-      const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
-      out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
-    }
-  });
   if (out.sum_force.size() != p.size()) {
     out.sum_force.assign(p.size(), Vec3d::Zero());
     out.sum_ncf.assign(p.size(), Vec3d::Zero());
   }
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t q = b; q < e; ++q) {
       const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
       out.r_min[q] = std::min(p.target_radius[i], p.target_radius[j]);
       if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
+      // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
+      const Vec3d& h = nb.history[q];
+      out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
     }
   });
 }
