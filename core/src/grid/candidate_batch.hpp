@@ -57,7 +57,13 @@ struct CandidateBatch {
   // Room kept for one anchor's windows (take: three entries stored unconditionally, at most ten
   // calls) or one query's columns (take_range: eight, at most nine calls).
   static constexpr unsigned kSlack = 96;
-  std::uint64_t at[kCap];  // anchor << 32 | candidate
+  // The test loop prefetches the candidate slot kAhead entries on: the candidates lie in the
+  // neighbour columns, whose slots are first read there (a miss to memory beyond ~1e5 objects:
+  // at 1e6 monosize the loop waited on that load for 78 % of its time; the prefetch took the
+  // scan from 62 to 41 ns/object, warm, paired runs). Past n the entries are stale candidates
+  // of the same grid (or 0): harmless addresses.
+  static constexpr unsigned kAhead = 32;
+  std::uint64_t at[kCap + kAhead] = {};  // anchor << 32 | candidate
   unsigned n = 0;
   // Periodic: do the pairs' shifts (the members' wrap differences) need computing? Not when no
   // member of either grid is wrapped: the shift is zero and the open test gives the same verdict
@@ -140,6 +146,7 @@ struct CandidateBatch {
     const Slot* sb = B.slot.data();
     if (Periodic && shifted) {
       for (unsigned i = 0; i < m; ++i) {
+        __builtin_prefetch(&sb[at[i + kAhead] & 0xffffffffu]);
         const Slot& x = sa[at[i] >> 32];
         const Slot& y = sb[at[i] & 0xffffffffu];
         const int sh[3] = {x.wrap[0] - y.wrap[0], x.wrap[1] - y.wrap[1], x.wrap[2] - y.wrap[2]};
@@ -147,6 +154,7 @@ struct CandidateBatch {
       }
     } else {
       for (unsigned i = 0; i < m; ++i) {
+        __builtin_prefetch(&sb[at[i + kAhead] & 0xffffffffu]);
         const Slot& x = sa[at[i] >> 32];
         const Slot& y = sb[at[i] & 0xffffffffu];
         out.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
