@@ -55,7 +55,7 @@ template <bool Periodic>
 struct CandidateBatch {
   static constexpr unsigned kCap = 1024;
   // Room kept for one anchor's windows (take: three entries stored unconditionally, at most ten
-  // calls) or one query's columns (take_range: eight, at most nine calls).
+  // calls) or one query's columns (take_range: two, at most nine calls).
   static constexpr unsigned kSlack = 96;
   // The test loop prefetches the candidate slot kAhead entries on: the candidates lie in the
   // neighbour columns, whose slots are first read there (a miss to memory beyond ~1e5 objects:
@@ -105,23 +105,18 @@ struct CandidateBatch {
     }
     n = m;
   }
-  // Appends (a, b) for b in [b0, b0 + count): a query's column of a dense table.
+  // Appends (a, b) for b in [b0, b0 + count): a query's column of a dense table. Two entries
+  // are stored unconditionally: a finer object's column of a coarse table is nearly always
+  // empty or single (storing eight, as before, cost more than the rare loop).
   void take_range(const CellGrid& A, const CellGrid& B, const double* period, WorkerPairs& out,
                   std::uint64_t a, std::uint32_t b0, std::uint32_t count) {
     unsigned m = n;
     const std::uint64_t e = (a << 32) | b0;
-    std::uint64_t* p = at + m;
-    p[0] = e;
-    p[1] = e + 1;
-    p[2] = e + 2;
-    p[3] = e + 3;
-    p[4] = e + 4;
-    p[5] = e + 5;
-    p[6] = e + 6;
-    p[7] = e + 7;
-    m += std::min(count, 8u);
-    if (count > 8) [[unlikely]] {
-      for (std::uint32_t k = 8; k < count; ++k) {
+    at[m] = e;
+    at[m + 1] = e + 1;
+    m += std::min(count, 2u);
+    if (count > 2) [[unlikely]] {
+      for (std::uint32_t k = 2; k < count; ++k) {
         if (m == kCap) {
           n = m;
           test(A, B, period, out);
