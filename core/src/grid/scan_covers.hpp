@@ -93,11 +93,14 @@ inline void cover_span(const AxisCells& a, double l, double h, double reach, std
 // shift and the coarse box's faces shifted by it) and a finer slot.
 struct CoverBatch {
   static constexpr unsigned kCap = 2048, kRuns = 256, kStore = 8;
+  // test_cover prefetches the finer slot kAhead entries on (as CandidateBatch does); past n the
+  // entries are stale slots of the same grid (or 0).
+  static constexpr unsigned kAhead = 32;
   struct Run {
     double lo[3], hi[3];  // the coarse box's faces, shifted: b.lo + off, b.hi + off
     int sh[3];            // the cell shift seen from the finer object (the pair shift less wraps)
   };
-  std::uint64_t at[kCap];  // run << 32 | finer slot
+  std::uint64_t at[kCap + kAhead] = {};  // run << 32 | finer slot
   Run runs[kRuns];
   unsigned n = 0, nr = 0;
 };
@@ -113,6 +116,7 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
   out.candidates += m;
   if (Periodic && finer_wrapped) {
     for (unsigned i = 0; i < m; ++i) {
+      __builtin_prefetch(&fs[cb.at[i + CoverBatch::kAhead] & 0xffffffffu]);
       const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
       const Slot& f = fs[cb.at[i] & 0xffffffffu];
       const int sh[3] = {r.sh[0] + f.wrap[0] - cs.wrap[0], r.sh[1] + f.wrap[1] - cs.wrap[1],
@@ -121,6 +125,7 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
     }
   } else {
     for (unsigned i = 0; i < m; ++i) {
+      __builtin_prefetch(&fs[cb.at[i + CoverBatch::kAhead] & 0xffffffffu]);
       const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
       const Slot& f = fs[cb.at[i] & 0xffffffffu];
       const bool keep = (f.box.lo[0] <= r.hi[0]) & (r.lo[0] <= f.box.hi[0]) &
