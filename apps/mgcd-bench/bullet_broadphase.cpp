@@ -59,6 +59,7 @@ std::vector<ComparatorTiming> run_bullet(std::span<const Aabb> boxes, int repeat
     }
     bp.calculateOverlappingPairs(&dispatcher);
     incr.seconds.push_back(std::chrono::duration<double>(Clock::now() - t2).count());
+    if (r == 0) incr.pairs = read_pairs(bp);  // of the moved boxes: counted, not compared
     for (auto* p : proxies) bp.destroyProxy(p, &dispatcher);
   }
   return {std::move(full), std::move(incr)};

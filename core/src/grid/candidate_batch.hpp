@@ -139,22 +139,26 @@ struct CandidateBatch {
     out.candidates += m;
     const Slot* sa = A.slot.data();
     const Slot* sb = B.slot.data();
+    const std::uint64_t* e = at;
+    PairWriter w(out);
     if (Periodic && shifted) {
+      const double p[3] = {period[0], period[1], period[2]};
       for (unsigned i = 0; i < m; ++i) {
-        __builtin_prefetch(&sb[at[i + kAhead] & 0xffffffffu]);
-        const Slot& x = sa[at[i] >> 32];
-        const Slot& y = sb[at[i] & 0xffffffffu];
+        __builtin_prefetch(&sb[e[i + kAhead] & 0xffffffffu]);
+        const Slot& x = sa[e[i] >> 32];
+        const Slot& y = sb[e[i] & 0xffffffffu];
         const int sh[3] = {x.wrap[0] - y.wrap[0], x.wrap[1] - y.wrap[1], x.wrap[2] - y.wrap[2]};
-        out.put(overlap_shifted_flat(x.box, y.box, sh, period), x.id, y.id, sh);
+        w.put(overlap_shifted_flat(x.box, y.box, sh, p), x.id, y.id, sh);
       }
     } else {
       for (unsigned i = 0; i < m; ++i) {
-        __builtin_prefetch(&sb[at[i + kAhead] & 0xffffffffu]);
-        const Slot& x = sa[at[i] >> 32];
-        const Slot& y = sb[at[i] & 0xffffffffu];
-        out.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
+        __builtin_prefetch(&sb[e[i + kAhead] & 0xffffffffu]);
+        const Slot& x = sa[e[i] >> 32];
+        const Slot& y = sb[e[i] & 0xffffffffu];
+        w.put_open(overlap_open_flat(x.box, y.box), x.id, y.id);
       }
     }
+    w.commit(out);
     n = 0;
   }
 };

@@ -17,21 +17,27 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
                      std::size_t count, bool with_cells) {
   items_.resize(count);
   const bool open = !(g.ax[0].periodic || g.ax[1].periodic || g.ax[2].periodic);
+  // Locals for the loop: an Item holds int8 members, so a store of one may alias anything, and
+  // the geometry and pointers would be reloaded from memory after every item.
+  const Aabb* bx = boxes.data();
+  Item* items = items_.data();
   wrapped_ = par::reduce(
       std::size_t{0}, count, kGrain, false,
-      [&](std::size_t b, std::size_t e, bool any) {
+      [&, bx, items, ids, open](std::size_t b, std::size_t e, bool any) {
+        const GridGeometry gl = g;
         std::uint32_t wraps = 0;
         for (std::size_t k = b; k < e; ++k) {
           const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
-          Item& it = items_[k];
+          Item it;
           it.id = i;
           if (open) {
-            it.key = member_key_open(g, boxes[i]);
+            it.key = member_key_open(gl, bx[i]);
             it.wrap = {0, 0, 0, 0};
           } else {
-            it.key = member_key(g, boxes[i], it.wrap);
+            it.key = member_key(gl, bx[i], it.wrap);
             wraps |= std::bit_cast<std::uint32_t>(it.wrap);
           }
+          items[k] = it;
         }
         return any || wraps != 0;
       },
@@ -45,7 +51,12 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
   dense_start.clear();
   const std::size_t blocks = (count + kBlock - 1) / kBlock;
   block_heads_.assign(blocks + 1, 0);
-  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+  // Locals for the loop (a Slot holds int8 members: see the key pass).
+  const Item* it_sorted = items_.data();
+  Slot* slots = slot.data();
+  std::uint64_t* kout = keys.data();
+  std::uint32_t* heads_out = block_heads_.data();
+  par::parallel_for(0, blocks, 1, [=](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       const std::size_t e = std::min(count, (b + 1) * kBlock);
       std::uint32_t heads = 0;
@@ -53,16 +64,16 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
         // The boxes are read in cell order, at random: prefetch both lines of a box a few dozen
         // slots ahead (twice the throughput of waiting for each miss, measured).
         if (s + kPrefetch < e) {
-          const char* ahead = reinterpret_cast<const char*>(&boxes[items_[s + kPrefetch].id]);
+          const char* ahead = reinterpret_cast<const char*>(&bx[it_sorted[s + kPrefetch].id]);
           __builtin_prefetch(ahead);
           __builtin_prefetch(ahead + sizeof(Aabb) - 1);
         }
-        const Item& it = items_[s];
-        slot[s] = Slot{it.key, boxes[it.id], it.id, it.wrap};
-        keys[s] = it.key;
-        heads += (s == 0 || items_[s - 1].key != it.key) ? 1u : 0u;
+        const Item it = it_sorted[s];
+        slots[s] = Slot{it.key, bx[it.id], it.id, it.wrap};
+        kout[s] = it.key;
+        heads += (s == 0 || it_sorted[s - 1].key != it.key) ? 1u : 0u;
       }
-      block_heads_[b] = heads;
+      heads_out[b] = heads;
     }
   });
   const std::uint32_t cells = par::exclusive_scan(block_heads_);

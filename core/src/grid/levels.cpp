@@ -132,16 +132,23 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
   }
 
   level_.resize(n);
+  // Locals for the loop: a store to level_ (uint8) may alias anything, and the box and threshold
+  // pointers would be reloaded after every one.
+  const Aabb* bx = boxes.data();
+  std::uint8_t* lv = level_.data();
+  const double* th = plan_.thresholds.data();
+  const int nth = static_cast<int>(plan_.thresholds.size());
   const PerLevel per = par::reduce(
       std::size_t{0}, n, kGrain, PerLevel{},
-      [&](std::size_t b, std::size_t e, PerLevel acc) {
+      [bx, lv, th, nth](std::size_t b, std::size_t e, PerLevel acc) {
         for (std::size_t i = b; i < e; ++i) {
-          const Aabb& box = boxes[i];
-          const int m = plan_.level_of(longest_side(box));
-          level_[i] = static_cast<std::uint8_t>(m);
+          const Aabb& box = bx[i];
+          const double s = longest_side(box);
+          const int m = LevelPlan::level_of(th, nth, s);
+          lv[i] = static_cast<std::uint8_t>(m);
           LevelInfo& l = acc.lv[static_cast<std::size_t>(m)];
           ++l.count;
-          l.s_max = std::max(l.s_max, longest_side(box));
+          l.s_max = std::max(l.s_max, s);
           for (int k = 0; k < 3; ++k) {
             const double c = center(box, k);
             l.cmin[k] = std::min(l.cmin[k], c);

@@ -51,6 +51,32 @@ struct WorkerPairs {
   }
 };
 
+// A worker's pair buffer held in locals for one tight loop (after reserve_more for all of it):
+// a Pair holds int8 members, so a store of one may alias anything, and put() through
+// WorkerPairs& made the compiler store and reload `count` and the buffer pointer on every
+// candidate (a chain through memory). commit() writes the count back.
+struct PairWriter {
+  Pair* buf;
+  std::size_t count;
+  explicit PairWriter(WorkerPairs& w) : buf(w.buf.data()), count(w.count) {}
+  void put(bool keep, std::uint32_t a, std::uint32_t b, const int* s) {
+    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+    const int sign = 1 - 2 * static_cast<int>(b < a);
+    buf[count] = Pair{a ^ flip,
+                      b ^ flip,
+                      {static_cast<std::int8_t>(sign * s[0]), static_cast<std::int8_t>(sign * s[1]),
+                       static_cast<std::int8_t>(sign * s[2])},
+                      0};
+    count += keep ? 1 : 0;
+  }
+  void put_open(bool keep, std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+    buf[count] = Pair{a ^ flip, b ^ flip, {0, 0, 0}, 0};
+    count += keep ? 1 : 0;
+  }
+  void commit(WorkerPairs& w) const { w.count = count; }
+};
+
 class PairSink {
  public:
   void clear() {

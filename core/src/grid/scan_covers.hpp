@@ -114,26 +114,34 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
   const unsigned m = cb.n;
   out.reserve_more(m);
   out.candidates += m;
+  const std::uint64_t* e = cb.at;
+  const CoverBatch::Run* runs = cb.runs;
+  const std::uint32_t cid = cs.id;
+  PairWriter w(out);
   if (Periodic && finer_wrapped) {
+    const int cw[3] = {cs.wrap[0], cs.wrap[1], cs.wrap[2]};
+    const double p[3] = {period[0], period[1], period[2]};
+    const Aabb cbox = cs.box;
     for (unsigned i = 0; i < m; ++i) {
-      __builtin_prefetch(&fs[cb.at[i + CoverBatch::kAhead] & 0xffffffffu]);
-      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
-      const Slot& f = fs[cb.at[i] & 0xffffffffu];
-      const int sh[3] = {r.sh[0] + f.wrap[0] - cs.wrap[0], r.sh[1] + f.wrap[1] - cs.wrap[1],
-                         r.sh[2] + f.wrap[2] - cs.wrap[2]};
-      out.put(overlap_shifted_flat(f.box, cs.box, sh, period), f.id, cs.id, sh);
+      __builtin_prefetch(&fs[e[i + CoverBatch::kAhead] & 0xffffffffu]);
+      const CoverBatch::Run& r = runs[e[i] >> 32];
+      const Slot& f = fs[e[i] & 0xffffffffu];
+      const int sh[3] = {r.sh[0] + f.wrap[0] - cw[0], r.sh[1] + f.wrap[1] - cw[1],
+                         r.sh[2] + f.wrap[2] - cw[2]};
+      w.put(overlap_shifted_flat(f.box, cbox, sh, p), f.id, cid, sh);
     }
   } else {
     for (unsigned i = 0; i < m; ++i) {
-      __builtin_prefetch(&fs[cb.at[i + CoverBatch::kAhead] & 0xffffffffu]);
-      const CoverBatch::Run& r = cb.runs[cb.at[i] >> 32];
-      const Slot& f = fs[cb.at[i] & 0xffffffffu];
+      __builtin_prefetch(&fs[e[i + CoverBatch::kAhead] & 0xffffffffu]);
+      const CoverBatch::Run& r = runs[e[i] >> 32];
+      const Slot& f = fs[e[i] & 0xffffffffu];
       const bool keep = (f.box.lo[0] <= r.hi[0]) & (r.lo[0] <= f.box.hi[0]) &
                         (f.box.lo[1] <= r.hi[1]) & (r.lo[1] <= f.box.hi[1]) &
                         (f.box.lo[2] <= r.hi[2]) & (r.lo[2] <= f.box.hi[2]);
-      out.put(keep, f.id, cs.id, r.sh);
+      w.put(keep, f.id, cid, r.sh);
     }
   }
+  w.commit(out);
   cb.n = 0;
   cb.nr = 0;
 }

@@ -21,10 +21,13 @@ struct LevelPlan {
 
   [[nodiscard]] int levels() const noexcept { return static_cast<int>(thresholds.size()) + 1; }
   [[nodiscard]] int level_of(double s) const noexcept {
+    return level_of(thresholds.data(), static_cast<int>(thresholds.size()), s);
+  }
+  /// level_of() over n thresholds t (for loops that keep them in locals).
+  [[nodiscard]] static int level_of(const double* t, int n, double s) noexcept {
     // Few levels (<= 64): a linear scan beats a binary search.
     int m = 0;
-    const int last = static_cast<int>(thresholds.size());
-    while (m < last && s < thresholds[m]) ++m;
+    while (m < n && s < t[m]) ++m;
     return m;
   }
 };

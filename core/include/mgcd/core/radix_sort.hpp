@@ -97,10 +97,20 @@ void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
     }
     if (trivial) continue;
     par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+      // Locals: a T with char members (cell items, pairs) may alias anything when stored, and
+      // captured references would be reloaded after every element.
+      const T* const from = src;
+      T* const to = dst;
+      const int sh = shift;
+      const std::uint64_t mk = mask;
+      const KeyFn k = key;
       for (std::size_t b = b0; b < b1; ++b) {
         std::uint32_t* h = hist + b * kBuckets;
         const std::size_t e = std::min(n, (b + 1) * kBlock);
-        for (std::size_t x = b * kBlock; x < e; ++x) dst[h[(key(src[x]) >> shift) & mask]++] = src[x];
+        for (std::size_t x = b * kBlock; x < e; ++x) {
+          const T v = from[x];
+          to[h[(k(v) >> sh) & mk]++] = v;
+        }
       }
     });
     std::swap(src, dst);
