@@ -67,6 +67,39 @@ INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTest,
                          ::testing::Combine(::testing::Values(0, 1, 50, 1000, 100000, 300001),
                                             ::testing::Values(1, 5, 11, 23, 40, 64)));
 
+// The top-digit-first variant gives the same stable order (it runs its own path from 2^21
+// elements and 22 key bits on; below it falls back to radix_sort).
+class RadixSortTopFirstTest : public ::testing::TestWithParam<std::tuple<std::size_t, int>> {};
+
+TEST_P(RadixSortTopFirstTest, EqualsStableSort) {
+  const auto [n, bits] = GetParam();
+  workloads::Rng rng(n * 7 + static_cast<std::size_t>(bits));
+  std::vector<Item> v(n);
+  // Few distinct top digits in some cases (keys below 2^bits, masked from 64 random bits, then
+  // every third key's low half cleared): ties across buckets and inside them test stability.
+  const std::uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t k = rng.next() & mask;
+    if (i % 3 == 0) k &= ~((1ull << (bits / 2)) - 1);
+    v[i] = Item{k, static_cast<std::uint32_t>(i)};
+  }
+  std::vector<Item> expect = v;
+  std::stable_sort(expect.begin(), expect.end(),
+                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  std::pmr::vector<Item> tmp;
+  RadixScratch scratch;
+  radix_sort_top_first(v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+  ASSERT_EQ(v.size(), expect.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(v[i].tag, expect[i].tag) << i;
+    ASSERT_EQ(v[i].key, expect[i].key) << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTopFirstTest,
+                         ::testing::Combine(::testing::Values(1000, 2100000),
+                                            ::testing::Values(11, 23, 34, 64)));
+
 TEST(RadixSort, BitsFor) {
   EXPECT_EQ(bits_for(0), 1);
   EXPECT_EQ(bits_for(2), 1);

@@ -19,7 +19,7 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
     at += w.count;
   });
   const int b = bits_for(n_boxes);
-  radix_sort(
+  radix_sort_top_first(
       out, tmp_, 2 * b,
       [b](const Pair& p) { return (std::uint64_t{p.i} << b) | std::uint64_t{p.j}; }, radix_);
   return candidates;

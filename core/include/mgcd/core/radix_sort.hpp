@@ -27,7 +27,7 @@ struct RadixScratch {
   return b;
 }
 
-/// Sorts `data` stably by key(x) & (2^key_bits - 1). `tmp` is used as the second buffer (its
+/// Sorts `data` stably by key(x), every key below 2^key_bits. `tmp` is used as the second buffer (its
 /// contents are lost; it is resized to data.size()). With the same allocator type the two
 /// vectors may swap buffers; with different ones the result is copied back into data's.
 template <class T, class A1, class A2, class KeyFn>
@@ -122,6 +122,105 @@ void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
     else
       std::copy(tmp.begin(), tmp.end(), data.begin());
   }
+}
+
+/// The same stable order as radix_sort, for large arrays beyond the caches: one counting pass on
+/// the top digit (up to 12 bits) over fixed blocks, then each top-digit bucket sorted on the
+/// remaining bits by an LSD sort of its own, which runs in cache (buckets of ~2^10 elements or
+/// more). Two passes over memory instead of one per digit (the pair merge at 1e7 boxes: four).
+/// Falls back to radix_sort below 2^21 elements or for short keys. `tmp` is resized to
+/// data.size(); the result is in data.
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort_top_first(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
+                          KeyFn key, RadixScratch& scratch) {
+  constexpr int kLocalMaxBits = 10;  // the local histogram below has 2^10 entries
+  const std::size_t n = data.size();
+  // Buckets of about 2^10 elements or more (a local pass clears and scans a histogram of up to
+  // 2^10 entries), at most 2^12 of them; below 2^21 elements (and for short keys) the arrays fit
+  // the caches well enough for radix_sort's passes.
+  const int top_bits = std::min(12, bits_for(n) - 10);
+  if (n < (std::size_t{1} << 21) || key_bits <= top_bits + kLocalMaxBits) {
+    radix_sort(data, tmp, key_bits, key, scratch);
+    return;
+  }
+  constexpr std::size_t kBlock = std::size_t{1} << 15;
+  const std::size_t top_buckets = std::size_t{1} << top_bits;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const int low_bits = key_bits - top_bits;
+  tmp.resize(n);
+  scratch.histogram.resize(blocks * top_buckets + top_buckets + 1);
+  std::uint32_t* hist = scratch.histogram.data();
+  std::uint32_t* bucket_start = hist + blocks * top_buckets;  // top_buckets + 1 entries
+  const T* const src = data.data();
+  T* const dst = tmp.data();
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    const KeyFn k = key;
+    const int sh = low_bits;
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* h = hist + b * top_buckets;
+      std::fill(h, h + top_buckets, 0u);
+      const std::size_t e = std::min(n, (b + 1) * kBlock);
+      for (std::size_t x = b * kBlock; x < e; ++x) ++h[(k(src[x]) >> sh) & (top_buckets - 1)];
+    }
+  });
+  std::uint32_t run = 0;
+  for (std::size_t d = 0; d < top_buckets; ++d) {
+    bucket_start[d] = run;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::uint32_t c = hist[b * top_buckets + d];
+      hist[b * top_buckets + d] = run;
+      run += c;
+    }
+  }
+  bucket_start[top_buckets] = run;
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    const KeyFn k = key;
+    const int sh = low_bits;
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* h = hist + b * top_buckets;
+      const std::size_t e = std::min(n, (b + 1) * kBlock);
+      for (std::size_t x = b * kBlock; x < e; ++x) {
+        const T v = src[x];
+        dst[h[(k(v) >> sh) & (top_buckets - 1)]++] = v;
+      }
+    }
+  });
+  // Each bucket: LSD passes of equal width (<= kLocalMaxBits) between tmp and data, in cache.
+  const int passes = (low_bits + kLocalMaxBits - 1) / kLocalMaxBits;
+  const int width = (low_bits + passes - 1) / passes;
+  par::parallel_for(0, top_buckets, 16, [&](std::size_t d0, std::size_t d1) {
+    const KeyFn k = key;
+    std::uint32_t count[1024];  // 2^kLocalMaxBits
+    const std::size_t buckets = std::size_t{1} << width;
+    const std::uint64_t mask = buckets - 1;
+    for (std::size_t d = d0; d < d1; ++d) {
+      const std::size_t lo = bucket_start[d], hi = bucket_start[d + 1];
+      if (hi - lo < 2) {
+        if (hi > lo) data[lo] = tmp[lo];
+        continue;
+      }
+      T* from = tmp.data() + lo;
+      T* to = data.data() + lo;
+      const std::size_t m = hi - lo;
+      for (int p = 0; p < passes; ++p) {
+        const int sh = p * width;
+        std::fill(count, count + buckets, 0u);
+        for (std::size_t x = 0; x < m; ++x) ++count[(k(from[x]) >> sh) & mask];
+        std::uint32_t at = 0;
+        for (std::size_t q = 0; q < buckets; ++q) {
+          const std::uint32_t c = count[q];
+          count[q] = at;
+          at += c;
+        }
+        for (std::size_t x = 0; x < m; ++x) {
+          const T v = from[x];
+          to[count[(k(v) >> sh) & mask]++] = v;
+        }
+        std::swap(from, to);
+      }
+      if (from != data.data() + lo) std::copy(from, from + m, data.data() + lo);
+    }
+  });
 }
 
 }  // namespace mgcd
