@@ -61,10 +61,10 @@ struct Multigrid::Impl {
     const Vec3 lo = levels.suffix_cmin(m), hi = levels.suffix_cmax(m);
     const double cell = detail::cell_size_for(info.s_max, levels.max_abs(), max_extent(lo, hi));
     w.geometry = detail::make_geometry(cell, lo, hi, domain);
-    const std::uint32_t* order = levels.order();
     const bool hashed = options.storage == CellStorage::kHash;
-    w.native.build(w.geometry, boxes, order + levels.begin(m), info.count, hashed);
-    w.finer.build(w.geometry, boxes, order + levels.end(m), levels.total() - levels.end(m), hashed);
+    w.native.build(w.geometry, boxes, levels.ids_from(levels.begin(m)), info.count, hashed);
+    w.finer.build(w.geometry, boxes, levels.ids_from(levels.end(m)), levels.total() - levels.end(m),
+                  hashed);
     if (hashed) {
       w.native_hash.build(w.native.cell_key);
       w.finer_hash.build(w.finer.cell_key);
@@ -84,7 +84,7 @@ struct Multigrid::Impl {
         detail::cell_size_for(info.s_max, levels.max_abs(), max_extent(info.cmin, info.cmax));
     w.geometry = detail::make_geometry(cell, info.cmin, info.cmax, domain);
     const bool hashed = options.storage == CellStorage::kHash;
-    w.native.build(w.geometry, boxes, levels.order() + levels.begin(m), info.count, hashed);
+    w.native.build(w.geometry, boxes, levels.ids_from(levels.begin(m)), info.count, hashed);
     if (hashed) w.native_hash.build(w.native.cell_key);
     // A coarse level is queried by every finer object: when its grid is small (at most two
     // cells per object of the input: O(N) memory), a dense table makes each query one load.

@@ -194,9 +194,9 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
         {info.cmax[0] - info.cmin[0], info.cmax[1] - info.cmin[1], info.cmax[2] - info.cmin[2]});
     const double cell = detail::cell_size_for(info.s_max, im.levels.max_abs(), extent);
     const detail::GridGeometry g = detail::make_geometry(cell, info.cmin, info.cmax, domain);
-    im.fine.build(g, boxes, im.levels.order() + im.levels.begin(m), info.count, true);
+    im.fine.build(g, boxes, im.levels.ids_from(im.levels.begin(m)), info.count, true);
     std::uint64_t registered = 0;
-    if (!im.register_coarse(g, boxes, im.levels.order(), im.levels.begin(m), registered)) {
+    if (!im.register_coarse(g, boxes, im.levels.ids_from(0), im.levels.begin(m), registered)) {
       out.clear();
       return Status::Error(
           StatusCode::kResourceLimit,

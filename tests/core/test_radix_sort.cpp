@@ -24,13 +24,15 @@ TEST_P(RadixSortTest, EqualsStableSort) {
   workloads::Rng rng(n * 31 + static_cast<std::size_t>(bits));
   std::vector<Item> v(n);
   for (std::size_t i = 0; i < n; ++i)
-    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)), static_cast<std::uint32_t>(i)};
+    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)),
+                static_cast<std::uint32_t>(i)};
   std::vector<Item> expect = v;
   std::stable_sort(expect.begin(), expect.end(),
                    [](const Item& a, const Item& b) { return a.key < b.key; });
   std::vector<Item> tmp;
   RadixScratch scratch;
-  radix_sort(v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+  radix_sort(
+      v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
   ASSERT_EQ(v.size(), expect.size());
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(v[i].key, expect[i].key) << i;
@@ -88,7 +90,8 @@ TEST_P(RadixSortTopFirstTest, EqualsStableSort) {
                    [](const Item& a, const Item& b) { return a.key < b.key; });
   std::pmr::vector<Item> tmp;
   RadixScratch scratch;
-  radix_sort_top_first(v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+  radix_sort_top_first(
+      v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
   ASSERT_EQ(v.size(), expect.size());
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(v[i].tag, expect[i].tag) << i;
@@ -99,6 +102,33 @@ TEST_P(RadixSortTopFirstTest, EqualsStableSort) {
 INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTopFirstTest,
                          ::testing::Combine(::testing::Values(1000, 2100000),
                                             ::testing::Values(11, 23, 34, 64)));
+
+// radix_sort_counted with the first digit's per-block counts made by the caller: the same order.
+TEST(RadixSortCounted, EqualsRadixSort) {
+  for (const std::size_t n : {65, 1000, 100000, 300001}) {
+    for (const int bits : {5, 23, 40}) {
+      workloads::Rng rng(n * 13 + static_cast<std::size_t>(bits));
+      const std::uint64_t mask = (1ull << bits) - 1;
+      std::vector<Item> v(n);
+      for (std::size_t i = 0; i < n; ++i)
+        v[i] = Item{rng.next() & mask, static_cast<std::uint32_t>(i)};
+      std::vector<Item> expect = v, tmp;
+      RadixScratch scratch;
+      radix_sort(
+          expect, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+      const std::size_t buckets = std::size_t{1} << radix_digit_bits(n, bits);
+      const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
+      RadixScratch counted;
+      counted.histogram.assign(blocks * buckets, 0);
+      for (std::size_t i = 0; i < n; ++i)
+        ++counted.histogram[(i / kRadixBlock) * buckets + (v[i].key & (buckets - 1))];
+      radix_sort_counted(
+          v, tmp, bits, [](const Item& x) { return x.key; }, counted);
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(v[i].tag, expect[i].tag) << n << " " << bits << " " << i;
+    }
+  }
+}
 
 TEST(RadixSort, BitsFor) {
   EXPECT_EQ(bits_for(0), 1);

@@ -8,7 +8,6 @@
 namespace mgcd::detail {
 
 namespace {
-constexpr std::size_t kGrain = 8192;
 constexpr std::size_t kBlock = 32768;
 constexpr std::size_t kPrefetch = 32;
 }  // namespace
@@ -21,35 +20,57 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
   // the geometry and pointers would be reloaded from memory after every item.
   const Aabb* bx = boxes.data();
   Item* items = items_.data();
-  wrapped_ = par::reduce(
-      std::size_t{0}, count, kGrain, false,
-      [&, bx, items, ids, open](std::size_t b, std::size_t e, bool any) {
+  // The key pass runs over the radix sort's blocks and counts its first digit as it goes
+  // (radix_sort_counted): one read of the items fewer.
+  static_assert(kBlock == kRadixBlock);
+  const std::size_t blocks = (count + kBlock - 1) / kBlock;
+  const bool counted = count > 64 && g.key_bits > 0;
+  const std::size_t buckets =
+      counted ? std::size_t{1} << radix_digit_bits(count, g.key_bits) : std::size_t{0};
+  if (counted) radix_.histogram.resize(blocks * buckets);
+  std::uint32_t* hist = radix_.histogram.data();
+  block_wraps_.assign(blocks, 0);
+  std::uint32_t* wraps_out = block_wraps_.data();
+  par::parallel_for(
+      0, blocks, 1,
+      [&, bx, items, ids, open, hist, buckets, wraps_out](std::size_t b0, std::size_t b1) {
         const GridGeometry gl = g;
-        std::uint32_t wraps = 0;
-        for (std::size_t k = b; k < e; ++k) {
-          const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
-          Item it;
-          it.id = i;
-          if (open) {
-            it.key = member_key_open(gl, bx[i]);
-            it.wrap = {0, 0, 0, 0};
-          } else {
-            it.key = member_key(gl, bx[i], it.wrap);
-            wraps |= std::bit_cast<std::uint32_t>(it.wrap);
+        const std::uint64_t mask = buckets - 1;
+        for (std::size_t blk = b0; blk < b1; ++blk) {
+          std::uint32_t* h = hist + blk * buckets;
+          if (buckets != 0) std::fill(h, h + buckets, 0u);
+          std::uint32_t wraps = 0;
+          const std::size_t e = std::min(count, (blk + 1) * kBlock);
+          for (std::size_t k = blk * kBlock; k < e; ++k) {
+            const std::uint32_t i = ids ? ids[k] : static_cast<std::uint32_t>(k);
+            Item it;
+            it.id = i;
+            if (open) {
+              it.key = member_key_open(gl, bx[i]);
+              it.wrap = {0, 0, 0, 0};
+            } else {
+              it.key = member_key(gl, bx[i], it.wrap);
+              wraps |= std::bit_cast<std::uint32_t>(it.wrap);
+            }
+            items[k] = it;
+            if (buckets != 0) ++h[it.key & mask];
           }
-          items[k] = it;
+          wraps_out[blk] = wraps;
         }
-        return any || wraps != 0;
-      },
-      [](bool l, bool r) { return l || r; });
-  radix_sort(
-      items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
+      });
+  wrapped_ =
+      std::any_of(block_wraps_.begin(), block_wraps_.end(), [](std::uint32_t w) { return w != 0; });
+  if (counted)
+    radix_sort_counted(
+        items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
+  else
+    radix_sort(
+        items_, items_tmp_, g.key_bits, [](const Item& it) { return it.key; }, radix_);
 
   slot.resize(count);
   keys.resize(count + kKeyPad);
   std::fill(keys.begin() + static_cast<std::ptrdiff_t>(count), keys.end(), kKeyEnd);
   dense_start.clear();
-  const std::size_t blocks = (count + kBlock - 1) / kBlock;
   block_heads_.assign(blocks + 1, 0);
   // Locals for the loop (a Slot holds int8 members: see the key pass).
   const Item* it_sorted = items_.data();
@@ -116,7 +137,8 @@ void CellGrid::build_dense(const GridGeometry& g) {
 std::size_t CellGrid::bytes() const noexcept {
   return capacity_bytes(cell_key) + capacity_bytes(cell_start) + capacity_bytes(slot) +
          capacity_bytes(keys) + capacity_bytes(dense_start) + capacity_bytes(items_) +
-         capacity_bytes(items_tmp_) + capacity_bytes(block_heads_) + radix_.bytes();
+         capacity_bytes(items_tmp_) + capacity_bytes(block_heads_) + capacity_bytes(block_wraps_) +
+         radix_.bytes();
 }
 
 }  // namespace mgcd::detail

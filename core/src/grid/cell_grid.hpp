@@ -83,6 +83,7 @@ struct CellGrid {
   static_assert(sizeof(Item) == 16);
   HugeVector<Item> items_, items_tmp_;
   std::vector<std::uint32_t> block_heads_;  // one per block of 32768 slots
+  std::vector<std::uint32_t> block_wraps_;  // the key pass's wraps, one per block
   std::size_t cell_count_ = 0;
   bool wrapped_ = false;
   RadixScratch radix_;

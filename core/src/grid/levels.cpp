@@ -121,10 +121,7 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
     one.cmin = range.cmin;
     one.cmax = range.cmax;
     info_.assign(1, one);
-    order_.resize(n);
-    par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) order_[i] = static_cast<std::uint32_t>(i);
-    });
+    order_.clear();  // the identity: ids_from() gives nullptr
     begin_.assign({std::size_t{0}, n});
     suffix_min_.assign(1, range.cmin);
     suffix_max_.assign(1, range.cmax);

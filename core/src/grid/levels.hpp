@@ -37,10 +37,15 @@ class LevelAssignment {
 
   [[nodiscard]] int levels() const noexcept { return static_cast<int>(info_.size()); }
   [[nodiscard]] const LevelInfo& info(int m) const { return info_[static_cast<std::size_t>(m)]; }
-  [[nodiscard]] const std::uint32_t* order() const noexcept { return order_.data(); }
+  // The ids of order[at, ...) (the natives of m from begin(m), the finer from end(m)), or nullptr
+  // when every box is on one level: the order is then the identity and is not stored (CellGrid
+  // and the registrations read a null id list as 0, 1, 2, ...).
+  [[nodiscard]] const std::uint32_t* ids_from(std::size_t at) const noexcept {
+    return single_ ? nullptr : order_.data() + at;
+  }
   [[nodiscard]] std::size_t begin(int m) const { return begin_[static_cast<std::size_t>(m)]; }
   [[nodiscard]] std::size_t end(int m) const { return begin_[static_cast<std::size_t>(m) + 1]; }
-  [[nodiscard]] std::size_t total() const noexcept { return order_.size(); }
+  [[nodiscard]] std::size_t total() const noexcept { return begin_.empty() ? 0 : begin_.back(); }
   // Centre range of every object native to m or finer.
   [[nodiscard]] Vec3 suffix_cmin(int m) const { return suffix_min_[static_cast<std::size_t>(m)]; }
   [[nodiscard]] Vec3 suffix_cmax(int m) const { return suffix_max_[static_cast<std::size_t>(m)]; }

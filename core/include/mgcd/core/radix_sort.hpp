@@ -27,12 +27,58 @@ struct RadixScratch {
   return b;
 }
 
-/// Sorts `data` stably by key(x), every key below 2^key_bits. `tmp` is used as the second buffer (its
-/// contents are lost; it is resized to data.size()). With the same allocator type the two
+/// Elements per block of radix_sort's passes (each block counts its own histogram).
+inline constexpr std::size_t kRadixBlock = std::size_t{1} << 15;
+
+/// The digit width radix_sort uses for n elements and key_bits: each pass reads and writes every
+/// element and clears a histogram per block; the width (4..12 bits) that minimises
+/// passes * (2n + buckets * blocks).
+[[nodiscard]] inline int radix_digit_bits(std::size_t n, int key_bits) noexcept {
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
+  int bits = 12;
+  double best = 0.0;
+  for (int d = 4; d <= 12; ++d) {
+    const int passes = (key_bits + d - 1) / d;
+    const double cost =
+        passes * (2.0 * static_cast<double>(n) +
+                  static_cast<double>(std::size_t{1} << d) * static_cast<double>(blocks));
+    if (d == 4 || cost < best) {
+      best = cost;
+      bits = d;
+    }
+  }
+  return bits;
+}
+
+namespace detail {
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
+                       RadixScratch& scratch, bool first_counted);
+}  // namespace detail
+
+/// Sorts `data` stably by key(x), every key below 2^key_bits. `tmp` is used as the second buffer
+/// (its contents are lost; it is resized to data.size()). With the same allocator type the two
 /// vectors may swap buffers; with different ones the result is copied back into data's.
 template <class T, class A1, class A2, class KeyFn>
 void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
                 RadixScratch& scratch) {
+  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, false);
+}
+
+/// radix_sort, the first pass's histograms counted by the caller (in a pass it makes anyway,
+/// saving a read of every element): for data.size() > 64, scratch.histogram holds for each block
+/// b of kRadixBlock elements the 2^d counts of key & (2^d - 1), d = radix_digit_bits(n,
+/// key_bits), at [b * 2^d, (b + 1) * 2^d). For 64 elements or fewer the counts are not read.
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort_counted(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
+                        RadixScratch& scratch) {
+  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, true);
+}
+
+namespace detail {
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
+                       RadixScratch& scratch, bool first_counted) {
   const std::size_t n = data.size();
   if (n < 2 || key_bits <= 0) return;
   if (n <= 64) {  // insertion sort: stable, no buffers
@@ -48,23 +94,9 @@ void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
     }
     return;
   }
-  constexpr std::size_t kBlock = std::size_t{1} << 15;
+  constexpr std::size_t kBlock = kRadixBlock;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  // Digit width: each pass reads and writes every element and clears a histogram per block;
-  // choose the width (4..12 bits) that minimises passes * (2n + buckets * blocks).
-  int kDigitBits = 12;
-  {
-    double best = 0.0;
-    for (int d = 4; d <= 12; ++d) {
-      const int passes = (key_bits + d - 1) / d;
-      const double cost = passes * (2.0 * static_cast<double>(n) +
-                                    static_cast<double>(std::size_t{1} << d) * static_cast<double>(blocks));
-      if (d == 4 || cost < best) {
-        best = cost;
-        kDigitBits = d;
-      }
-    }
-  }
+  const int kDigitBits = radix_digit_bits(n, key_bits);
   const std::size_t kBuckets = std::size_t{1} << kDigitBits;
   tmp.resize(n);
   scratch.histogram.resize(blocks * kBuckets);
@@ -74,14 +106,16 @@ void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
   bool in_tmp = false;
   for (int shift = 0; shift < key_bits; shift += kDigitBits) {
     const std::uint64_t mask = kBuckets - 1;
-    par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::uint32_t* h = hist + b * kBuckets;
-        std::fill(h, h + kBuckets, 0u);
-        const std::size_t e = std::min(n, (b + 1) * kBlock);
-        for (std::size_t x = b * kBlock; x < e; ++x) ++h[(key(src[x]) >> shift) & mask];
-      }
-    });
+    if (!(first_counted && shift == 0)) {
+      par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t b = b0; b < b1; ++b) {
+          std::uint32_t* h = hist + b * kBuckets;
+          std::fill(h, h + kBuckets, 0u);
+          const std::size_t e = std::min(n, (b + 1) * kBlock);
+          for (std::size_t x = b * kBlock; x < e; ++x) ++h[(key(src[x]) >> shift) & mask];
+        }
+      });
+    }
     // Offsets, digit-major then block: stable. A digit holding every element skips the pass.
     std::uint32_t run = 0;
     bool trivial = false;
@@ -123,6 +157,7 @@ void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits,
       std::copy(tmp.begin(), tmp.end(), data.begin());
   }
 }
+}  // namespace detail
 
 /// The same stable order as radix_sort, for large arrays beyond the caches: one counting pass on
 /// the top digit (up to 12 bits) over fixed blocks, then each top-digit bucket sorted on the
