@@ -17,52 +17,61 @@ struct Item {
   std::uint32_t tag;
 };
 
+// n items with keys below 2^bits (tag = index); with ties, every third key's low half cleared
+// (ties across the top-digit buckets and inside them).
+std::vector<Item> random_items(std::size_t n, int bits, std::uint64_t seed, bool ties = false) {
+  workloads::Rng rng(seed);
+  const std::uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
+  std::vector<Item> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t k = rng.next() & mask;
+    if (ties && i % 3 == 0) k &= ~((1ull << (bits / 2)) - 1);
+    v[i] = Item{k, static_cast<std::uint32_t>(i)};
+  }
+  return v;
+}
+
+std::vector<Item> stable_sorted(std::vector<Item> v) {
+  std::stable_sort(v.begin(), v.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
+  return v;
+}
+
+// Same keys and same tags in the same order (the tags check stability).
+template <class V>
+void expect_same_order(const V& got, const std::vector<Item>& expect) {
+  ASSERT_EQ(got.size(), expect.size());
+  for (std::size_t i = 0; i < expect.size(); ++i) {
+    ASSERT_EQ(got[i].key, expect[i].key) << i;
+    ASSERT_EQ(got[i].tag, expect[i].tag) << i;
+  }
+}
+
 class RadixSortTest : public ::testing::TestWithParam<std::tuple<std::size_t, int>> {};
 
 TEST_P(RadixSortTest, EqualsStableSort) {
   const auto [n, bits] = GetParam();
-  workloads::Rng rng(n * 31 + static_cast<std::size_t>(bits));
-  std::vector<Item> v(n);
-  for (std::size_t i = 0; i < n; ++i)
-    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)),
-                static_cast<std::uint32_t>(i)};
-  std::vector<Item> expect = v;
-  std::stable_sort(expect.begin(), expect.end(),
-                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  std::vector<Item> v = random_items(n, bits, n * 31 + static_cast<std::size_t>(bits));
+  const std::vector<Item> expect = stable_sorted(v);
   std::vector<Item> tmp;
   RadixScratch scratch;
   radix_sort(
       v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
-  ASSERT_EQ(v.size(), expect.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(v[i].key, expect[i].key) << i;
-    ASSERT_EQ(v[i].tag, expect[i].tag) << i;  // stability
-  }
+  expect_same_order(v, expect);
 }
 
 // The second buffer with another allocator type: the buffers cannot swap, so a sort that ends
 // in the second one copies the result back (an odd number of passes does, for some widths).
 TEST_P(RadixSortTest, OtherAllocatorForScratch) {
   const auto [n, bits] = GetParam();
-  workloads::Rng rng(n * 17 + static_cast<std::size_t>(bits));
-  std::vector<Item> v(n);
-  for (std::size_t i = 0; i < n; ++i)
-    v[i] = Item{rng.next() & ((bits >= 64 ? ~0ull : (1ull << bits) - 1)),
-                static_cast<std::uint32_t>(i)};
-  std::vector<Item> expect = v;
-  std::stable_sort(expect.begin(), expect.end(),
-                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  std::vector<Item> v = random_items(n, bits, n * 17 + static_cast<std::size_t>(bits));
+  const std::vector<Item> expect = stable_sorted(v);
   const Item* const before = v.data();
   std::pmr::vector<Item> tmp;
   RadixScratch scratch;
   radix_sort(
       v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
   EXPECT_EQ(v.data(), before);  // data keeps its own buffer
-  ASSERT_EQ(v.size(), expect.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(v[i].key, expect[i].key) << i;
-    ASSERT_EQ(v[i].tag, expect[i].tag) << i;
-  }
+  expect_same_order(v, expect);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTest,
@@ -75,28 +84,13 @@ class RadixSortTopFirstTest : public ::testing::TestWithParam<std::tuple<std::si
 
 TEST_P(RadixSortTopFirstTest, EqualsStableSort) {
   const auto [n, bits] = GetParam();
-  workloads::Rng rng(n * 7 + static_cast<std::size_t>(bits));
-  std::vector<Item> v(n);
-  // Few distinct top digits in some cases (keys below 2^bits, masked from 64 random bits, then
-  // every third key's low half cleared): ties across buckets and inside them test stability.
-  const std::uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t k = rng.next() & mask;
-    if (i % 3 == 0) k &= ~((1ull << (bits / 2)) - 1);
-    v[i] = Item{k, static_cast<std::uint32_t>(i)};
-  }
-  std::vector<Item> expect = v;
-  std::stable_sort(expect.begin(), expect.end(),
-                   [](const Item& a, const Item& b) { return a.key < b.key; });
+  std::vector<Item> v = random_items(n, bits, n * 7 + static_cast<std::size_t>(bits), true);
+  const std::vector<Item> expect = stable_sorted(v);
   std::pmr::vector<Item> tmp;
   RadixScratch scratch;
   radix_sort_top_first(
       v, tmp, bits, [](const Item& x) { return x.key; }, scratch);
-  ASSERT_EQ(v.size(), expect.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(v[i].tag, expect[i].tag) << i;
-    ASSERT_EQ(v[i].key, expect[i].key) << i;
-  }
+  expect_same_order(v, expect);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTopFirstTest,
@@ -107,25 +101,19 @@ INSTANTIATE_TEST_SUITE_P(Sizes, RadixSortTopFirstTest,
 TEST(RadixSortCounted, EqualsRadixSort) {
   for (const std::size_t n : {65, 1000, 100000, 300001}) {
     for (const int bits : {5, 23, 40}) {
-      workloads::Rng rng(n * 13 + static_cast<std::size_t>(bits));
-      const std::uint64_t mask = (1ull << bits) - 1;
-      std::vector<Item> v(n);
-      for (std::size_t i = 0; i < n; ++i)
-        v[i] = Item{rng.next() & mask, static_cast<std::uint32_t>(i)};
-      std::vector<Item> expect = v, tmp;
-      RadixScratch scratch;
-      radix_sort(
-          expect, tmp, bits, [](const Item& x) { return x.key; }, scratch);
+      SCOPED_TRACE(testing::Message() << "n " << n << " bits " << bits);
+      std::vector<Item> v = random_items(n, bits, n * 13 + static_cast<std::size_t>(bits));
+      const std::vector<Item> expect = stable_sorted(v);
       const std::size_t buckets = std::size_t{1} << radix_digit_bits(n, bits);
       const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
       RadixScratch counted;
       counted.histogram.assign(blocks * buckets, 0);
       for (std::size_t i = 0; i < n; ++i)
         ++counted.histogram[(i / kRadixBlock) * buckets + (v[i].key & (buckets - 1))];
+      std::vector<Item> tmp;
       radix_sort_counted(
           v, tmp, bits, [](const Item& x) { return x.key; }, counted);
-      for (std::size_t i = 0; i < n; ++i)
-        ASSERT_EQ(v[i].tag, expect[i].tag) << n << " " << bits << " " << i;
+      expect_same_order(v, expect);
     }
   }
 }

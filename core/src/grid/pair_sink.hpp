@@ -13,6 +13,29 @@
 
 namespace mgcd::detail {
 
+// Stores the pair (a, b) as (min, max), with b's image shift s (negated when swapped), at
+// buf[count]; keeps it iff `keep`: no branch on the test (about a third of the candidates overlap,
+// a branch on it mispredicts).
+inline void store_pair(Pair* buf, std::size_t& count, bool keep, std::uint32_t a, std::uint32_t b,
+                       const int* s) {
+  const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+  const int sign = 1 - 2 * static_cast<int>(b < a);
+  buf[count] = Pair{a ^ flip,
+                    b ^ flip,
+                    {static_cast<std::int8_t>(sign * s[0]), static_cast<std::int8_t>(sign * s[1]),
+                     static_cast<std::int8_t>(sign * s[2])},
+                    0};
+  count += keep ? 1 : 0;
+}
+// store_pair() for open axes (no shift). min and max by masks: the compiler may branch on a
+// ternary, and a < b is a coin toss.
+inline void store_pair_open(Pair* buf, std::size_t& count, bool keep, std::uint32_t a,
+                            std::uint32_t b) {
+  const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
+  buf[count] = Pair{a ^ flip, b ^ flip, {0, 0, 0}, 0};
+  count += keep ? 1 : 0;
+}
+
 // A worker's pairs: [0, count) of buf. The buffer is kept sized (never shrunk), so a scan can
 // store a tested pair unconditionally and keep it by advancing count by the test's verdict:
 // no branch on the test (about a third of the candidates overlap, a branch on it mispredicts).
@@ -29,21 +52,11 @@ struct WorkerPairs {
   // Stores the pair (a, b) with b's image shift s at count and keeps it iff `keep`; needs room
   // for one (reserve_more). a, b: object ids; s: shift of b's image that overlaps a.
   void put(bool keep, std::uint32_t a, std::uint32_t b, const int* s) {
-    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
-    const int sign = 1 - 2 * static_cast<int>(b < a);
-    buf[count] = Pair{a ^ flip,
-                      b ^ flip,
-                      {static_cast<std::int8_t>(sign * s[0]), static_cast<std::int8_t>(sign * s[1]),
-                       static_cast<std::int8_t>(sign * s[2])},
-                      0};
-    count += keep ? 1 : 0;
+    store_pair(buf.data(), count, keep, a, b, s);
   }
   // put() for open axes (no shift).
   void put_open(bool keep, std::uint32_t a, std::uint32_t b) {
-    // min and max by masks: the compiler may branch on a ternary, and a < b is a coin toss.
-    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
-    buf[count] = Pair{a ^ flip, b ^ flip, {0, 0, 0}, 0};
-    count += keep ? 1 : 0;
+    store_pair_open(buf.data(), count, keep, a, b);
   }
   void emit(std::uint32_t a, std::uint32_t b, const int* s) {
     reserve_more(1);
@@ -60,19 +73,10 @@ struct PairWriter {
   std::size_t count;
   explicit PairWriter(WorkerPairs& w) : buf(w.buf.data()), count(w.count) {}
   void put(bool keep, std::uint32_t a, std::uint32_t b, const int* s) {
-    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
-    const int sign = 1 - 2 * static_cast<int>(b < a);
-    buf[count] = Pair{a ^ flip,
-                      b ^ flip,
-                      {static_cast<std::int8_t>(sign * s[0]), static_cast<std::int8_t>(sign * s[1]),
-                       static_cast<std::int8_t>(sign * s[2])},
-                      0};
-    count += keep ? 1 : 0;
+    store_pair(buf, count, keep, a, b, s);
   }
   void put_open(bool keep, std::uint32_t a, std::uint32_t b) {
-    const std::uint32_t flip = (a ^ b) & (0u - static_cast<std::uint32_t>(b < a));
-    buf[count] = Pair{a ^ flip, b ^ flip, {0, 0, 0}, 0};
-    count += keep ? 1 : 0;
+    store_pair_open(buf, count, keep, a, b);
   }
   void commit(WorkerPairs& w) const { w.count = count; }
 };

@@ -76,6 +76,63 @@ void radix_sort_counted(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int k
 }
 
 namespace detail {
+// One pass's per-block histograms (blocks of kRadixBlock) of the digit (key >> shift) & (buckets
+// - 1), at hist[b * buckets].
+template <class T, class KeyFn>
+void count_digit(const T* src, std::size_t n, std::uint32_t* hist, std::size_t buckets, int shift,
+                 KeyFn key) {
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
+  par::parallel_for(0, blocks, 1, [=](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* h = hist + b * buckets;
+      std::fill(h, h + buckets, 0u);
+      const std::size_t e = std::min(n, (b + 1) * kRadixBlock);
+      for (std::size_t x = b * kRadixBlock; x < e; ++x) ++h[(key(src[x]) >> shift) & (buckets - 1)];
+    }
+  });
+}
+
+// The histograms turned into offsets, digit-major then block (stable); digit_start (if not null,
+// buckets + 1 entries) gets each digit's first index. Returns whether one digit holds all n.
+inline bool digit_offsets(std::uint32_t* hist, std::size_t n, std::size_t buckets,
+                          std::uint32_t* digit_start) {
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
+  std::uint32_t run = 0;
+  bool trivial = false;
+  for (std::size_t d = 0; d < buckets; ++d) {
+    if (digit_start != nullptr) digit_start[d] = run;
+    const std::uint32_t first = run;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::uint32_t c = hist[b * buckets + d];
+      hist[b * buckets + d] = run;
+      run += c;
+    }
+    if (run - first == n) trivial = true;
+  }
+  if (digit_start != nullptr) digit_start[buckets] = run;
+  return trivial;
+}
+
+// The stable scatter of one pass by the offsets of digit_offsets. Locals only in the loop: a T
+// with char members (cell items, pairs) may alias anything when stored, and captured references
+// would be reloaded after every element.
+template <class T, class KeyFn>
+void scatter_digit(const T* src, T* dst, std::size_t n, std::uint32_t* hist, std::size_t buckets,
+                   int shift, KeyFn key) {
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
+  par::parallel_for(0, blocks, 1, [=](std::size_t b0, std::size_t b1) {
+    const std::uint64_t mask = buckets - 1;
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::uint32_t* h = hist + b * buckets;
+      const std::size_t e = std::min(n, (b + 1) * kRadixBlock);
+      for (std::size_t x = b * kRadixBlock; x < e; ++x) {
+        const T v = src[x];
+        dst[h[(key(v) >> shift) & mask]++] = v;
+      }
+    }
+  });
+}
+
 template <class T, class A1, class A2, class KeyFn>
 void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
                        RadixScratch& scratch, bool first_counted) {
@@ -94,8 +151,7 @@ void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int ke
     }
     return;
   }
-  constexpr std::size_t kBlock = kRadixBlock;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
   const int kDigitBits = radix_digit_bits(n, key_bits);
   const std::size_t kBuckets = std::size_t{1} << kDigitBits;
   tmp.resize(n);
@@ -105,48 +161,10 @@ void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int ke
   T* dst = tmp.data();
   bool in_tmp = false;
   for (int shift = 0; shift < key_bits; shift += kDigitBits) {
-    const std::uint64_t mask = kBuckets - 1;
-    if (!(first_counted && shift == 0)) {
-      par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-        for (std::size_t b = b0; b < b1; ++b) {
-          std::uint32_t* h = hist + b * kBuckets;
-          std::fill(h, h + kBuckets, 0u);
-          const std::size_t e = std::min(n, (b + 1) * kBlock);
-          for (std::size_t x = b * kBlock; x < e; ++x) ++h[(key(src[x]) >> shift) & mask];
-        }
-      });
-    }
-    // Offsets, digit-major then block: stable. A digit holding every element skips the pass.
-    std::uint32_t run = 0;
-    bool trivial = false;
-    for (std::size_t d = 0; d < kBuckets; ++d) {
-      std::uint32_t digit_total = 0;
-      for (std::size_t b = 0; b < blocks; ++b) {
-        const std::uint32_t c = hist[b * kBuckets + d];
-        hist[b * kBuckets + d] = run;
-        run += c;
-        digit_total += c;
-      }
-      if (digit_total == n) trivial = true;
-    }
-    if (trivial) continue;
-    par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-      // Locals: a T with char members (cell items, pairs) may alias anything when stored, and
-      // captured references would be reloaded after every element.
-      const T* const from = src;
-      T* const to = dst;
-      const int sh = shift;
-      const std::uint64_t mk = mask;
-      const KeyFn k = key;
-      for (std::size_t b = b0; b < b1; ++b) {
-        std::uint32_t* h = hist + b * kBuckets;
-        const std::size_t e = std::min(n, (b + 1) * kBlock);
-        for (std::size_t x = b * kBlock; x < e; ++x) {
-          const T v = from[x];
-          to[h[(k(v) >> sh) & mk]++] = v;
-        }
-      }
-    });
+    if (!(first_counted && shift == 0)) count_digit(src, n, hist, kBuckets, shift, key);
+    // A digit holding every element skips the pass.
+    if (digit_offsets(hist, n, kBuckets, nullptr)) continue;
+    scatter_digit(src, dst, n, hist, kBuckets, shift, key);
     std::swap(src, dst);
     in_tmp = !in_tmp;
   }
@@ -178,48 +196,16 @@ void radix_sort_top_first(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int
     radix_sort(data, tmp, key_bits, key, scratch);
     return;
   }
-  constexpr std::size_t kBlock = std::size_t{1} << 15;
   const std::size_t top_buckets = std::size_t{1} << top_bits;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const std::size_t blocks = (n + kRadixBlock - 1) / kRadixBlock;
   const int low_bits = key_bits - top_bits;
   tmp.resize(n);
   scratch.histogram.resize(blocks * top_buckets + top_buckets + 1);
   std::uint32_t* hist = scratch.histogram.data();
   std::uint32_t* bucket_start = hist + blocks * top_buckets;  // top_buckets + 1 entries
-  const T* const src = data.data();
-  T* const dst = tmp.data();
-  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-    const KeyFn k = key;
-    const int sh = low_bits;
-    for (std::size_t b = b0; b < b1; ++b) {
-      std::uint32_t* h = hist + b * top_buckets;
-      std::fill(h, h + top_buckets, 0u);
-      const std::size_t e = std::min(n, (b + 1) * kBlock);
-      for (std::size_t x = b * kBlock; x < e; ++x) ++h[(k(src[x]) >> sh) & (top_buckets - 1)];
-    }
-  });
-  std::uint32_t run = 0;
-  for (std::size_t d = 0; d < top_buckets; ++d) {
-    bucket_start[d] = run;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::uint32_t c = hist[b * top_buckets + d];
-      hist[b * top_buckets + d] = run;
-      run += c;
-    }
-  }
-  bucket_start[top_buckets] = run;
-  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-    const KeyFn k = key;
-    const int sh = low_bits;
-    for (std::size_t b = b0; b < b1; ++b) {
-      std::uint32_t* h = hist + b * top_buckets;
-      const std::size_t e = std::min(n, (b + 1) * kBlock);
-      for (std::size_t x = b * kBlock; x < e; ++x) {
-        const T v = src[x];
-        dst[h[(k(v) >> sh) & (top_buckets - 1)]++] = v;
-      }
-    }
-  });
+  detail::count_digit(data.data(), n, hist, top_buckets, low_bits, key);
+  detail::digit_offsets(hist, n, top_buckets, bucket_start);
+  detail::scatter_digit(data.data(), tmp.data(), n, hist, top_buckets, low_bits, key);
   // Each bucket: LSD passes of equal width (<= kLocalMaxBits) between tmp and data, in cache.
   const int passes = (low_bits + kLocalMaxBits - 1) / kLocalMaxBits;
   const int width = (low_bits + passes - 1) / passes;
