@@ -7,7 +7,8 @@ add_executable(mgcd_core_tests
   test_validate.cpp
 )
 target_link_libraries(mgcd_core_tests PRIVATE mgcd::core mgcd_warnings GTest::gtest_main)
-# Internal headers of core, for the tests of its internals (test_huge_alloc.cpp).
+# Internal headers of core, for the tests of its internals (test_huge_alloc.cpp, and the size
+# histogram in test_level_plan.cpp).
 target_include_directories(mgcd_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(mgcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
 

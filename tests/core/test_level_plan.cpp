@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "grid/cost_model.hpp"
 #include "mgcd/core/level_plan.hpp"
 #include "mgcd/core/multigrid.hpp"
 #include "mgcd/core/workloads.hpp"
@@ -11,6 +12,59 @@ namespace mgcd {
 namespace {
 
 namespace wl = workloads;
+
+// The size histogram counted in the size pass (a window from the first box's exponent, shifted
+// afterwards) is build_histogram()'s, bin for bin; a size beyond the window reports overflow.
+void expect_window_histogram_matches(const std::vector<Aabb>& boxes) {
+  double lo = INFINITY, hi = 0.0;
+  std::size_t first = 0;
+  while (first < boxes.size() && !(longest_side(boxes[first]) > 0.0)) ++first;
+  ASSERT_LT(first, boxes.size());
+  detail::WindowHistogram w, w2;
+  w.base = w2.base = detail::window_base_for(longest_side(boxes[first]));
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const double s = longest_side(boxes[i]);
+    if (s > 0.0) lo = std::min(lo, s);
+    hi = std::max(hi, s);
+    (i % 2 == 0 ? w : w2).add(s);  // two partial histograms, merged as the pass's chunks are
+  }
+  w.merge(w2);
+  detail::SizeHistogram expect, got;
+  detail::build_histogram(boxes, lo, hi, expect);
+  ASSERT_TRUE(w.to_histogram(lo, hi, got));
+  EXPECT_EQ(got.first_exponent, expect.first_exponent);
+  ASSERT_EQ(got.bins, expect.bins);
+  EXPECT_EQ(got.zeros, expect.zeros);
+  for (std::size_t b = 0; b < got.count.size(); ++b) {
+    EXPECT_EQ(got.count[b], expect.count[b]) << b;
+    EXPECT_EQ(got.s_max[b], expect.s_max[b]) << b;
+  }
+}
+
+TEST(SizeHistogram, CountedInThePassEqualsBuildHistogram) {
+  expect_window_histogram_matches(
+      wl::scatter(wl::power_law(20000, 1.0, 1000.0, 3.0, 5), 0.1, 5).boxes);
+  expect_window_histogram_matches(wl::scatter(wl::bimodal(200, 10.0, 20000, 1.0), 0.1, 6).boxes);
+  // Zero-size boxes first (the window starts from the first positive one), and sizes from 2^-20
+  // to 2^20 around it.
+  std::vector<Aabb> b(300);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double s =
+        i < 10 ? 0.0
+               : std::ldexp(1.0 + 0.1 * static_cast<double>(i % 7), static_cast<int>(i % 41) - 20);
+    b[i] = Aabb{{0, 0, 0}, {s, 0.5 * s, 0.0}};
+  }
+  expect_window_histogram_matches(b);
+}
+
+TEST(SizeHistogram, SizesBeyondTheWindowReportOverflow) {
+  detail::WindowHistogram w;
+  w.base = detail::window_base_for(1.0);
+  w.add(1.0);
+  w.add(std::ldexp(1.0, 40));  // 40 octaves above the first: past the window's 32
+  detail::SizeHistogram h;
+  EXPECT_FALSE(w.to_histogram(1.0, std::ldexp(1.0, 40), h));
+}
 
 TEST(LevelPlan, GeometricThresholds) {
   const LevelPlan p = make_level_plan(1.0, 100.0, LevelPlanOptions{});

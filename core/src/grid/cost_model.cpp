@@ -33,16 +33,6 @@ constexpr double kQuery = 5e-9;
 constexpr double kDenseReach = 35e-9;
 constexpr double kLevel = 20e-6;
 
-// Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
-// per octave), read from the bits (no libm call). Subnormal sizes land in the lowest bins.
-static_assert(kHistBinsPerOctave == 4);
-int bin_of(double s, int e0) {
-  const auto bits = std::bit_cast<std::uint64_t>(s);
-  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;  // s in [2^e, 2^(e+1))
-  const int sub = static_cast<int>((bits >> 50) & 3);
-  return (e - e0) * kHistBinsPerOctave + sub;
-}
-
 struct Level {
   double n = 0.0;     // natives
   double cell = 0.0;  // largest native side
@@ -119,6 +109,34 @@ void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max
   h.count = acc.count;
   h.s_max = acc.smax;
   h.zeros = acc.zeros;
+}
+
+bool WindowHistogram::to_histogram(double s_min_pos, double s_max_all, SizeHistogram& out) const {
+  if (overflow) return false;
+  SizeHistogram h;
+  h.zeros = zeros;
+  if (!(s_max_all > 0.0) || !(s_min_pos > 0.0)) {
+    out = h;
+    return true;
+  }
+  h.first_exponent =
+      static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
+  h.bins = std::min(kHistMaxBins, bin_of(s_max_all, h.first_exponent) + 1);
+  const int shift = (h.first_exponent - base) * kHistBinsPerOctave;  // >= 0: s_min_pos is in
+  const int last = h.bins - 1;
+  for (int k = 0; k < kHistMaxBins; ++k) {
+    if (count[static_cast<std::size_t>(k)] == 0.0) continue;
+    const auto b = static_cast<std::size_t>(std::clamp(k - shift, 0, last));
+    h.count[b] += count[static_cast<std::size_t>(k)];
+    h.s_max[b] = std::max(h.s_max[b], s_max[static_cast<std::size_t>(k)]);
+  }
+  out = h;
+  return true;
+}
+
+int window_base_for(double s) {
+  return static_cast<int>((std::bit_cast<std::uint64_t>(s) >> 52) & 0x7ff) - 1023 -
+         kHistMaxBins / kHistBinsPerOctave / 2;
 }
 
 double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, double volume,

@@ -4,7 +4,10 @@
 // binning, stencil windows and box tests per level), minimised over candidate plans. The plan
 // only decides speed, never the pairs found. Internal to mgcd::core.
 
+#include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -29,8 +32,59 @@ struct SizeHistogram {
   [[nodiscard]] double lower_edge(int b) const;
 };
 
+// Bin of a positive normal size: its binary exponent and the top two mantissa bits (4 bins
+// per octave), read from the bits (no libm call), counted from the exponent e0. Subnormal sizes
+// land in the lowest bins.
+static_assert(kHistBinsPerOctave == 4);
+[[nodiscard]] inline int bin_of(double s, int e0) {
+  const auto bits = std::bit_cast<std::uint64_t>(s);
+  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;  // s in [2^e, 2^(e+1))
+  const int sub = static_cast<int>((bits >> 50) & 3);
+  return (e - e0) * kHistBinsPerOctave + sub;
+}
+
 // Fills the histogram of longest sides; s_min_pos and s_max bound the positive sizes.
 void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max, SizeHistogram& h);
+
+// The same histogram counted inside a pass that does not know s_min_pos yet (the level
+// assignment's size pass): bins of a fixed window of kHistMaxBins quarter-octaves from the
+// exponent `base`; to_histogram() shifts it to start at s_min_pos's exponent and folds the top
+// as build_histogram() does. A size outside the window sets `overflow` (then build_histogram).
+struct WindowHistogram {
+  int base = 0;
+  bool overflow = false;
+  double zeros = 0.0;
+  std::array<double, kHistMaxBins> count{};
+  std::array<double, kHistMaxBins> s_max{};
+
+  void add(double s) {
+    if (!(s > 0.0)) {
+      zeros += 1.0;
+      return;
+    }
+    const int k = bin_of(s, base);
+    if (k < 0 || k >= kHistMaxBins) {
+      overflow = true;
+      return;
+    }
+    count[static_cast<std::size_t>(k)] += 1.0;
+    s_max[static_cast<std::size_t>(k)] = std::max(s_max[static_cast<std::size_t>(k)], s);
+  }
+  void merge(const WindowHistogram& o) {
+    overflow |= o.overflow;
+    zeros += o.zeros;
+    for (int k = 0; k < kHistMaxBins; ++k) {
+      count[static_cast<std::size_t>(k)] += o.count[static_cast<std::size_t>(k)];
+      s_max[static_cast<std::size_t>(k)] =
+          std::max(s_max[static_cast<std::size_t>(k)], o.s_max[static_cast<std::size_t>(k)]);
+    }
+  }
+  // build_histogram()'s result for the sizes added; false (h untouched) on overflow.
+  [[nodiscard]] bool to_histogram(double s_min_pos, double s_max_all, SizeHistogram& h) const;
+};
+
+// A window base for sizes near s (positive): 32 octaves below its exponent.
+[[nodiscard]] int window_base_for(double s);
 
 enum class Strategy { kRebin, kSingleInsert, kBoxing };
 

@@ -21,6 +21,7 @@ struct SizeRange {
   double s_min_pos = kInf, s_max = 0.0;
   Vec3 cmin{kInf, kInf, kInf}, cmax{-kInf, -kInf, -kInf};
   std::size_t bad = kNoBad;  // lowest invalid box (checked only when asked)
+  WindowHistogram hist;      // the sizes' histogram, when the pass counts it
 };
 
 struct PerLevel {
@@ -59,12 +60,28 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
   const std::size_t n = boxes.size();
   const BoxCheck check(domain);
   const bool checked = first_bad != nullptr;
+  // The cost model's size histogram is counted in this pass (one pass over the boxes fewer)
+  // unless the previous call came out on one level (monosize input, as a DEM's is on every
+  // call): there the histogram is not needed and the counting would only cost. Speed only: the
+  // histogram is build_histogram()'s either way.
+  const bool want_hist = !single_level && options.cost_model && options.thresholds.empty();
+  SizeRange init;
+  bool count_hist = want_hist && !last_single_;
+  if (count_hist) {
+    std::size_t first = 0;
+    while (first < n && !(longest_side(boxes[first]) > 0.0)) ++first;
+    if (first < n && std::isfinite(longest_side(boxes[first])))
+      init.hist.base = window_base_for(longest_side(boxes[first]));
+    else
+      count_hist = false;
+  }
   const SizeRange range = par::reduce(
-      std::size_t{0}, n, kGrain, SizeRange{},
+      std::size_t{0}, n, kGrain, init,
       [&](std::size_t b, std::size_t e, SizeRange r) {
         for (std::size_t i = b; i < e; ++i) {
           if (checked && !check(boxes[i]) && i < r.bad) r.bad = i;
           const double s = longest_side(boxes[i]);
+          if (count_hist) r.hist.add(s);
           if (s > 0.0 && s < r.s_min_pos) r.s_min_pos = s;
           if (s > r.s_max) r.s_max = s;
           for (int k = 0; k < 3; ++k) {
@@ -75,7 +92,8 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
         }
         return r;
       },
-      [](SizeRange a, const SizeRange& b) {
+      [count_hist](SizeRange a, const SizeRange& b) {
+        if (count_hist) a.hist.merge(b.hist);
         a.bad = std::min(a.bad, b.bad);
         a.s_min_pos = std::min(a.s_min_pos, b.s_min_pos);
         a.s_max = std::max(a.s_max, b.s_max);
@@ -106,13 +124,15 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
     for (int k = 0; k < 3; ++k)
       volume *= domain.periodic[k] ? domain.period(k)
                                    : std::max(range.cmax[k] - range.cmin[k], 0.0) + range.s_max;
-    build_histogram(boxes, range.s_min_pos, range.s_max, histogram_);
+    if (!(count_hist && range.hist.to_histogram(range.s_min_pos, range.s_max, histogram_)))
+      build_histogram(boxes, range.s_min_pos, range.s_max, histogram_);
     cost_model_plan(histogram_, volume, strategy, plan_);
   } else {
     make_level_plan(range.s_min_pos, range.s_max, options, plan_);
   }
   const int M = plan_.levels();
   single_ = M == 1;
+  if (want_hist) last_single_ = single_;
   if (single_) {
     // Everything native to the one level: the size pass already has what the level needs.
     LevelInfo one;

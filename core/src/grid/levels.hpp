@@ -72,6 +72,8 @@ class LevelAssignment {
   std::vector<Vec3> suffix_min_, suffix_max_;
   double max_abs_ = 0.0;
   bool single_ = false;  // one level: level_ is not filled
+  // The previous call with the cost model came out on one level (see run()).
+  bool last_single_ = false;
   RadixScratch radix_;
 };
 
