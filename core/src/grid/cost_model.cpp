@@ -59,6 +59,16 @@ int levels_of(const SizeHistogram& h, const Thresholds& th, std::array<Level, kM
   return k;
 }
 
+// An empty histogram whose bins start at s_min_pos's octave and end at s_max's (at most
+// kHistMaxBins: wider ranges fold into the top bin); false when there is no positive size.
+bool histogram_frame(double s_min_pos, double s_max, SizeHistogram& h) {
+  h = SizeHistogram{};
+  if (!(s_max > 0.0) || !(s_min_pos > 0.0)) return false;
+  h.first_exponent = exponent_of(s_min_pos);
+  h.bins = std::min(kHistMaxBins, bin_of(s_max, h.first_exponent) + 1);
+  return true;
+}
+
 }  // namespace
 
 double SizeHistogram::lower_edge(int b) const {
@@ -69,14 +79,10 @@ double SizeHistogram::lower_edge(int b) const {
 
 void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max,
                      SizeHistogram& h) {
-  h = SizeHistogram{};
-  if (!(s_max > 0.0) || !(s_min_pos > 0.0)) {
+  if (!histogram_frame(s_min_pos, s_max, h)) {
     h.zeros = static_cast<double>(boxes.size());
     return;
   }
-  h.first_exponent =
-      static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
-  h.bins = std::min(kHistMaxBins, bin_of(s_max, h.first_exponent) + 1);
   // Ranges too wide for the bins (> 64 octaves) fold into the top bin.
   struct Acc {
     std::array<double, kHistMaxBins> count{}, smax{};
@@ -114,14 +120,12 @@ void build_histogram(std::span<const Aabb> boxes, double s_min_pos, double s_max
 bool WindowHistogram::to_histogram(double s_min_pos, double s_max_all, SizeHistogram& out) const {
   if (overflow) return false;
   SizeHistogram h;
+  const bool any = histogram_frame(s_min_pos, s_max_all, h);
   h.zeros = zeros;
-  if (!(s_max_all > 0.0) || !(s_min_pos > 0.0)) {
+  if (!any) {
     out = h;
     return true;
   }
-  h.first_exponent =
-      static_cast<int>((std::bit_cast<std::uint64_t>(s_min_pos) >> 52) & 0x7ff) - 1023;
-  h.bins = std::min(kHistMaxBins, bin_of(s_max_all, h.first_exponent) + 1);
   const int shift = (h.first_exponent - base) * kHistBinsPerOctave;  // >= 0: s_min_pos is in
   const int last = h.bins - 1;
   for (int k = 0; k < kHistMaxBins; ++k) {
@@ -134,10 +138,7 @@ bool WindowHistogram::to_histogram(double s_min_pos, double s_max_all, SizeHisto
   return true;
 }
 
-int window_base_for(double s) {
-  return static_cast<int>((std::bit_cast<std::uint64_t>(s) >> 52) & 0x7ff) - 1023 -
-         kHistMaxBins / kHistBinsPerOctave / 2;
-}
+int window_base_for(double s) { return exponent_of(s) - kHistMaxBins / kHistBinsPerOctave / 2; }
 
 double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, double volume,
                      Strategy strategy) {

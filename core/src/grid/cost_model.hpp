@@ -36,11 +36,13 @@ struct SizeHistogram {
 // per octave), read from the bits (no libm call), counted from the exponent e0. Subnormal sizes
 // land in the lowest bins.
 static_assert(kHistBinsPerOctave == 4);
+// The binary exponent e of s, s in [2^e, 2^(e+1)) (normal s).
+[[nodiscard]] inline int exponent_of(double s) {
+  return static_cast<int>((std::bit_cast<std::uint64_t>(s) >> 52) & 0x7ff) - 1023;
+}
 [[nodiscard]] inline int bin_of(double s, int e0) {
-  const auto bits = std::bit_cast<std::uint64_t>(s);
-  const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;  // s in [2^e, 2^(e+1))
-  const int sub = static_cast<int>((bits >> 50) & 3);
-  return (e - e0) * kHistBinsPerOctave + sub;
+  const int sub = static_cast<int>((std::bit_cast<std::uint64_t>(s) >> 50) & 3);
+  return (exponent_of(s) - e0) * kHistBinsPerOctave + sub;
 }
 
 // Fills the histogram of longest sides; s_min_pos and s_max bound the positive sizes.

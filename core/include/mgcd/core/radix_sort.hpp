@@ -51,31 +51,6 @@ inline constexpr std::size_t kRadixBlock = std::size_t{1} << 15;
 }
 
 namespace detail {
-template <class T, class A1, class A2, class KeyFn>
-void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
-                       RadixScratch& scratch, bool first_counted);
-}  // namespace detail
-
-/// Sorts `data` stably by key(x), every key below 2^key_bits. `tmp` is used as the second buffer
-/// (its contents are lost; it is resized to data.size()). With the same allocator type the two
-/// vectors may swap buffers; with different ones the result is copied back into data's.
-template <class T, class A1, class A2, class KeyFn>
-void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
-                RadixScratch& scratch) {
-  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, false);
-}
-
-/// radix_sort, the first pass's histograms counted by the caller (in a pass it makes anyway,
-/// saving a read of every element): for data.size() > 64, scratch.histogram holds for each block
-/// b of kRadixBlock elements the 2^d counts of key & (2^d - 1), d = radix_digit_bits(n,
-/// key_bits), at [b * 2^d, (b + 1) * 2^d). For 64 elements or fewer the counts are not read.
-template <class T, class A1, class A2, class KeyFn>
-void radix_sort_counted(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
-                        RadixScratch& scratch) {
-  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, true);
-}
-
-namespace detail {
 // One pass's per-block histograms (blocks of kRadixBlock) of the digit (key >> shift) & (buckets
 // - 1), at hist[b * buckets].
 template <class T, class KeyFn>
@@ -176,6 +151,25 @@ void radix_sort_passes(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int ke
   }
 }
 }  // namespace detail
+
+/// Sorts `data` stably by key(x), every key below 2^key_bits. `tmp` is used as the second buffer
+/// (its contents are lost; it is resized to data.size()). With the same allocator type the two
+/// vectors may swap buffers; with different ones the result is copied back into data's.
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
+                RadixScratch& scratch) {
+  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, false);
+}
+
+/// radix_sort, the first pass's histograms counted by the caller (in a pass it makes anyway,
+/// saving a read of every element): for data.size() > 64, scratch.histogram holds for each block
+/// b of kRadixBlock elements the 2^d counts of key & (2^d - 1), d = radix_digit_bits(n,
+/// key_bits), at [b * 2^d, (b + 1) * 2^d). For 64 elements or fewer the counts are not read.
+template <class T, class A1, class A2, class KeyFn>
+void radix_sort_counted(std::vector<T, A1>& data, std::vector<T, A2>& tmp, int key_bits, KeyFn key,
+                        RadixScratch& scratch) {
+  detail::radix_sort_passes(data, tmp, key_bits, key, scratch, true);
+}
 
 /// The same stable order as radix_sort, for large arrays beyond the caches: one counting pass on
 /// the top digit (up to 12 bits) over fixed blocks, then each top-digit bucket sorted on the
