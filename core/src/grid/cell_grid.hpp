@@ -74,14 +74,19 @@ struct CellGrid {
   [[nodiscard]] bool wrapped() const noexcept { return wrapped_; }
   [[nodiscard]] std::size_t bytes() const noexcept;
 
- private:
+  // An object on its way to its slot: the key pass's output, radix-sorted by key.
   struct Item {
     std::uint64_t key;
     std::uint32_t id;
     std::array<std::int8_t, 4> wrap;
   };
   static_assert(sizeof(Item) == 16);
+
+ private:
   HugeVector<Item> items_, items_tmp_;
+  // The items of an open grid whose keys fit 32 bits, packed as key << 32 | id (8 bytes: half
+  // the sort's traffic); only one of items_ and packed_ is filled by a build.
+  HugeVector<std::uint64_t> packed_, packed_tmp_;
   std::vector<std::uint32_t> block_heads_;  // one per block of 32768 slots
   std::vector<std::uint32_t> block_wraps_;  // the key pass's wraps, one per block
   std::size_t cell_count_ = 0;
