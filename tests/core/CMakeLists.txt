@@ -1,6 +1,7 @@
 add_executable(mgcd_core_tests
   test_parallel.cpp
   test_radix_sort.cpp
+  test_pair_sink.cpp
   test_detectors.cpp
   test_huge_alloc.cpp
   test_level_plan.cpp

@@ -2,7 +2,57 @@
 
 #include <algorithm>
 
+#include "mgcd/core/parallel.hpp"
+
 namespace mgcd::detail {
+
+namespace {
+
+constexpr std::size_t kRunBlock = 32768;
+constexpr std::size_t kShortRun = 16;
+
+// Sorts a run of pairs of one i by j: insertion for the short runs of most objects, std::sort
+// for the long ones (a big box among many small). (i, j) is unique in a pair list, so the order
+// is the one a stable sort by (i, j) gives.
+void sort_run_by_j(Pair* p, std::size_t n) {
+  if (n > kShortRun) {
+    std::sort(p, p + n, [](const Pair& a, const Pair& b) { return a.j < b.j; });
+    return;
+  }
+  for (std::size_t a = 1; a < n; ++a) {
+    const Pair v = p[a];
+    std::size_t b = a;
+    while (b > 0 && p[b - 1].j > v.j) {
+      p[b] = p[b - 1];
+      --b;
+    }
+    p[b] = v;
+  }
+}
+
+// Pairs sorted by i, each run of one i sorted by j: the (i, j) order. Fixed blocks of kRunBlock
+// pairs, each sorting the runs that begin in it (to their end, past the block's): the same
+// result for any thread count.
+void sort_runs_by_j(PairList& pairs) {
+  Pair* p = pairs.data();
+  const std::size_t n = pairs.size();
+  const std::size_t blocks = (n + kRunBlock - 1) / kRunBlock;
+  par::parallel_for(0, blocks, 1, [p, n](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      std::size_t s = b * kRunBlock;
+      const std::size_t e = std::min(n, s + kRunBlock);
+      while (s > 0 && s < e && p[s].i == p[s - 1].i) ++s;  // the run of the block before
+      while (s < e) {
+        std::size_t t = s + 1;
+        while (t < n && p[t].i == p[s].i) ++t;
+        if (t - s > 1) sort_run_by_j(p + s, t - s);
+        s = t;
+      }
+    }
+  });
+}
+
+}  // namespace
 
 std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
   std::size_t total = 0;
@@ -18,10 +68,11 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
               out.begin() + static_cast<std::ptrdiff_t>(at));
     at += w.count;
   });
-  const int b = bits_for(n_boxes);
+  // By i (a radix sort of half the key bits), then each run of one i by j: an object has few
+  // partners, so the runs are short (at 1e6 monosize boxes, 0.4 pairs per object).
   radix_sort_top_first(
-      out, tmp_, 2 * b,
-      [b](const Pair& p) { return (std::uint64_t{p.i} << b) | std::uint64_t{p.j}; }, radix_);
+      out, tmp_, bits_for(n_boxes), [](const Pair& p) { return std::uint64_t{p.i}; }, radix_);
+  sort_runs_by_j(out);
   return candidates;
 }
 

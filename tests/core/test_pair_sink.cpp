@@ -1,0 +1,87 @@
+// The pair merge: every worker's pairs concatenated and put in (i, j) order, by a radix sort on i
+// and a sort of each run of one i by j (pair_sink.cpp). Compared with std::sort on lists whose
+// runs are short, long (a big box with thousands of partners: the run sort's std::sort branch)
+// and cross the run pass's fixed blocks, at several thread counts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "grid/pair_sink.hpp"
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::detail {
+namespace {
+
+// Unique (i, j) pairs, i < j < n, in a random order: `big` objects with `partners` each, the
+// rest of the `count` pairs spread at random.
+PairList random_pairs(std::uint32_t n, std::size_t count, int big, std::uint32_t partners,
+                      unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::uint32_t> id(0, n - 1);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ij;
+  auto add = [&](std::uint32_t a, std::uint32_t b) {
+    if (a != b) ij.emplace_back(std::min(a, b), std::max(a, b));
+  };
+  for (int k = 0; k < big; ++k) {
+    const std::uint32_t a = id(rng);
+    for (std::uint32_t p = 0; p < partners; ++p) add(a, id(rng));
+  }
+  while (ij.size() < count + count / 8 + 16) add(id(rng), id(rng));
+  std::sort(ij.begin(), ij.end());
+  ij.erase(std::unique(ij.begin(), ij.end()), ij.end());
+  std::shuffle(ij.begin(), ij.end(), rng);
+  PairList out;
+  for (const auto& [a, b] : ij) {
+    const auto s = static_cast<std::int8_t>(static_cast<int>(rng() % 3) - 1);
+    out.push_back(Pair{a, b, {s, 0, static_cast<std::int8_t>(-s)}, 0});
+  }
+  return out;
+}
+
+PairList merged(const PairList& pairs, std::uint32_t n) {
+  PairSink sink;
+  WorkerPairs& w = sink.local();
+  for (const Pair& p : pairs) {
+    // Stored as the scans store them: either order of the ids (the sink stores min, max).
+    const int s[3] = {p.shift[0], p.shift[1], p.shift[2]};
+    if (p.i % 2 == 0) {
+      w.emit(p.i, p.j, s);
+    } else {
+      const int neg[3] = {-s[0], -s[1], -s[2]};
+      w.emit(p.j, p.i, neg);
+    }
+  }
+  PairList out;
+  EXPECT_EQ(sink.merge(out, n), 0u);  // no candidates counted here
+  return out;
+}
+
+TEST(PairSinkMerge, EqualsStdSortWithShortAndLongRuns) {
+  struct Case {
+    std::uint32_t n;
+    std::size_t count;
+    int big;
+    std::uint32_t partners;
+  };
+  // Short runs only; a few runs of thousands (longer than a run block: 32768 pairs); many
+  // objects of 17..40 partners (just past the insertion sort's limit); over 2^21 pairs (the
+  // radix sort's top-digit path).
+  for (const Case& c : {Case{1000, 3000, 0, 0}, Case{200000, 150000, 3, 40000},
+                        Case{50000, 100000, 3000, 30}, Case{4000000, 2200000, 2, 5000}}) {
+    const PairList pairs = random_pairs(c.n, c.count, c.big, c.partners, 7);
+    PairList want = pairs;
+    std::sort(want.begin(), want.end());
+    for (int t : {1, 4}) {
+      par::ThreadLimit limit(t);
+      EXPECT_TRUE(merged(pairs, c.n) == want)
+          << "n " << c.n << " pairs " << c.count << " threads " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mgcd::detail
