@@ -38,20 +38,19 @@ inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
 }
 
 // First slot of each column (x, y) of F (index x * ny + y), and the end: size nx * ny + 1. For
-// a finer grid too sparse for a table of every cell.
+// a finer grid too sparse for a table of every cell. Counts per column, then an exclusive scan
+// (as cell_starts; a search per column cost log n steps for every column of the grid).
 inline void column_starts(const GridGeometry& gf, const CellGrid& F,
                           HugeVector<std::uint32_t>& start) {
-  const std::int64_t nx = gf.ax[0].n, ny = gf.ax[1].n;
-  start.resize(static_cast<std::size_t>(nx * ny) + 1);
-  const std::uint64_t* K = F.keys.data();
-  const std::uint64_t* end = K + F.size();
-  const std::uint64_t* p = K;
-  for (std::int64_t x = 0; x < nx; ++x)
-    for (std::int64_t y = 0; y < ny; ++y) {
-      p = std::lower_bound(p, end, gf.column(x, y));
-      start[static_cast<std::size_t>(x * ny + y)] = static_cast<std::uint32_t>(p - K);
-    }
-  start.back() = static_cast<std::uint32_t>(F.size());
+  const std::int64_t ny = gf.ax[1].n;
+  const auto columns = static_cast<std::size_t>(gf.ax[0].n * ny);
+  start.assign(columns + 1, 0);
+  for (std::size_t s = 0; s < F.size(); ++s) {
+    std::int64_t x, y, z;
+    gf.decode(F.keys[s], x, y, z);
+    ++start[static_cast<std::size_t>(x * ny + y) + 1];
+  }
+  for (std::size_t c = 1; c <= columns; ++c) start[c] += start[c - 1];
 }
 
 // First index in [b, e) whose key is >= k (keys sorted), the halving without a branch.
