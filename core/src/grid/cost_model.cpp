@@ -25,11 +25,20 @@ namespace {
 // instead of 24 / 6, within the run-to-run scatter). The estimate knows only the queries; the
 // detector scans a coarse level from its natives instead where that is cheaper
 // (level_scans.cpp), which only makes a plan faster than estimated.
+// Recalibrated at 65db437 (paired runs of one command, single insert unless said): a native's box
+// test 3 -> 4 ns (at 3 the model kept Fig. 3's mix at rho_b = 0.01, N_s = 1e6, on one level of
+// cell 10, 13.5 candidates per object: two levels measured 0.55x the time; power law ratio 100
+// now takes cells 24 / 6, 0.83x; a clustered power law 0.48x; boxing's bimodal mixes 0.57-0.71x)
+// and kQueryColumn, a query's cursor window on a coarse level without a dense table, 35 ns
+// instead of kWindow's 7 (the query lands at random in the coarse keys: a seek, not a step; at 7
+// the model split a uniform size distribution on [1, 100] in two levels, measured 2x slower).
+// Plans unchanged by it: monosize, bimodal 1e3-1e6, power law ratios 2-50 and 200-1000.
 constexpr double kBin = 22e-9;
 constexpr double kWindow = 7e-9;
-constexpr double kTest = 3e-9;
+constexpr double kTest = 4e-9;
 constexpr double kQueryTest = 6e-9;
 constexpr double kQuery = 5e-9;
+constexpr double kQueryColumn = 35e-9;
 constexpr double kDenseReach = 35e-9;
 constexpr double kLevel = 20e-6;
 
@@ -172,7 +181,7 @@ double estimate_cost(const SizeHistogram& h, const Thresholds& thresholds, doubl
           const double coarse3 = std::pow(lv[c].cell, 3.0);
           const double cells = span * span * span * coarse3;
           const bool dense = V / coarse3 <= kDenseCellsPerObject * total_n;
-          const double reach = dense ? kDenseReach : span * span * kWindow;
+          const double reach = dense ? kDenseReach : span * span * kQueryColumn;
           cost += l.n * (kQuery + reach + kQueryTest * (lv[c].n / V) * cells);
         }
         break;
