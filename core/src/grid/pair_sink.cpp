@@ -30,21 +30,36 @@ void sort_run_by_j(Pair* p, std::size_t n) {
   }
 }
 
-// Pairs sorted by i, each run of one i sorted by j: the (i, j) order. Fixed blocks of kRunBlock
-// pairs, each sorting the runs that begin in it (to their end, past the block's): the same
-// result for any thread count.
-void sort_runs_by_j(PairList& pairs) {
+// Pairs sorted by i, each run of one i sorted by j: the (i, j) order, over fixed blocks of
+// kRunBlock pairs (the same result for any thread count). A block owns the runs that begin in it,
+// whole (a run may reach into the next blocks). The owned ranges are found first, reading only,
+// so the sorts never touch a pair another block reads or writes. bounds: scratch, 2 per block.
+void sort_runs_by_j(PairList& pairs, std::vector<std::size_t>& bounds) {
   Pair* p = pairs.data();
   const std::size_t n = pairs.size();
   const std::size_t blocks = (n + kRunBlock - 1) / kRunBlock;
-  par::parallel_for(0, blocks, 1, [p, n](std::size_t b0, std::size_t b1) {
+  bounds.resize(2 * blocks);
+  std::size_t* first = bounds.data();  // the block's first run start (its end if none)
+  std::size_t* last = first + blocks;  // the end of its last run: the next block's first start
+  par::parallel_for(0, blocks, 1, [p, n, first](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       std::size_t s = b * kRunBlock;
       const std::size_t e = std::min(n, s + kRunBlock);
-      while (s > 0 && s < e && p[s].i == p[s - 1].i) ++s;  // the run of the block before
-      while (s < e) {
+      while (s > 0 && s < e && p[s].i == p[s - 1].i) ++s;  // the run of a block before
+      first[b] = s;
+    }
+  });
+  std::size_t next = n;
+  for (std::size_t b = blocks; b-- > 0;) {
+    last[b] = next;
+    if (first[b] < std::min(n, (b + 1) * kRunBlock)) next = first[b];
+  }
+  par::parallel_for(0, blocks, 1, [p, n, first, last](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      if (first[b] >= std::min(n, (b + 1) * kRunBlock)) continue;  // inside a longer run
+      for (std::size_t s = first[b]; s < last[b];) {
         std::size_t t = s + 1;
-        while (t < n && p[t].i == p[s].i) ++t;
+        while (t < last[b] && p[t].i == p[s].i) ++t;
         if (t - s > 1) sort_run_by_j(p + s, t - s);
         s = t;
       }
@@ -72,12 +87,13 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
   // partners, so the runs are short (at 1e6 monosize boxes, 0.4 pairs per object).
   radix_sort_top_first(
       out, tmp_, bits_for(n_boxes), [](const Pair& p) { return std::uint64_t{p.i}; }, radix_);
-  sort_runs_by_j(out);
+  sort_runs_by_j(out, run_bounds_);
   return candidates;
 }
 
 std::size_t PairSink::bytes() const {
-  std::size_t s = capacity_bytes(tmp_) + radix_.bytes();
+  std::size_t s =
+      capacity_bytes(tmp_) + radix_.bytes() + run_bounds_.capacity() * sizeof(std::size_t);
   workers_.for_each([&](const WorkerPairs& w) { s += capacity_bytes(w.buf); });
   return s;
 }

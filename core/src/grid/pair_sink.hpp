@@ -106,6 +106,7 @@ class PairSink {
   par::WorkerLocal<WorkerPairs> workers_;
   HugeVector<Pair> tmp_;
   RadixScratch radix_;
+  std::vector<std::size_t> run_bounds_;  // the run sort's owned ranges, 2 per block
 };
 
 }  // namespace mgcd::detail
