@@ -1,8 +1,8 @@
-// The pair merge (also run under ThreadSanitizer in CI: the run sort's blocks share no pair):
-// every worker's pairs concatenated and put in (i, j) order, by a radix sort on i
+// The pair merge: every worker's pairs concatenated and put in (i, j) order, by a radix sort on i
 // and a sort of each run of one i by j (pair_sink.cpp). Compared with std::sort on lists whose
 // runs are short, long (a big box with thousands of partners: the run sort's std::sort branch)
-// and cross the run pass's fixed blocks, at several thread counts.
+// and cross the run pass's fixed blocks, at several thread counts. CI also runs it under
+// ThreadSanitizer (the run sort's blocks must share no pair).
 #include <gtest/gtest.h>
 
 #include <algorithm>
