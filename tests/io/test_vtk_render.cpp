@@ -8,8 +8,10 @@
 // or neither xvfb-run nor a display), which ctest reports as skipped (SKIP_RETURN_CODE).
 // pvbatch runs with PYTHONPATH unset, except that ParaView's modules unpacked by
 // `.ci/install-deps --paraview` (MGCD_PARAVIEW_PYTHONPATH, compiled-in default, or the
-// environment variable of that name) are put on it when present. The first X connection of
-// xvfb-run sometimes fails, so a failed render is retried once.
+// environment variable of that name) are put on it when present. xvfb-run's X server sometimes
+// fails to come up (both tries of one clean-clone CI run at 0504bb0 met "bad X server
+// connection"), so a failed render is retried, up to kAttempts in all, with a pause between, and
+// the X server's messages are shown.
 
 #include <unistd.h>
 #include <vtkImageData.h>
@@ -19,6 +21,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +31,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "mgcd/dem/initial_state.hpp"
@@ -42,6 +46,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kPass = 0, kFail = 1, kSkip = 77;
+// Renders tried before the check fails (xvfb-run's X server does not always come up).
+constexpr int kAttempts = 4;
 
 // `name` on PATH, or "" .
 std::string on_path(const std::string& name) {
@@ -121,8 +127,8 @@ std::string check_png(const fs::path& png) {
     drawn += c != background;
     if (colours.size() < 1000) colours.insert(c);
   }
-  std::printf("render check: %dx%d PNG, %zu of %zu pixels drawn, %zu+ colours\n", dims[0],
-              dims[1], drawn, n, colours.size());
+  std::printf("render check: %dx%d PNG, %zu of %zu pixels drawn, %zu+ colours\n", dims[0], dims[1],
+              drawn, n, colours.size());
   if (colours.size() < 8) return "the PNG is blank (fewer than 8 colours)";
   if (drawn < n / 100) return "the PNG is nearly blank (under 1% of its pixels drawn)";
   return "";
@@ -138,7 +144,8 @@ int main(int argc, char** argv) {
   const fs::path script = fs::absolute(argv[1]);
   const std::string pvbatch = on_path("pvbatch");
   if (pvbatch.empty()) {
-    std::printf("SKIPPED: pvbatch is not on PATH (install ParaView: .ci/install-deps --paraview)\n");
+    std::printf(
+        "SKIPPED: pvbatch is not on PATH (install ParaView: .ci/install-deps --paraview)\n");
     return kSkip;
   }
   const std::string xvfb = on_path("xvfb-run");
@@ -166,20 +173,28 @@ int main(int argc, char** argv) {
 
   std::string cmd = "env -u PYTHONPATH ";
   if (!pythonpath.empty()) cmd += "PYTHONPATH=" + quote(pythonpath) + " ";
-  if (!xvfb.empty()) cmd += quote(xvfb) + " -a ";
+  // xvfb-run -e: the X server's own messages, which xvfb-run otherwise discards (when it fails to
+  // start, pvbatch only says "bad X server connection").
+  const fs::path xlog = work / "xvfb.log";
+  if (!xvfb.empty()) cmd += quote(xvfb) + " -a -e " + quote(xlog.string()) + " ";
   cmd += quote(pvbatch) + " " + quote(script.string()) + " " + quote(run.string()) + " " +
          quote(png.string()) + " > " + quote(log.string()) + " 2>&1";
   std::printf("render check: %s\n", cmd.c_str());
   std::string problem;
-  for (int attempt = 1; attempt <= 2; ++attempt) {
+  for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+    if (attempt > 1) std::this_thread::sleep_for(std::chrono::seconds(2 * (attempt - 1)));
     fs::remove(png, ec);
+    fs::remove(xlog, ec);
     const int rc = std::system(cmd.c_str());
     const std::string out = slurp(log);
     std::printf("--- pvbatch output (attempt %d, status %d) ---\n%s---\n", attempt, rc,
                 out.c_str());
+    if (rc != 0 && fs::exists(xlog))
+      std::printf("--- X server (xvfb-run -e) ---\n%s---\n", slurp(xlog).c_str());
     if (out.find("No module named 'paraview'") != std::string::npos) {
-      std::printf("SKIPPED: pvbatch has no ParaView Python modules (install python3-paraview, "
-                  "or .ci/install-deps --paraview beside libvtk9-dev)\n");
+      std::printf(
+          "SKIPPED: pvbatch has no ParaView Python modules (install python3-paraview, "
+          "or .ci/install-deps --paraview beside libvtk9-dev)\n");
       return kSkip;
     }
     problem = rc == 0 ? check_png(png) : "pvbatch failed (status " + std::to_string(rc) + ")";
