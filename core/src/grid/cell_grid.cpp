@@ -10,9 +10,11 @@ namespace mgcd::detail {
 namespace {
 constexpr std::size_t kBlock = 32768;
 constexpr std::size_t kPrefetch = 32;
-}  // namespace
 
-namespace {
+// A packed item (open grid, keys of at most 32 bits): key << 32 | id.
+std::uint64_t pack_item(std::uint64_t key, std::uint32_t id) { return key << 32 | id; }
+std::uint64_t packed_key(std::uint64_t v) { return v >> 32; }
+std::uint32_t packed_id(std::uint64_t v) { return static_cast<std::uint32_t>(v); }
 
 // The key pass over one block of the radix sort's blocks: each object's cell key (and wrap) into
 // the items, the sort's first digit counted in h (when buckets != 0). Compact: an item is
@@ -29,7 +31,7 @@ std::uint32_t key_block(const GridGeometry& g, const Aabb* bx, const std::uint32
     std::uint64_t key;
     if constexpr (Compact) {
       key = member_key_open(g, bx[i]);
-      items[k] = key << 32 | i;
+      items[k] = pack_item(key, i);
     } else {
       CellGrid::Item it;
       it.id = i;
@@ -56,13 +58,13 @@ std::uint32_t gather_block(const Aabb* bx, const It* sorted, Slot* slots, std::u
                            std::size_t s0, std::size_t s1) {
   auto id_of = [](const It& it) {
     if constexpr (Compact)
-      return static_cast<std::uint32_t>(it);
+      return packed_id(it);
     else
       return it.id;
   };
   auto key_of = [](const It& it) {
     if constexpr (Compact)
-      return it >> 32;
+      return packed_key(it);
     else
       return it.key;
   };
@@ -136,7 +138,7 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
       radix_sort(data, tmp, g.key_bits, key, radix_);
   };
   if (compact)
-    sort(packed_, packed_tmp_, [](std::uint64_t v) { return v >> 32; });
+    sort(packed_, packed_tmp_, [](std::uint64_t v) { return packed_key(v); });
   else
     sort(items_, items_tmp_, [](const Item& it) { return it.key; });
 
@@ -183,15 +185,10 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
 }
 
 void CellGrid::build_dense(const GridGeometry& g) {
-  const auto cells = static_cast<std::size_t>(g.cell_count());
-  dense_start.assign(cells + 1, 0);
-  // Counts per cell, then an exclusive scan: slots are already in the same (key) order.
-  for (const Slot& s : slot) {
-    std::int64_t x, y, z;
-    g.decode(s.key, x, y, z);
-    ++dense_start[g.dense(x, y, z) + 1];
-  }
-  for (std::size_t d = 1; d <= cells; ++d) dense_start[d] += dense_start[d - 1];
+  slot_starts(
+      g, *this, static_cast<std::size_t>(g.cell_count()),
+      [&g](std::int64_t x, std::int64_t y, std::int64_t z) { return g.dense(x, y, z); },
+      dense_start);
 }
 
 std::size_t CellGrid::bytes() const noexcept {

@@ -94,6 +94,22 @@ struct CellGrid {
   RadixScratch radix_;
 };
 
+// First slot of each index index(x, y, z) of F's cells (geometry g) and the end: start[k] ..
+// start[k + 1] are the slots of index k, for `indices` indices; the index must grow with the key
+// (slots are in key order). Counts, then an exclusive scan: no branch per slot (a fill loop per
+// slot mispredicts). The dense cell table, and the cover scan's cell and column tables.
+template <class Index>
+void slot_starts(const GridGeometry& g, const CellGrid& F, std::size_t indices, Index index,
+                 HugeVector<std::uint32_t>& start) {
+  start.assign(indices + 1, 0);
+  for (std::size_t s = 0; s < F.size(); ++s) {
+    std::int64_t x, y, z;
+    g.decode(F.keys[s], x, y, z);
+    ++start[static_cast<std::size_t>(index(x, y, z)) + 1];
+  }
+  for (std::size_t k = 1; k <= indices; ++k) start[k] += start[k - 1];
+}
+
 // Cell of a member box of an all-open grid (clamped; the origin is the lowest member centre).
 inline std::uint64_t member_key_open(const GridGeometry& g, const Aabb& b) noexcept {
   std::int64_t c[3];

@@ -26,31 +26,19 @@ namespace mgcd::detail {
 // size cell_count + 1 (slots are in key order, which is the dense order).
 inline void cell_starts(const GridGeometry& gf, const CellGrid& F,
                         HugeVector<std::uint32_t>& start) {
-  const auto cells = static_cast<std::size_t>(gf.cell_count());
-  start.assign(cells + 1, 0);
-  // Counts, then an exclusive scan (no branch per slot: a fill loop per slot mispredicts).
-  for (std::size_t s = 0; s < F.size(); ++s) {
-    std::int64_t x, y, z;
-    gf.decode(F.keys[s], x, y, z);
-    ++start[static_cast<std::size_t>(gf.dense(x, y, z)) + 1];
-  }
-  for (std::size_t d = 1; d <= cells; ++d) start[d] += start[d - 1];
+  slot_starts(
+      gf, F, static_cast<std::size_t>(gf.cell_count()),
+      [&gf](std::int64_t x, std::int64_t y, std::int64_t z) { return gf.dense(x, y, z); }, start);
 }
 
 // First slot of each column (x, y) of F (index x * ny + y), and the end: size nx * ny + 1. For
-// a finer grid too sparse for a table of every cell. Counts per column, then an exclusive scan
-// (as cell_starts; a search per column cost log n steps for every column of the grid).
+// a finer grid too sparse for a table of every cell.
 inline void column_starts(const GridGeometry& gf, const CellGrid& F,
                           HugeVector<std::uint32_t>& start) {
   const std::int64_t ny = gf.ax[1].n;
-  const auto columns = static_cast<std::size_t>(gf.ax[0].n * ny);
-  start.assign(columns + 1, 0);
-  for (std::size_t s = 0; s < F.size(); ++s) {
-    std::int64_t x, y, z;
-    gf.decode(F.keys[s], x, y, z);
-    ++start[static_cast<std::size_t>(x * ny + y) + 1];
-  }
-  for (std::size_t c = 1; c <= columns; ++c) start[c] += start[c - 1];
+  slot_starts(
+      gf, F, static_cast<std::size_t>(gf.ax[0].n * ny),
+      [ny](std::int64_t x, std::int64_t y, std::int64_t) { return x * ny + y; }, start);
 }
 
 // First index in [b, e) whose key is >= k (keys sorted), the halving without a branch.
