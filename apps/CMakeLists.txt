@@ -1,4 +1,5 @@
-# The command-line programs. Each links mgcd::io (and through it mgcd::core).
+# The command-line programs. mgcd-detect, mgcd-boxes and mgcd-bench link mgcd::formats (and
+# through it mgcd::core) only: no dem, Eigen or VTK; mgcd-pack links mgcd::io as well.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 
@@ -6,7 +7,7 @@ find_package(fmt CONFIG REQUIRED)
 add_library(mgcd_app_common INTERFACE)
 target_include_directories(mgcd_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(mgcd_app_common INTERFACE
-  mgcd::io CLI11::CLI11 fmt::fmt mgcd_warnings mgcd_fp)
+  mgcd::formats CLI11::CLI11 fmt::fmt mgcd_warnings mgcd_fp)
 target_compile_definitions(mgcd_app_common INTERFACE MGCD_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(mgcd-detect)

@@ -12,7 +12,8 @@ add_executable(mgcd-pack
   summary.cpp
   tune_threads.cpp
 )
-target_link_libraries(mgcd-pack PRIVATE mgcd_app_common spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(mgcd-pack PRIVATE mgcd_app_common mgcd::io spdlog::spdlog
+  nlohmann_json::nlohmann_json)
 install(TARGETS mgcd-pack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The README's run command: the default scenario (a few thousand spheres, about a minute on two

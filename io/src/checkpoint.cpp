@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -15,6 +14,7 @@
 
 #include "mgcd/io/atomic_file.hpp"
 #include "mgcd/io/error.hpp"
+#include "xxh64.hpp"
 
 namespace mgcd::io {
 namespace fs = std::filesystem;
@@ -49,90 +49,8 @@ constexpr std::size_t kArrayHeaderBytes = 8 + 4;
 
 std::string quoted(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
-// --- checksum: XXH64 (seed 0), computed incrementally ---------------------------------------
-
-constexpr std::uint64_t kP1 = 0x9E3779B185EBCA87ull;
-constexpr std::uint64_t kP2 = 0xC2B2AE3D27D4EB4Full;
-constexpr std::uint64_t kP3 = 0x165667B19E3779F9ull;
-constexpr std::uint64_t kP4 = 0x85EBCA77C2B2AE63ull;
-constexpr std::uint64_t kP5 = 0x27D4EB2F165667C5ull;
-
-std::uint64_t load64(const unsigned char* p) noexcept {
-  std::uint64_t v;
-  std::memcpy(&v, p, 8);
-  if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap64(v);
-  return v;
-}
-std::uint32_t load32(const unsigned char* p) noexcept {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);
-  if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
-  return v;
-}
-std::uint64_t round64(std::uint64_t acc, std::uint64_t input) noexcept {
-  acc += input * kP2;
-  acc = std::rotl(acc, 31);
-  return acc * kP1;
-}
-std::uint64_t merge64(std::uint64_t h, std::uint64_t v) noexcept {
-  h ^= round64(0, v);
-  return h * kP1 + kP4;
-}
-
-class Checksum {
- public:
-  void update(const void* data, std::size_t bytes) noexcept {
-    const auto* p = static_cast<const unsigned char*>(data);
-    total_ += bytes;
-    if (fill_ > 0) {
-      const std::size_t take = std::min(bytes, sizeof buf_ - fill_);
-      std::memcpy(buf_ + fill_, p, take);
-      fill_ += take;
-      p += take;
-      bytes -= take;
-      if (fill_ < sizeof buf_) return;
-      stripe(buf_);
-      fill_ = 0;
-    }
-    for (; bytes >= 32; p += 32, bytes -= 32) stripe(p);
-    std::memcpy(buf_, p, bytes);
-    fill_ = bytes;
-  }
-  [[nodiscard]] std::uint64_t digest() const noexcept {
-    std::uint64_t h;
-    if (total_ >= 32) {
-      h = std::rotl(v_[0], 1) + std::rotl(v_[1], 7) + std::rotl(v_[2], 12) + std::rotl(v_[3], 18);
-      for (std::uint64_t v : v_) h = merge64(h, v);
-    } else {
-      h = kP5;
-    }
-    h += total_;
-    const unsigned char* p = buf_;
-    std::size_t left = fill_;
-    for (; left >= 8; p += 8, left -= 8) h = std::rotl(h ^ round64(0, load64(p)), 27) * kP1 + kP4;
-    if (left >= 4) {
-      h = std::rotl(h ^ (std::uint64_t{load32(p)} * kP1), 23) * kP2 + kP3;
-      p += 4;
-      left -= 4;
-    }
-    for (; left > 0; ++p, --left) h = std::rotl(h ^ (std::uint64_t{*p} * kP5), 11) * kP1;
-    h ^= h >> 33;
-    h *= kP2;
-    h ^= h >> 29;
-    h *= kP3;
-    h ^= h >> 32;
-    return h;
-  }
-
- private:
-  void stripe(const unsigned char* p) noexcept {
-    for (int k = 0; k < 4; ++k) v_[k] = round64(v_[k], load64(p + 8 * k));
-  }
-  std::uint64_t v_[4] = {kP1 + kP2, kP2, 0, 0ull - kP1};
-  unsigned char buf_[32] = {};
-  std::size_t fill_ = 0;
-  std::uint64_t total_ = 0;
-};
+// The checksum: XXH64 with seed 0 (xxh64.hpp), over every byte before the trailer.
+using Checksum = detail::Xxh64;
 
 // --- writing ------------------------------------------------------------------------------
 

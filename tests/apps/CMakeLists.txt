@@ -10,14 +10,23 @@ add_executable(mgcd_apps_tests
   test_mgcd_detect_errors.cpp
 )
 target_include_directories(mgcd_apps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
-target_link_libraries(mgcd_apps_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
-  GTest::gtest_main)
+target_link_libraries(mgcd_apps_tests PRIVATE mgcd::formats mgcd_warnings
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(mgcd_apps_tests PRIVATE
   MGCD_DETECT_EXE="$<TARGET_FILE:mgcd-detect>"
   MGCD_BOXES_EXE="$<TARGET_FILE:mgcd-boxes>"
   MGCD_VERSION="${PROJECT_VERSION}")
 add_dependencies(mgcd_apps_tests mgcd-detect mgcd-boxes)
 gtest_discover_tests(mgcd_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "apps")
+
+# The detector's programs link core and the file formats only: no dem, Eigen or VTK in them.
+foreach(app mgcd-detect mgcd-boxes mgcd-bench)
+  if(TARGET ${app})
+    add_test(NAME apps.${app}_links_no_dem
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${app}> -P ${CMAKE_CURRENT_SOURCE_DIR}/link_deps.cmake)
+    set_tests_properties(apps.${app}_links_no_dem PROPERTIES LABELS "apps")
+  endif()
+endforeach()
 
 # mgcd-pack end to end: scenarios, run folders, signals, resume (tests/apps/test_mgcd_pack*).
 if(TARGET mgcd-pack)

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <map>
 
+#include "../common/dem_scenes.hpp"
 #include "fixtures.hpp"
 #include "mgcd/core/parallel.hpp"
-#include "mgcd/core/workloads.hpp"
 #include "mgcd/dem/measures.hpp"
 
 namespace mgcd::dem {
@@ -26,14 +26,7 @@ DemParams mixed_params() {
   return p;
 }
 
-InitialState mixed_state() {
-  InitialState s =
-      make_growing_state(binary_radii(100, 0.04, 400, 0.02), 11, binary_species(100, 400));
-  workloads::Rng rng(5);
-  for (std::size_t i = 0; i < s.position.size(); ++i)
-    s.velocity.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
-  return s;
-}
+InitialState mixed_state() { return mgcd::testing::moving_binary_bed(100, 0.04, 400, 0.02, 11, 5); }
 
 // Minimum-image branch vector on x, y.
 Vec3d min_image(const Vec3d& a, const Vec3d& b, const PackingBox& box) {

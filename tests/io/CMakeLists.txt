@@ -38,3 +38,5 @@ target_link_libraries(mgcd_vtk_frame_cost PRIVATE mgcd::io mgcd_warnings)
 # The shipped scenarios of mgcd-pack parse and say what their comments say.
 target_compile_definitions(mgcd_io_tests PRIVATE
   MGCD_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/apps/mgcd-pack/scenarios")
+# Files written by earlier builds that this one must still read (data/README.md).
+target_compile_definitions(mgcd_io_tests PRIVATE MGCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

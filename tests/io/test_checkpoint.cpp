@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "../common/dem_scenes.hpp"
 #include "mgcd/core/parallel.hpp"
-#include "mgcd/core/workloads.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/checkpoint.hpp"
 #include "mgcd/io/error.hpp"
+#include "mgcd/io/scenario.hpp"
 #include "scratch_dir.hpp"
 
 namespace {
@@ -42,12 +43,7 @@ DemParams params() {
 }
 
 InitialState scene() {
-  InitialState s = mgcd::dem::make_growing_state(mgcd::dem::binary_radii(30, 0.02, 120, 0.01), 7,
-                                                 mgcd::dem::binary_species(30, 120));
-  mgcd::workloads::Rng rng(3);
-  for (std::size_t i = 0; i < s.position.size(); ++i)
-    s.velocity.emplace_back(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
-  return s;
+  return mgcd::testing::moving_binary_bed(30, 0.02, 120, 0.01, 7, 3, {-0.3, 0.3}, {-0.3, 0.3});
 }
 
 Simulation run_to(std::uint64_t steps) {
@@ -60,7 +56,8 @@ Simulation run_to(std::uint64_t steps) {
 
 template <class T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 // Every field of SimulationState, bitwise.
@@ -105,9 +102,7 @@ std::string load_error(const std::filesystem::path& path) {
 // One saved checkpoint of a settling run (tangential and wall histories non-zero), shared.
 class CheckpointFile : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    sim_ = new Simulation(run_to(1800));
-  }
+  static void SetUpTestSuite() { sim_ = new Simulation(run_to(1800)); }
   static void TearDownTestSuite() {
     delete sim_;
     sim_ = nullptr;
@@ -164,9 +159,9 @@ TEST_F(CheckpointFile, MissingFileIsAClearError) {
 
 TEST_F(CheckpointFile, TruncatedFilesAreRefused) {
   const std::size_t size = bytes_.size();
-  for (std::size_t keep : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{20},
-                           std::size_t{24}, std::size_t{100}, size / 3, size / 2, size - 9,
-                           size - 8, size - 1}) {
+  for (std::size_t keep :
+       {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{20}, std::size_t{24},
+        std::size_t{100}, size / 3, size / 2, size - 9, size - 8, size - 1}) {
     SCOPED_TRACE("kept " + std::to_string(keep) + " of " + std::to_string(size) + " bytes");
     write_bytes(bytes_.substr(0, keep));
     const std::string e = load_error(file_);
@@ -185,8 +180,7 @@ TEST_F(CheckpointFile, AFlippedByteIsAChecksumMismatch) {
   // Anywhere after the header: scenario hash, step, sizes, array headers, data, the checksum.
   const std::size_t size = bytes_.size();
   for (std::size_t at : {std::size_t{24}, std::size_t{32}, std::size_t{60}, std::size_t{64},
-                         kArraysAt, kArraysAt + 3, kArraysAt + 12, size / 2, size - 20,
-                         size - 1}) {
+                         kArraysAt, kArraysAt + 3, kArraysAt + 12, size / 2, size - 20, size - 1}) {
     SCOPED_TRACE("byte " + std::to_string(at));
     std::string b = bytes_;
     b[at] = static_cast<char>(b[at] ^ 0x10);
@@ -249,7 +243,8 @@ TEST_F(CheckpointFile, InconsistentSizesWithAValidChecksumAreRefused) {
     write_bytes(b);
     const std::string e = load_error(file_);
     EXPECT_NE(e.find("inconsistent sizes: array 'position' holds " + std::to_string(n - 1)),
-              std::string::npos) << e;
+              std::string::npos)
+        << e;
   }
   {  // the element size of the position array is wrong
     std::string b = bytes_;
@@ -294,9 +289,7 @@ void expect_resume_bitwise(std::uint64_t stop, int threads_before, int threads_a
 
 TEST(CheckpointResume, InTheGrowingStageIsBitwiseIdentical) { expect_resume_bitwise(700, 0, 0); }
 
-TEST(CheckpointResume, InTheSettlingStageIsBitwiseIdentical) {
-  expect_resume_bitwise(2100, 0, 0);
-}
+TEST(CheckpointResume, InTheSettlingStageIsBitwiseIdentical) { expect_resume_bitwise(2100, 0, 0); }
 
 TEST(CheckpointResume, WithAnotherThreadCountIsBitwiseIdentical) {
   expect_resume_bitwise(1600, 2, 1);
@@ -309,6 +302,27 @@ TEST(CheckpointChecksum, IsXxh64) {
   EXPECT_EQ(mgcd::io::checkpoint_checksum("abc", 3), 0x44BC2CF5AD770999ull);
   const std::string s = "Nobody inspects the spammish repetition";
   EXPECT_EQ(mgcd::io::checkpoint_checksum(s.data(), s.size()), 0xFBCEA83C8A378BF1ull);
+}
+
+// data/checkpoint_v1.bin was written by mgcd-pack (format version 1, the checksum then our own
+// XXH64 code) from data/checkpoint_v1.toml: 80 spheres at step 30,000, 23 touching pairs and
+// 16 wall contacts. It must load unchanged, with the state mgcd-pack's summary.json reported.
+TEST(OldCheckpoint, Version1FileStillLoads) {
+  const std::filesystem::path dir = MGCD_TEST_DATA_DIR;
+  const mgcd::io::Checkpoint c = mgcd::io::load_checkpoint(dir / "checkpoint_v1.bin");
+  EXPECT_EQ(c.state.step, 30000u);
+  EXPECT_EQ(c.state.particles.size(), 80u);
+  EXPECT_EQ(mgcd::dem::state_hash(c.state), 0x8bb900bb85cbed1cull);
+  const mgcd::io::Scenario sc = mgcd::io::load_scenario(dir / "checkpoint_v1.toml");
+  EXPECT_EQ(c.scenario_hash, sc.physics_hash);
+  EXPECT_EQ(c.scenario_hash, 0x2718ebd1b107639full);
+  // And it resumes: the run goes on from there under the same scenario.
+  mgcd::dem::DemParams p = sc.params;
+  p.total_steps = 30200;
+  Simulation sim(p, c.state);
+  const auto status = sim.run_to_end();
+  EXPECT_TRUE(status.ok()) << status.message;
+  EXPECT_EQ(sim.step_count(), 30200u);
 }
 
 }  // namespace

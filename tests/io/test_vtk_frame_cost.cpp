@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "mgcd/core/workloads.hpp"
+#include "../common/dem_scenes.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/vtk_series.hpp"
@@ -43,15 +43,14 @@ int main(int argc, char** argv) {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "mgcd-frame-cost";
   for (int a = 2; a < argc; ++a) {
     const std::string s = argv[a];
-    if (s == "--contacts") contacts = true;
-    else if (std::isdigit(static_cast<unsigned char>(s[0]))) frames = std::atoi(s.c_str());
-    else dir = s;
+    if (s == "--contacts")
+      contacts = true;
+    else if (std::isdigit(static_cast<unsigned char>(s[0])))
+      frames = std::atoi(s.c_str());
+    else
+      dir = s;
   }
-  mgcd::dem::InitialState init =
-      mgcd::dem::make_growing_state(std::vector<double>(n, 0.005), 1);
-  mgcd::workloads::Rng rng(2);
-  for (std::size_t i = 0; i < n; ++i)
-    init.velocity.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  mgcd::dem::InitialState init = mgcd::testing::moving_monosize_bed(n, 0.005, 1, 2, {-1, 1});
   mgcd::dem::DemParams p;
   p.growing_steps = 100;
   p.total_steps = 1000;
@@ -75,20 +74,21 @@ int main(int argc, char** argv) {
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%06d.vtu", f);
     const auto bytes = std::filesystem::file_size(dir / name);
-    std::printf("frame %d: write_frame blocks %.4f s, on disk after %.4f s, %.1f MB (%.1f B/particle)\n",
-                f, call.back(), total.back(), static_cast<double>(bytes) / 1e6,
-                static_cast<double>(bytes) / static_cast<double>(n));
+    std::printf(
+        "frame %d: write_frame blocks %.4f s, on disk after %.4f s, %.1f MB (%.1f B/particle)\n", f,
+        call.back(), total.back(), static_cast<double>(bytes) / 1e6,
+        static_cast<double>(bytes) / static_cast<double>(n));
   }
   // The first two frames fill fresh snapshot buffers (page faults); steady state is after.
   if (call.size() > 2) {
     call.erase(call.begin(), call.begin() + 2);
     total.erase(total.begin(), total.begin() + 2);
   }
-  std::printf("steady state (frames 2..): write_frame blocks median %.4f s (min %.4f), frame on "
-              "disk after median %.4f s (min %.4f)%s\n",
-              median(call), *std::min_element(call.begin(), call.end()), median(total),
-              *std::min_element(total.begin(), total.end()),
-              contacts ? ", with the contact network" : "");
+  std::printf(
+      "steady state (frames 2..): write_frame blocks median %.4f s (min %.4f), frame on "
+      "disk after median %.4f s (min %.4f)%s\n",
+      median(call), *std::min_element(call.begin(), call.end()), median(total),
+      *std::min_element(total.begin(), total.end()), contacts ? ", with the contact network" : "");
   std::filesystem::remove_all(dir);
   return 0;
 }

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "mgcd/core/workloads.hpp"
+#include "../common/dem_scenes.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/simulation.hpp"
@@ -56,12 +56,8 @@ DemParams params() {
 }
 
 Simulation make_sim() {
-  mgcd::dem::InitialState s = mgcd::dem::make_growing_state(
-      mgcd::dem::binary_radii(20, 0.025, 150, 0.01), 5, mgcd::dem::binary_species(20, 150));
-  mgcd::workloads::Rng rng(9);
-  for (std::size_t i = 0; i < s.position.size(); ++i)
-    s.velocity.emplace_back(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3),
-                            rng.uniform(-1.0, -0.5));
+  mgcd::dem::InitialState s =
+      mgcd::testing::moving_binary_bed(20, 0.025, 150, 0.01, 5, 9, {-0.3, 0.3}, {-1.0, -0.5});
   mgcd::dem::SimulationOptions options;
   options.detector.plan.cost_model = false;
   return Simulation(params(), std::move(s), options);
@@ -137,7 +133,8 @@ void expect_frame(const fs::path& file, const Expected& e) {
   ASSERT_EQ(static_cast<std::size_t>(g->GetNumberOfCells()), n);
   for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c) ASSERT_EQ(g->GetCellType(c), VTK_VERTEX);
   ASSERT_EQ(g->GetPoints()->GetDataType(), VTK_DOUBLE);
-  EXPECT_EQ(std::memcmp(g->GetPoints()->GetVoidPointer(0), e.position.data(), n * sizeof(Vec3d)), 0);
+  EXPECT_EQ(std::memcmp(g->GetPoints()->GetVoidPointer(0), e.position.data(), n * sizeof(Vec3d)),
+            0);
   vtkPointData* pd = g->GetPointData();
   expect_array(pd, "id", VTK_TYPE_INT64, 1, e.id);
   expect_array(pd, "radius", VTK_DOUBLE, 1, e.radius);
