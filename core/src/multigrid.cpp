@@ -200,4 +200,8 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   return Status::Ok();
 }
 
+void Multigrid::native_levels(std::vector<std::uint8_t>& out) const {
+  impl_->levels.native_levels(out);
+}
+
 }  // namespace mgcd

@@ -235,4 +235,8 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
   return Status::Ok();
 }
 
+void MultilevelBoxing::native_levels(std::vector<std::uint8_t>& out) const {
+  impl_->levels.native_levels(out);
+}
+
 }  // namespace mgcd

@@ -6,6 +6,8 @@
 #include "grid/cost_model.hpp"
 #include "mgcd/core/level_plan.hpp"
 #include "mgcd/core/multigrid.hpp"
+#include "mgcd/core/multilevel_boxing.hpp"
+#include "mgcd/core/single_grid.hpp"
 #include "mgcd/core/workloads.hpp"
 
 namespace mgcd {
@@ -108,6 +110,58 @@ TEST(LevelPlan, ExplicitThresholdsAreUsed) {
   ASSERT_EQ(mg.stats().levels.size(), 2u);
   EXPECT_GE(mg.stats().levels[0].cell_size, 4.0);
   EXPECT_LT(mg.stats().levels[1].cell_size, 4.0 * (1 + 1e-6));
+}
+
+// Every box's reported level is the one it was binned on: its band of the plan, counted as the
+// level's natives, and the level's cell holds it. Empty levels of the plan are not reported,
+// so the index skips them.
+void expect_native_levels(Detector& d, const wl::Workload& w, std::size_t levels) {
+  SCOPED_TRACE(std::string(d.name()));
+  PairList out;
+  ASSERT_TRUE(d.detect(w.boxes, w.domain, out).ok());
+  const auto& lv = d.stats().levels;
+  ASSERT_EQ(lv.size(), levels);
+  std::vector<std::uint8_t> level;
+  d.native_levels(level);
+  ASSERT_EQ(level.size(), w.boxes.size());
+  std::vector<std::size_t> natives(lv.size(), 0);
+  for (std::size_t i = 0; i < level.size(); ++i) {
+    ASSERT_LT(level[i], lv.size()) << i;
+    ++natives[level[i]];
+    const double s = longest_side(w.boxes[i]);
+    EXPECT_LE(s, lv[level[i]].cell_size) << i;
+    // Not native to a finer level: its side exceeds every finer level's cell.
+    if (level[i] + 1u < lv.size()) {
+      EXPECT_GT(s, lv[level[i] + 1u].cell_size) << i;
+    }
+  }
+  for (std::size_t m = 0; m < lv.size(); ++m) EXPECT_EQ(natives[m], lv[m].native) << m;
+}
+
+TEST(NativeLevels, EachBoxIsReportedOnTheLevelItWasBinnedOn) {
+  const auto bimodal = wl::scatter(wl::bimodal(100, 10.0, 5000, 1.0), 0.1, 3);
+  const auto spread = wl::scatter(wl::uniform_sizes(4000, 1.0, 30.0, 4), 0.05, 4);
+  DetectorOptions gap;  // bands >= 8, [4, 8) and [2, 4) are empty in the bimodal input
+  gap.plan.thresholds = {8.0, 4.0, 2.0};
+  for (DetectorOptions opt : {DetectorOptions{}, gap}) {
+    Multigrid rebin(opt), single(opt, MultigridBinning::kSingleInsert);
+    DetectorOptions two = opt;  // (boxing's cost model takes one level for this mix)
+    two.plan.cost_model = false;
+    MultilevelBoxing boxing(two);
+    expect_native_levels(rebin, bimodal, 2);
+    expect_native_levels(single, bimodal, 2);
+    expect_native_levels(boxing, bimodal, 2);
+  }
+  DetectorOptions geometric;
+  geometric.plan.cost_model = false;  // ratio 2 over sizes 1 .. 30: five levels
+  Multigrid rebin(geometric), single(geometric, MultigridBinning::kSingleInsert);
+  expect_native_levels(rebin, spread, 5);
+  expect_native_levels(single, spread, 5);
+  // One level (nbs, or monosize input): every box on level 0.
+  SingleGrid nbs;
+  expect_native_levels(nbs, bimodal, 1);
+  Multigrid mono;
+  expect_native_levels(mono, wl::scatter(wl::monosize(3000, 1.0), 0.1, 5), 1);
 }
 
 TEST(Memory, IndependentOfTheDomainExtent) {

@@ -230,6 +230,25 @@ void LevelAssignment::pairs_per_level(const PairList& pairs, bool finer_side,
   }
 }
 
+void LevelAssignment::native_levels(std::vector<std::uint8_t>& out) const {
+  const std::size_t n = total();
+  out.resize(n);
+  if (single_) {
+    std::fill(out.begin(), out.end(), std::uint8_t{0});
+    return;
+  }
+  // Plan level -> rank among the levels that have natives (empty ones are not reported).
+  std::array<std::uint8_t, kMaxLevels> rank{};
+  std::uint8_t next = 0;
+  for (std::size_t m = 0; m < info_.size(); ++m) {
+    rank[m] = next;
+    if (info_[m].count > 0) ++next;
+  }
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) out[i] = rank[level_[i]];
+  });
+}
+
 std::size_t LevelAssignment::bytes() const noexcept {
   return capacity_bytes(level_) + capacity_bytes(order_) + capacity_bytes(order_tmp_) +
          radix_.bytes();

@@ -51,6 +51,9 @@ class LevelAssignment {
   [[nodiscard]] Vec3 suffix_cmax(int m) const { return suffix_max_[static_cast<std::size_t>(m)]; }
   [[nodiscard]] double max_abs() const noexcept { return max_abs_; }
   [[nodiscard]] int level_of_object(std::uint32_t i) const { return single_ ? 0 : level_[i]; }
+  // Every object's level as an index among the levels with natives (coarse to fine: the
+  // detectors' DetectStats::levels), for the `total()` objects of the last assignment.
+  void native_levels(std::vector<std::uint8_t>& out) const;
   // Pairs per level, a pair counted on the coarser (or, with finer_side, the finer) level of
   // its two objects: where the detectors find it.
   void pairs_per_level(const PairList& pairs, bool finer_side,

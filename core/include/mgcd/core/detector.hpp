@@ -3,8 +3,8 @@
 ///
 /// Threading contract: a Detector object is used by one caller at a time (it owns reusable
 /// scratch buffers). A call runs in parallel on the caller's oneTBB arena, so the thread count is
-/// whatever the caller set (see mgcd::ThreadLimit in parallel.hpp). The output does not depend on
-/// the thread count: it is the set of overlapping pairs sorted by (i, j).
+/// whatever the caller set (see mgcd::par::ThreadLimit in parallel.hpp). The output does not
+/// depend on the thread count: it is the set of overlapping pairs sorted by (i, j).
 
 #include <cstddef>
 #include <cstdint>
@@ -69,6 +69,12 @@ class Detector {
 
   /// Statistics of the last successful call.
   [[nodiscard]] const DetectStats& stats() const noexcept { return stats_; }
+
+  /// The grid level each box of the last successful call is native to: out[i] for box i, an
+  /// index into stats().levels (0 = coarsest). Methods with one level (nbs) or none (brute)
+  /// give 0 for every box. Valid until the next call; O(N), for output (a frame's grid_level),
+  /// not for a hot loop.
+  virtual void native_levels(std::vector<std::uint8_t>& out) const { out.assign(stats_.n, 0); }
 
  protected:
   /// Clears the statistics for a new call, keeping their buffers (no allocation when warm).

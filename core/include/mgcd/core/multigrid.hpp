@@ -29,6 +29,7 @@ class Multigrid final : public Detector {
   [[nodiscard]] std::string_view name() const noexcept override;
   [[nodiscard]] Status detect(std::span<const Aabb> boxes, const Domain& domain,
                               PairList& out) override;
+  void native_levels(std::vector<std::uint8_t>& out) const override;
 
  private:
   struct Impl;

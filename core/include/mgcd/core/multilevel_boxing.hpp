@@ -21,6 +21,7 @@ class MultilevelBoxing final : public Detector {
   [[nodiscard]] std::string_view name() const noexcept override { return "boxing"; }
   [[nodiscard]] Status detect(std::span<const Aabb> boxes, const Domain& domain,
                               PairList& out) override;
+  void native_levels(std::vector<std::uint8_t>& out) const override;
 
  private:
   struct Impl;
