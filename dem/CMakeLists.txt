@@ -8,6 +8,8 @@ add_library(mgcd_dem
   src/measures.cpp
   src/neighbor_list.cpp
   src/pair_forces.cpp
+  src/piece_forces.cpp
+  src/pieces.cpp
   src/params.cpp
   src/particle_store.cpp
   src/reorder.cpp

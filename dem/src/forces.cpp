@@ -4,13 +4,13 @@
 #include <bit>
 
 #include "lanes.hpp"
+#include "pieces.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
 
 namespace {
 constexpr std::size_t kPairGrain = 4096;
-constexpr std::size_t kParticleGrain = 2048;
 }  // namespace
 
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
@@ -50,139 +50,117 @@ void WallContacts::prepare(const std::vector<Vec3d>& history) {
 
 namespace {
 
-struct WallArgs {
-  const ContactLaw& c;
-  double mu_wall, grow_rate;
-  ParticleStore& p;
-  std::vector<Vec3d>& history;
-  WallContacts& wall;
-};
-
 /// Particle k's bottom-wall contact (z < r): adds its force to f and its torque to t. Out of
-/// line: only the bottom layer takes it, and the gather's loop keeps its registers.
-[[gnu::noinline]] void add_wall(const WallArgs& w, std::size_t k, double z, double r, V3& f, V3& t,
-                                ContactTally& tally) {
+/// line: only the bottom layer takes it, and the finish's loop keeps its registers.
+[[gnu::noinline]] void add_wall(const FinishArgs& a, std::size_t k, double z, double r, V3& f,
+                                V3& t, ContactTally& tally) {
   ContactForce cf;
-  const ParticleStore& p = w.p;
-  (void)wall_contact(w.c, z, r, p.velocity[k], p.omega[k], dashpot_eta(w.c, p.inv_mass[k]),
-                     w.mu_wall, w.grow_rate * p.target_radius[k], w.history[k], cf);
+  const ParticleStore& p = a.p;
+  (void)wall_contact(a.law, z, r, p.velocity[k], p.omega[k], dashpot_eta(a.law, p.inv_mass[k]),
+                     a.mu_wall, a.grow_rate * p.target_radius[k], a.wall_history[k], cf);
   f += load(cf.force);
   t -= r * load(cf.n_cross_ft);
-  w.wall.normal_force[k] = cf.normal_force;
-  w.wall.touching[k] = 1;
-  tally.add(cf.overlap, p.target_radius[k],
-            0.5 * w.c.k_n * cf.overlap * cf.overlap + 0.5 * w.c.k_s * w.history[k].squaredNorm(),
-            static_cast<std::uint32_t>(k));
+  a.wall.normal_force[k] = cf.normal_force;
+  a.wall.touching[k] = 1;
+  tally.add(cf.overlap, p.target_radius[k], static_cast<std::uint32_t>(k));
 }
 
-[[gnu::noinline]] void open_wall(const WallArgs& w, std::size_t k) {
-  w.wall.touching[k] = 0;
-  w.wall.normal_force[k] = 0.0;
-  w.history[k].setZero();
+[[gnu::noinline]] void open_wall(const FinishArgs& a, std::size_t k) {
+  a.wall.touching[k] = 0;
+  a.wall.normal_force[k] = 0.0;
+  a.wall_history[k].setZero();
 }
 
-/// The gather's arrays as raw pointers, copied into each piece (a local copy: the stores of the
-/// loop cannot alias them, so they stay in registers).
-struct GatherArrays {
-  const std::uint32_t* __restrict i_start;
-  const std::uint32_t* __restrict j_start;
-  const std::uint32_t* __restrict j_pairs;
-  const double* __restrict force;
-  const double* __restrict ncf;
-  const std::uint8_t* __restrict touched;  ///< Only the pairs flagged here count (else null).
-  double* __restrict sum_force;  ///< Scatter mode: the sums made by the forces stage (else null).
-  double* __restrict sum_ncf;
-  const double* __restrict x;
-  const double* __restrict rad;
-  const double* __restrict mass;
-  const std::uint8_t* __restrict wall_touching;
-};
+/// The finish of particles [b, e): sums(k, fxy, fz, txy, tz) writes particle k's pair sums
+/// (both sides of a pair get the torque -R (n x F_t): the sums hold n x F_t, scaled here once);
+/// then the wall, gravity and the closing half kick. x and y in one D2 lane pair, z alone: the
+/// same additions per component, in the same order, as a scalar loop.
+template <class Sums>
+[[gnu::always_inline]] inline void finish(const FinishArgs& a, std::size_t b, std::size_t e,
+                                          Sums&& sums, GatherTally& acc) {
+  const KickArrays ka = KickArrays::of(a.p);
+  const double* __restrict x = raw(a.p.position);
+  const double* __restrict rad = a.p.radius.data();
+  const double* __restrict mass = a.p.mass.data();
+  const std::uint8_t* __restrict wall_touching = a.wall.touching.data();
+  const double grav = a.gravity, hdt = 0.5 * a.dt, lim2 = a.max_speed * a.max_speed;
+  const bool do_kick = a.kick;
+  for (std::size_t k = b; k < e; ++k) {
+    D2 fxy = splat(0.0), txy = splat(0.0);
+    double fz = 0.0, tz = 0.0;
+    sums(k, fxy, fz, txy, tz);
+    V3 f{fxy[0], fxy[1], fz}, t{txy[0], txy[1], tz};
+    const double r = rad[k];
+    t = -r * t;
+    const double z = x[3 * k + 2];
+    if (z < r)
+      add_wall(a, k, z, r, f, t, acc.wall);
+    else if (wall_touching[k])  // the wall contact has opened
+      open_wall(a, k);
+    f.z -= grav * mass[k];
+    if (do_kick) {
+      close_kick(ka, k, f, t, hdt, lim2, acc.kick);
+    } else {
+      store(ka.force, k, f);
+      store(ka.torque, k, t);
+    }
+  }
+}
 
 }  // namespace
 
-GatherTally gather_and_kick(const ContactLaw& c, double mu_wall, double grow_rate, double gravity,
-                            bool kick, double dt, double max_speed, const Incidence& inc,
-                            PairForces& pf, ParticleStore& p, std::vector<Vec3d>& wall_history,
-                            WallContacts& wall) {
-  const std::size_t n = p.size();
-  const double half_dt = 0.5 * dt, limit2 = max_speed * max_speed;
-  const GatherArrays arrays{inc.i_start.data(),
-                            inc.j_start.data(),
-                            inc.j_pairs.data(),
-                            raw(pf.force),
-                            raw(pf.n_cross_ft),
-                            pf.check_touched ? pf.touched.data() : nullptr,
-                            pf.scattered ? raw(pf.sum_force) : nullptr,
-                            pf.scattered ? raw(pf.sum_ncf) : nullptr,
-                            raw(p.position),
-                            p.radius.data(),
-                            p.mass.data(),
-                            wall.touching.data()};
-  const WallArgs wall_args{c, mu_wall, grow_rate, p, wall_history, wall};
+GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const PairForces& pf) {
+  const std::uint32_t* __restrict i_start = inc.i_start.data();
+  const std::uint32_t* __restrict j_start = inc.j_start.data();
+  const std::uint32_t* __restrict j_pairs = inc.j_pairs.data();
+  const double* __restrict force = raw(pf.force);
+  const double* __restrict ncf = raw(pf.n_cross_ft);
+  // After a sparse pass the pairs apart are skipped (their +0.0 would change no sum); after a
+  // dense one they hold zeros, read branch free.
+  const std::uint8_t* __restrict touched = pf.check_touched ? pf.touched.data() : nullptr;
   return par::reduce(
-      std::size_t{0}, n, kParticleGrain, GatherTally{},
+      std::size_t{0}, a.p.size(), kTallyGrain, GatherTally{},
       [&](std::size_t b, std::size_t e, GatherTally acc) {
-        const GatherArrays g = arrays;
-        const KickArrays ka = KickArrays::of(p);
-        const double grav = gravity, hdt = half_dt, lim2 = limit2;
-        const bool do_kick = kick;
-        for (std::size_t k = b; k < e; ++k) {
-          // Both sides of a pair get the torque -R (n x F_t): sum n x F_t, scale once. After a
-          // dense pass branch free: pairs that do not touch hold zeros (a branch on them would
-          // be mispredicted about every other pair in a dense bed); after a sparse one the pairs
-          // apart are skipped (their +0.0 would change no sum). x and y in one D2 lane pair, z
-          // alone: the same additions per component, in the same order.
-          D2 fxy = splat(0.0), txy = splat(0.0);
-          double fz = 0.0, tz = 0.0;
-          if (g.sum_force != nullptr) {  // scatter mode: the sums are made; zero them after
-            fxy = load2(g.sum_force + 3 * k);
-            fz = g.sum_force[3 * k + 2];
-            txy = load2(g.sum_ncf + 3 * k);
-            tz = g.sum_ncf[3 * k + 2];
-            store2(g.sum_force + 3 * k, splat(0.0));
-            g.sum_force[3 * k + 2] = 0.0;
-            store2(g.sum_ncf + 3 * k, splat(0.0));
-            g.sum_ncf[3 * k + 2] = 0.0;
-          } else {  // after a sparse pass (g.touched set) the pairs apart are skipped
-            for (std::uint32_t a = g.j_start[k], a1 = g.j_start[k + 1]; a < a1; ++a) {
-              const std::size_t q = g.j_pairs[a];
-              if (g.touched != nullptr && !g.touched[q]) continue;
-              fxy -= load2(g.force + 3 * q);
-              fz -= g.force[3 * q + 2];
-              txy += load2(g.ncf + 3 * q);
-              tz += g.ncf[3 * q + 2];
-            }
-            for (std::size_t q = g.i_start[k], q1 = g.i_start[k + 1]; q < q1; ++q) {
-              if (g.touched != nullptr && !g.touched[q]) continue;
-              fxy += load2(g.force + 3 * q);
-              fz += g.force[3 * q + 2];
-              txy += load2(g.ncf + 3 * q);
-              tz += g.ncf[3 * q + 2];
-            }
+        auto sums = [&](std::size_t k, D2& fxy, double& fz, D2& txy, double& tz) {
+          for (std::uint32_t s = j_start[k], s1 = j_start[k + 1]; s < s1; ++s) {
+            const std::size_t q = j_pairs[s];
+            if (touched != nullptr && !touched[q]) continue;
+            fxy -= load2(force + 3 * q);
+            fz -= force[3 * q + 2];
+            txy += load2(ncf + 3 * q);
+            tz += ncf[3 * q + 2];
           }
-          V3 f{fxy[0], fxy[1], fz}, t{txy[0], txy[1], tz};
-          const double r = g.rad[k];
-          t = -r * t;
-          const double z = g.x[3 * k + 2];
-          if (z < r)
-            add_wall(wall_args, k, z, r, f, t, acc.wall);
-          else if (g.wall_touching[k])  // the wall contact has opened
-            open_wall(wall_args, k);
-          f.z -= grav * g.mass[k];
-          if (do_kick) {
-            close_kick(ka, k, f, t, hdt, lim2, acc.kick);
-          } else {
-            store(ka.force, k, f);
-            store(ka.torque, k, t);
+          for (std::size_t q = i_start[k], q1 = i_start[k + 1]; q < q1; ++q) {
+            if (touched != nullptr && !touched[q]) continue;
+            fxy += load2(force + 3 * q);
+            fz += force[3 * q + 2];
+            txy += load2(ncf + 3 * q);
+            tz += ncf[3 * q + 2];
           }
-        }
+        };
+        finish(a, b, e, sums, acc);
         return acc;
       },
-      [](GatherTally a, const GatherTally& b) {
-        a.wall = ContactTally::join(a.wall, b.wall);
-        a.kick = KickTally::join(a.kick, b.kick);
-        return a;
-      });
+      GatherTally::join);
+}
+
+GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf) {
+  double* __restrict sum_f = raw(pf.sum_force);
+  double* __restrict sum_t = raw(pf.sum_ncf);
+  GatherTally acc;
+  auto sums = [&](std::size_t k, D2& fxy, double& fz, D2& txy, double& tz) {
+    // The sums are made; zero them for the next step.
+    fxy = load2(sum_f + 3 * k);
+    fz = sum_f[3 * k + 2];
+    txy = load2(sum_t + 3 * k);
+    tz = sum_t[3 * k + 2];
+    store2(sum_f + 3 * k, splat(0.0));
+    sum_f[3 * k + 2] = 0.0;
+    store2(sum_t + 3 * k, splat(0.0));
+    sum_t[3 * k + 2] = 0.0;
+  };
+  finish(a, b, e, sums, acc);
+  return acc;
 }
 
 }  // namespace mgcd::dem::detail

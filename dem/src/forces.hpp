@@ -1,7 +1,13 @@
 #pragma once
-// The force stages of one step (internal): per-pair forces in parallel, written per pair; then
-// the per-particle gather through the CSR incidence in a fixed order, with the bottom wall and
-// gravity. Both are bitwise the same for any thread count.
+// The force stages of one step (internal).
+//
+// The production path (piece_forces.cpp) runs over owned pieces (pieces.hpp): the cross pairs
+// first, stored per pair; then per piece its incoming cross contributions, its interior pairs
+// added straight into its particles' sums (scatter), its outgoing cross contributions, and the
+// per-particle finish (wall, gravity, closing half kick). The reference path, its twin for the
+// tests, computes every pair stored per pair (compute_pair_forces) and sums each particle's
+// pairs through the CSR incidence (gather_and_kick). Both add each particle's pair forces in
+// increasing partner order, so they are bitwise the same, for any thread count and any cut.
 
 #include <cstdint>
 #include <vector>
@@ -11,32 +17,31 @@
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
+#include "pieces.hpp"
 
 namespace mgcd::dem::detail {
 
+
 /// Per-pair results of the forces stage, indexed like NeighborState::pairs.
 struct PairForces {
-  std::vector<Vec3d> force;       ///< On i (N); zero for pairs that do not touch.
-  std::vector<Vec3d> n_cross_ft;  ///< n x F_t (N); zero for pairs that do not touch.
+  /// On i (N), per listed pair: written for every pair that touches (the contact output reads
+  /// it); after a dense reference pass also zero for the pairs apart.
+  std::vector<Vec3d> force;
+  /// n x F_t (N): written for the cross pairs of the production path and for every pair in the
+  /// reference path (the sums read it from there); not kept up to date elsewhere.
+  std::vector<Vec3d> n_cross_ft;
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
   /// Smaller target radius of each listed pair (the overlap guard's scale).
   std::vector<double> r_min;
-
   /// Per listed pair: 1 if it touched at the last forces stage (after a build: if it has a
-  /// history). A pair whose flag is 0 has a zero history. force[q] is pair q's force where the
-  /// flag is 1; elsewhere it is zero only after a dense pass outside scatter mode (see
-  /// check_touched).
+  /// history). A pair whose flag is 0 has a zero history.
   std::vector<std::uint8_t> touched;
-  // Scatter mode (one thread): the forces stage adds each touching pair's force straight into
-  // its two particles' sums, in the gather's order, and the gather only reads them (bitwise the
-  // same result, without writing and re-reading a force per listed pair); n_cross_ft is not
-  // written.
-  bool scattered = false;        ///< The last forces stage ran in scatter mode.
-  bool check_touched = false;    ///< The gather must skip the pairs whose flag is 0.
-  std::vector<Vec3d> sum_force;  ///< Per particle (n); all zero outside a step.
-  std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside.
+  /// The reference gather must skip the pairs whose flag is 0 (their force was not written).
+  bool check_touched = false;
+  std::vector<Vec3d> sum_force;  ///< Per particle (n): the scatter's sums; all zero outside a step.
+  std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside a step.
 
   /// Whether force[q] is the force of listed pair q at the last forces stage (else the pair did
   /// not touch).
@@ -49,48 +54,81 @@ struct PairForces {
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
                    PairForces& out);
 
-/// What a force stage saw: contacts and overlaps (pairs or wall).
+/// What a force stage saw: contacts and overlaps (pairs or wall). Counts and maxima only, so
+/// that any split of the contacts into pieces, joined in any order, gives the same tally
+/// (energies are summed on demand: contact_energy()).
 struct ContactTally {
   std::uint64_t contacts = 0;
   double max_overlap = 0.0;        ///< (m)
-  double sum_overlap = 0.0;        ///< (m)
   double max_overlap_ratio = 0.0;  ///< overlap / smaller target radius
-  double elastic_energy = 0.0;     ///< 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 (J)
-  std::uint32_t worst = 0;         ///< Particle (i of the pair) with the largest overlap ratio.
+  /// Particle (i of the pair) with the largest overlap ratio; the lowest slot among equals.
+  std::uint32_t worst = 0;
 
   /// r_min: the smaller target radius of the contact. The ratio (a division) is only formed
-  /// when it can be a new maximum.
-  void add(double overlap, double r_min, double energy, std::uint32_t who) noexcept {
+  /// when it can be a new maximum; the test before it has room for its rounding.
+  void add(double overlap, double r_min, std::uint32_t who) noexcept {
     ++contacts;
-    sum_overlap += overlap;
-    elastic_energy += energy;
     if (overlap > max_overlap) max_overlap = overlap;
-    if (overlap > max_overlap_ratio * r_min) {
-      max_overlap_ratio = overlap / r_min;
+    if (overlap >= max_overlap_ratio * r_min * (1.0 - 0x1p-40)) offer(overlap / r_min, who);
+  }
+  void offer(double ratio, std::uint32_t who) noexcept {
+    if (ratio > max_overlap_ratio || (ratio == max_overlap_ratio && who < worst)) {
+      max_overlap_ratio = ratio;
       worst = who;
     }
   }
   static ContactTally join(ContactTally a, const ContactTally& b) noexcept {
     a.contacts += b.contacts;
-    a.sum_overlap += b.sum_overlap;
-    a.elastic_energy += b.elastic_energy;
     if (b.max_overlap > a.max_overlap) a.max_overlap = b.max_overlap;
-    if (b.max_overlap_ratio > a.max_overlap_ratio) {
-      a.max_overlap_ratio = b.max_overlap_ratio;
-      a.worst = b.worst;
-    }
+    if (b.contacts > 0) a.offer(b.max_overlap_ratio, b.worst);
     return a;
   }
 };
 
-/// Forces stage: every listed pair, in parallel; updates the pairs' tangential history.
-/// grow_rate (1/s): dR/dt = grow_rate * R_target (1 / (growing_steps dt) while growing, else 0).
-/// `sparse`: few pairs touch (a gas), so the touching test branches (predictable then) instead
-/// of running branch free; the results are bitwise the same either way. `scatter`: scatter
-/// mode (see PairForces; on the calling thread only -- for runs on one thread).
+/// The pair kernel's arrays as raw pointers (copied into each piece: the kernel's stores cannot
+/// alias them, so they stay in registers).
+struct PairInputs {
+  const double* __restrict x;
+  const double* __restrict v;
+  const double* __restrict w;
+  const double* __restrict rad;
+  const double* __restrict target;
+  const double* __restrict eta;
+  const double* __restrict rmin;
+  const Pair* __restrict pairs;
+  double* __restrict hist;
+  double* __restrict force;
+  double* __restrict ncf;
+  double* __restrict acc_f;          ///< Per-particle force sums (the scatter).
+  double* __restrict acc_t;          ///< Per-particle n x F_t sums (the scatter).
+  std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
+  double lx, ly;
+
+  static PairInputs of(const ParticleStore& p, const PackingBox& box, NeighborState& nb,
+                       PairForces& pf) noexcept;
+};
+
+/// The pair kernel over one piece, on the calling thread (pair_forces.cpp). grow_rate (1/s):
+/// dR/dt = grow_rate * R_target while growing, else 0. `sparse`: few pairs touch (a gas), so the
+/// touching test branches (predictable then) instead of running branch free; bitwise the same
+/// results either way.
+///
+/// pairs_owned: pairs [b, e) in order, each touching pair's force added straight into its two
+/// particles' sums (j's, then i's) and stored in force[]; the pairs with j >= end_j (cross
+/// pairs, done before) are left alone (end_j = kNoCross: the last piece, none).
+inline constexpr std::uint32_t kNoCross = 0xFFFFFFFFu;
+ContactTally pairs_owned(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
+                         std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse);
+/// pairs_listed: the pairs list[0 .. count), each stored in force[] and n_cross_ft[] (pairs
+/// apart keep their old values: read only those whose touched flag is set).
+ContactTally pairs_listed(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
+                          const std::uint32_t* list, std::size_t count);
+
+/// Reference forces stage: every listed pair in parallel, stored per pair (force, n_cross_ft),
+/// for gather_and_kick.
 ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 bool sparse, bool scatter, PairForces& out);
+                                 bool sparse, PairForces& out);
 
 /// The bottom wall's per-particle contact data (derived, except the history in the state).
 struct WallContacts {
@@ -105,16 +143,54 @@ struct WallContacts {
 struct GatherTally {
   ContactTally wall;
   KickTally kick;
+  static GatherTally join(GatherTally a, const GatherTally& b) noexcept {
+    a.wall = ContactTally::join(a.wall, b.wall);
+    a.kick = KickTally::join(a.kick, b.kick);
+    return a;
+  }
 };
 
-/// Gather stage: per particle, the sum of its pair forces in incidence order (in scatter mode the
-/// sums the forces stage made, which it zeroes for the next step), then the wall
-/// contact (own history per particle), then gravity (m g, along -z); then, when `kick`, the
-/// closing half kick of the step (close_kick), so the particle is touched once. Without it
-/// (priming a run) only p.force and p.torque are written.
-GatherTally gather_and_kick(const ContactLaw& law, double mu_wall, double grow_rate, double gravity,
-                            bool kick, double dt, double max_speed, const Incidence& inc,
-                            PairForces& pf, ParticleStore& p, std::vector<Vec3d>& wall_history,
-                            WallContacts& wall);
+/// What the per-particle finish needs besides the sums.
+struct FinishArgs {
+  const ContactLaw& law;
+  double mu_wall, grow_rate, gravity;
+  bool kick;  ///< Close the step (half kick, energies); else only store force and torque.
+  double dt, max_speed;
+  ParticleStore& p;
+  std::vector<Vec3d>& wall_history;
+  WallContacts& wall;
+};
+
+/// Reference gather: per particle, the sum of its pair forces through the incidence (j-pairs,
+/// then i-pairs, pair order), then the finish: the wall contact (own history per particle),
+/// gravity (m g, along -z), and when `kick` the closing half kick of the step (close_kick).
+/// Without it (priming a run) only p.force and p.torque are written. Kinetic energies are
+/// summed per leaf of kTallyGrain particles in reduce()'s tree.
+GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const PairForces& pf);
+
+/// The finish of particles [b, e) from the scatter's sums in pf (which it zeroes).
+GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf);
+
+/// The production forces stage over the pieces of `layout` (see the top of this file): the
+/// cross pairs, then every piece's sums and finish. Returns the pairs' tally and the finish's.
+struct StepTally {
+  ContactTally pairs;
+  GatherTally finish;
+  double cross_seconds = 0.0;   ///< Wall seconds of the first pass (the cross pairs).
+  double pair_seconds = 0.0;    ///< Thread seconds in the second pass's pair work ...
+  double finish_seconds = 0.0;  ///< ... and in its finish (to split the stage's wall time).
+};
+/// What the production path keeps between steps: the layout (valid until the next neighbour
+/// build or a change of the piece count) and the per-leaf tallies.
+struct PieceScratch {
+  PieceLayout layout;
+  std::vector<GatherTally> leaf_tally;
+  std::size_t pieces = 0;  ///< The piece count the layout was built for (0: none yet).
+  bool valid = false;
+};
+
+StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
+                       bool sparse, const PieceLayout& layout, PairForces& pf,
+                       std::vector<GatherTally>& leaf_tally);
 
 }  // namespace mgcd::dem::detail

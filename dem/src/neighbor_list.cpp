@@ -159,47 +159,63 @@ void NeighborList::rebuild_incidence(const NeighborState& state, std::size_t n) 
   build_incidence(state.pairs, n);
 }
 
+void NeighborList::set_j_incidence(bool on) { j_incidence_ = on; }
+
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
-  // Particle k's pairs where it is i are a contiguous run of the sorted list (run heads mark
-  // their particle); those where it is j come from a counting sort of the pair indices by j:
-  // each piece of the list counts its j's into its own row of n counters, one backward sweep
-  // over the particles turns the rows into cursors (and fills the starts of particles without
-  // an i-pair), and each piece scatters its pair indices. The stable order by (j, pair index)
-  // is unique, so neither the pieces nor the thread count change the result.
+  build_i_starts(pairs, n);
+  if (j_incidence_) {
+    build_j_incidence(pairs, n);
+  } else {
+    incidence_.j_start.clear();
+    incidence_.j_pairs.clear();
+  }
+}
+
+void NeighborList::build_i_starts(const PairList& pairs, std::size_t n) {
+  // Particle k's i-pairs are the run of the sorted list from the first pair with i >= k: the
+  // head of each run writes the starts of its particle and of every particle without pairs
+  // just before it, so each start is written once, by one piece.
+  const std::size_t np = pairs.size();
+  std::vector<std::uint32_t>& start_i = incidence_.i_start;
+  start_i.resize(n + 1);
+  par::parallel_for(0, np, kPairBlock, [&](std::size_t b, std::size_t e) {
+    const Pair* __restrict pr = pairs.data();
+    std::uint32_t* __restrict start = start_i.data();
+    for (std::size_t q = b; q < e; ++q) {
+      const std::size_t lo = q == 0 ? 0 : std::size_t{pr[q - 1].i} + 1;
+      for (std::size_t k = lo; k <= pr[q].i; ++k) start[k] = static_cast<std::uint32_t>(q);
+    }
+  });
+  const std::size_t after = np == 0 ? 0 : std::size_t{pairs[np - 1].i} + 1;
+  std::fill(start_i.begin() + static_cast<std::ptrdiff_t>(after), start_i.end(),
+            static_cast<std::uint32_t>(np));
+}
+
+void NeighborList::build_j_incidence(const PairList& pairs, std::size_t n) {
+  // Particle k's pairs where it is j come from a counting sort of the pair indices by j: each
+  // piece of the list counts its j's into its own row of n counters, one backward sweep over
+  // the particles turns the rows into cursors, and each piece scatters its pair indices. The
+  // stable order by (j, pair index) is unique, so neither the pieces nor the thread count
+  // change the result. (Only the reference gather, ForceStage::kGather, reads it.)
   const std::size_t np = pairs.size();
   std::vector<std::uint32_t>& by_j = incidence_.j_pairs;
-  std::vector<std::uint32_t>& start_i = incidence_.i_start;
   std::vector<std::uint32_t>& start_j = incidence_.j_start;
   const std::size_t pieces = std::clamp<std::size_t>(np / kIncidencePiece, 1, kIncidencePieces);
   const std::size_t rows = n + 1;
   by_j.resize(np);
-  start_i.resize(n + 1);
   start_j.resize(n + 1);
   j_cursor_.resize(pieces * rows);
-  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   auto piece_begin = [&](std::size_t b) { return np * b / pieces; };
   par::parallel_for(0, pieces, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       std::uint32_t* __restrict count = j_cursor_.data() + b * rows;
       std::fill(count, count + rows, 0u);
-      // This piece's slice of start_i: the particles after the previous piece's last i up to
-      // its own last i (the heads it can write), kNone first. Slices tile [0, n).
-      const std::size_t q0 = piece_begin(b), q1 = piece_begin(b + 1);
-      const std::size_t k0 = b == 0 ? 0 : std::size_t{pairs[q0 - 1].i} + 1;
-      const std::size_t k1 = b + 1 == pieces ? n : std::size_t{pairs[q1 - 1].i} + 1;
-      std::fill(start_i.data() + k0, start_i.data() + k1, kNone);
-      for (std::size_t q = q0; q < q1; ++q) {
-        const Pair& pr = pairs[q];
-        ++count[pr.j];
-        if (q == 0 || pairs[q - 1].i != pr.i) start_i[pr.i] = static_cast<std::uint32_t>(q);
-      }
+      for (std::size_t q = piece_begin(b), q1 = piece_begin(b + 1); q < q1; ++q) ++count[pairs[q].j];
     }
   });
-  start_i[n] = start_j[n] = static_cast<std::uint32_t>(np);
-  std::uint32_t next_i = static_cast<std::uint32_t>(np), cursor = next_i;
+  start_j[n] = static_cast<std::uint32_t>(np);
+  std::uint32_t cursor = static_cast<std::uint32_t>(np);
   for (std::size_t k = n; k-- > 0;) {
-    if (start_i[k] == kNone) start_i[k] = next_i;
-    next_i = start_i[k];
     for (std::size_t b = pieces; b-- > 0;) {
       std::uint32_t& c = j_cursor_[b * rows + k];
       cursor -= c;

@@ -1,7 +1,7 @@
-// The forces stage: every listed pair's force, two contacts at a time (lanes.hpp). Bitwise the
+// The pair kernel: each listed pair's force, two contacts at a time (lanes.hpp). Bitwise the
 // same as chaining contact_model.hpp's law:: steps per pair (each lane runs the same IEEE
-// operations in the same order), so the state does not depend on which lane or block a pair
-// falls in, nor on the thread count.
+// operations in the same order), so the state does not depend on which lane, block or piece a
+// pair falls in, nor on the thread count.
 #include <algorithm>
 #include <cstring>
 
@@ -11,78 +11,111 @@
 
 namespace mgcd::dem::detail {
 
+PairInputs PairInputs::of(const ParticleStore& p, const PackingBox& box, NeighborState& nb,
+                          PairForces& pf) noexcept {
+  return PairInputs{raw(p.position),   raw(p.velocity),       raw(p.omega),
+                    p.radius.data(),   p.target_radius.data(), pf.eta.data(),
+                    pf.r_min.data(),   nb.pairs.data(),        raw(nb.history),
+                    raw(pf.force),     raw(pf.n_cross_ft),     raw(pf.sum_force),
+                    raw(pf.sum_ncf),   pf.touched.data(),      box.lx,
+                    box.ly};
+}
+
 namespace {
 
-constexpr std::size_t kPairGrain = 4096;  // pairs per parallel piece (fixed: deterministic tally)
+constexpr std::size_t kPairGrain = 4096;  // pairs per parallel piece of the reference pass
 constexpr std::size_t kBlock = 128;       // pairs per block of the two passes
 
-/// One block of listed pairs, by slot s = q - (block start): branch vector, squared distance and
-/// radius sum; then the slots of the pairs that touch (one spare: an odd count is padded with a
-/// copy of the last).
+/// One block of pairs, by slot s (the pair's place in the block): branch vector, squared
+/// distance and radius sum; then the slots of the pairs that touch (one spare: an odd count is
+/// padded with a copy of the last).
 struct Block {
   alignas(16) double dx[kBlock], dy[kBlock], dz[kBlock], d2[kBlock], sum[kBlock];
   std::uint32_t touching[kBlock + 1];
 };
 
-struct Inputs {
-  const double* __restrict x;
-  const double* __restrict v;
-  const double* __restrict w;
-  const double* __restrict rad;
-  const double* __restrict target;
-  const double* __restrict eta;
-  const double* __restrict rmin;
-  const Pair* __restrict pairs;
-  double* __restrict hist;
-  double* __restrict force;
-  double* __restrict ncf;
-  double* __restrict acc_f;          ///< Scatter mode: per-particle force sums (else null).
-  double* __restrict acc_t;          ///< Scatter mode: per-particle n x F_t sums (else null).
-  std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
-  double lx, ly;
+/// Slot s of a block starting at pair `base` is pair base + s (a run of the list) ...
+struct Run {
+  std::size_t base;
+  [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept { return base + s; }
+};
+/// ... or pair list[base + s] (the cross pairs).
+struct Listed {
+  const std::uint32_t* list;
+  std::size_t base;
+  [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept {
+    return list[base + s];
+  }
 };
 
-/// Pass 1 over pairs [b0, b1): the touching test (law::normal's). Pairs apart lose their history
-/// (the contact has opened) and their touched flag; the flags are kept up to date in every mode
-/// (PairForces::touched). Returns the number of touching pairs.
-///
-/// Where few pairs touch (a gas): one pair at a time with a branch on the touching test, which is
-/// then predictable; a pair apart only costs a store when it touched before (a pair whose flag
-/// is 0 has a zero history already), and its force is left as it was: the gather checks the
-/// flags after this pass (kScatter: the forces go straight into the particles' sums).
-std::size_t select_touching_sparse(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
-  const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
+/// The touching test of pair q into slot s (law::normal's); false when apart. Pairs apart lose
+/// their history (the contact has opened) and their touched flag; a pair whose flag is 0 has a
+/// zero history already, so a pair apart only costs a store when it touched before. Its force
+/// is left as it was (the sums only read the pairs whose flag is set).
+[[gnu::always_inline]] inline bool test_one(const PairInputs& in, std::size_t q, std::size_t s,
+                                            Block& t) noexcept {
+  const Pair pr = in.pairs[q];
+  V3 d = load(in.x, pr.i) - load(in.x, pr.j);
+  d.x -= static_cast<double>(pr.shift[0]) * in.lx;  // shift 0 subtracts +0.0: no change
+  d.y -= static_cast<double>(pr.shift[1]) * in.ly;
+  const double d2 = dot(d, d), sum = in.rad[pr.i] + in.rad[pr.j];
+  if (d2 < sum * sum) {
+    t.dx[s] = d.x;
+    t.dy[s] = d.y;
+    t.dz[s] = d.z;
+    t.d2[s] = d2;
+    t.sum[s] = sum;
+    in.touched[q] = 1;
+    return true;
+  }
+  if (in.touched[q]) {  // the contact has opened
+    store(in.hist, q, V3{0.0, 0.0, 0.0});
+    in.touched[q] = 0;
+  }
+  return false;
+}
+
+/// Pass 1 where few pairs touch (a gas), pairs [b0, b1): one pair at a time, a branch on the
+/// touching test (predictable then). kCross: the pairs with j >= end_j are skipped whole.
+template <bool kCross>
+std::size_t select_sparse(const PairInputs& inputs, std::size_t b0, std::size_t b1,
+                          std::uint32_t end_j, Block& t) {
+  const PairInputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0;
   for (std::size_t q = b0; q < b1; ++q) {
-    const Pair pr = in.pairs[q];
-    V3 d = load(in.x, pr.i) - load(in.x, pr.j);
-    d.x -= static_cast<double>(pr.shift[0]) * in.lx;  // shift 0 subtracts +0.0: no change
-    d.y -= static_cast<double>(pr.shift[1]) * in.ly;
-    const double d2 = dot(d, d), sum = in.rad[pr.i] + in.rad[pr.j];
-    if (d2 < sum * sum) {
-      const std::size_t s = q - b0;
-      t.dx[s] = d.x;
-      t.dy[s] = d.y;
-      t.dz[s] = d.z;
-      t.d2[s] = d2;
-      t.sum[s] = sum;
-      t.touching[nt++] = static_cast<std::uint32_t>(s);
-      in.touched[q] = 1;
-    } else if (in.touched[q]) {  // the contact has opened
-      store(in.hist, q, V3{0.0, 0.0, 0.0});
-      in.touched[q] = 0;
-    }
+    if constexpr (kCross)
+      if (in.pairs[q].j >= end_j) continue;
+    if (test_one(in, q, q - b0, t)) t.touching[nt++] = static_cast<std::uint32_t>(q - b0);
   }
   if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
   return nt;
 }
 
-/// Where many touch (a bed): two at a time, branch free (about every other listed pair touches:
-/// a branch on it would be mispredicted that often); outside scatter mode every pair's force is
-/// zeroed (pass 2 writes those that touch), so the gather reads every pair without a branch.
-template <bool kScatter>
-std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1, Block& t) {
-  const Inputs in = inputs;  // a local copy: the stores below cannot alias its pointers
+/// Pass 1 over the listed pairs list[b0 .. b1) (slot s: list[b0 + s]).
+std::size_t select_listed(const PairInputs& inputs, const std::uint32_t* list, std::size_t b0,
+                          std::size_t b1, Block& t) {
+  const PairInputs in = inputs;
+  std::size_t nt = 0;
+  for (std::size_t s = 0; s < b1 - b0; ++s)
+    if (test_one(in, list[b0 + s], s, t)) t.touching[nt++] = static_cast<std::uint32_t>(s);
+  if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
+  return nt;
+}
+
+/// A lane mask from two conditions.
+[[gnu::always_inline]] inline M2 mask2(bool a, bool b) noexcept {
+  return M2{-static_cast<std::int64_t>(a), -static_cast<std::int64_t>(b)};
+}
+
+/// Pass 1 where many touch (a bed), pairs [b0, b1): two at a time, branch free (about every
+/// other listed pair touches: a branch on it would be mispredicted that often). kStored (the
+/// reference pass): every pair's force is zeroed (pass 2 writes those that touch), so the
+/// gather reads every pair without a branch. kCross: the pairs with j >= end_j (cross pairs,
+/// done before) keep their history and flag and are not selected.
+template <bool kStored, bool kCross>
+std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b1,
+                         std::uint32_t end_j, Block& t) {
+  const PairInputs in = inputs;  // a local copy: the stores below cannot alias its pointers
   std::size_t nt = 0, s = 0;
   const std::size_t n = b1 - b0;
   for (; s + 2 <= n; s += 2) {
@@ -99,7 +132,22 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     }
     const D2 d2 = dot(d, d);
     const D2 sum = D2{in.rad[p0.i], in.rad[p1.i]} + D2{in.rad[p0.j], in.rad[p1.j]};
-    const M2 touch = d2 < sum * sum;
+    M2 touch = d2 < sum * sum;
+    M2 keep_h = touch;
+    std::uint8_t flag0, flag1;
+    if constexpr (kCross) {
+      const bool c0 = p0.j >= end_j, c1 = p1.j >= end_j;
+      const M2 cross = mask2(c0, c1);
+      keep_h = touch | cross;
+      touch = touch & ~cross;
+      const unsigned tb = bits(touch);
+      flag0 = c0 ? in.touched[q] : static_cast<std::uint8_t>(tb & 1u);
+      flag1 = c1 ? in.touched[q + 1] : static_cast<std::uint8_t>(tb >> 1);
+    } else {
+      const unsigned tb = bits(touch);
+      flag0 = static_cast<std::uint8_t>(tb & 1u);
+      flag1 = static_cast<std::uint8_t>(tb >> 1);
+    }
     const unsigned tb = bits(touch);
     store2(t.dx + s, d.x);
     store2(t.dy + s, d.y);
@@ -112,12 +160,12 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
     nt += tb >> 1;
     // The two pairs' histories are 6 packed doubles: (x0 y0) (z0 x1) (y1 z1).
     double* h = in.hist + 3 * q;
-    store2(h, keep(load2(h), __builtin_shufflevector(touch, touch, 0, 0)));
-    store2(h + 2, keep(load2(h + 2), touch));
-    store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(touch, touch, 1, 1)));
-    in.touched[q] = static_cast<std::uint8_t>(tb & 1u);
-    in.touched[q + 1] = static_cast<std::uint8_t>(tb >> 1);
-    if constexpr (!kScatter) {
+    store2(h, keep(load2(h), __builtin_shufflevector(keep_h, keep_h, 0, 0)));
+    store2(h + 2, keep(load2(h + 2), keep_h));
+    store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(keep_h, keep_h, 1, 1)));
+    in.touched[q] = flag0;
+    in.touched[q + 1] = flag1;
+    if constexpr (kStored) {
       double* f = in.force + 3 * q;
       double* c = in.ncf + 3 * q;
       for (int k = 0; k < 6; k += 2) {
@@ -126,39 +174,27 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
       }
     }
   }
-  if (s < n) {  // an odd block (the end of the list): its last pair alone
+  if (s < n) {  // an odd block (the end of a run): its last pair alone
     const std::size_t q = b0 + s;
-    const Pair pr = in.pairs[q];
-    V3 d = load(in.x, pr.i) - load(in.x, pr.j);
-    d.x -= static_cast<double>(pr.shift[0]) * in.lx;
-    d.y -= static_cast<double>(pr.shift[1]) * in.ly;
-    const double d2 = dot(d, d), sum = in.rad[pr.i] + in.rad[pr.j];
-    const bool touch = d2 < sum * sum;
-    t.dx[s] = d.x;
-    t.dy[s] = d.y;
-    t.dz[s] = d.z;
-    t.d2[s] = d2;
-    t.sum[s] = sum;
-    t.touching[nt] = static_cast<std::uint32_t>(s);
-    nt += touch ? 1 : 0;
-    const V3 zero{0.0, 0.0, 0.0};
-    if (!touch) store(in.hist, q, zero);
-    in.touched[q] = touch ? 1 : 0;
-    if constexpr (!kScatter) {
-      store(in.force, q, zero);
-      store(in.ncf, q, zero);
+    if (kCross && in.pairs[q].j >= end_j) {
+      // a cross pair: done before
+    } else if (test_one(in, q, s, t)) {
+      t.touching[nt++] = static_cast<std::uint32_t>(s);
+    } else if constexpr (kStored) {
+      store(in.force, q, V3{0.0, 0.0, 0.0});
+      store(in.ncf, q, V3{0.0, 0.0, 0.0});
     }
   }
   if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
   return nt;
 }
 
-/// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
-/// output for touching pairs s and s + 1 of the block, then the tally (in pair order).
-/// Scatter mode: pair (i, j)'s lane `l` force f and n x F_t c added to the particles' sums,
-/// j's first (F_j -= f, then F_i += f): the gather's per-particle order (see run_pairs).
-[[gnu::always_inline]] inline void add_to_sums(const Inputs& in, std::uint32_t i, std::uint32_t j,
-                                               const W3& f, const W3& c, int l) noexcept {
+/// The scatter: pair (i, j)'s lane `l` force f and n x F_t c added to the particles' sums, j's
+/// first (F_j -= f, then F_i += f): each particle gets its pairs in increasing partner order
+/// when the pairs of a piece come in pair order (pieces.hpp).
+[[gnu::always_inline]] inline void add_to_sums(const PairInputs& in, std::uint32_t i,
+                                               std::uint32_t j, const W3& f, const W3& c,
+                                               int l) noexcept {
   double* fi = in.acc_f + 3 * std::size_t{i};
   double* fj = in.acc_f + 3 * std::size_t{j};
   double* ti = in.acc_t + 3 * std::size_t{i};
@@ -179,9 +215,12 @@ std::size_t select_touching(const Inputs& inputs, std::size_t b0, std::size_t b1
   ti[2] += cz;
 }
 
-template <bool kDashpot, bool kFriction, bool kScatter>
+/// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
+/// output for the touching pairs s and s + 1 of the block (pairs idx(slot)), then the tally.
+/// kScatter: the forces go into the sums (and force[]); else into force[] and n_cross_ft[].
+template <bool kDashpot, bool kFriction, bool kScatter, class Index>
 [[gnu::always_inline]] inline void respond2(const ContactLaw& c, double mu, double grow_rate,
-                                            const Inputs& in, const Block& t, std::size_t b0,
+                                            const PairInputs& in, const Block& t, Index idx,
                                             std::size_t s, bool second, ContactTally& acc) {
   // (Called with a local copy of the inputs: its stores cannot alias the pointers.)
   const std::uint32_t s0 = t.touching[s], s1 = t.touching[s + 1];
@@ -193,8 +232,8 @@ template <bool kDashpot, bool kFriction, bool kScatter>
              select(has_normal, inv * D2{t.dz[s0], t.dz[s1]}, splat(1.0))};
   const D2 overlap = D2{t.sum[s0], t.sum[s1]} - dist;
 
-  const std::uint32_t q0 = static_cast<std::uint32_t>(b0 + s0);
-  const std::uint32_t q1 = static_cast<std::uint32_t>(b0 + s1);
+  const std::uint32_t q0 = static_cast<std::uint32_t>(idx(s0));
+  const std::uint32_t q1 = static_cast<std::uint32_t>(idx(s1));
   const std::uint32_t i0 = in.pairs[q0].i, i1 = in.pairs[q1].i;
   const std::uint32_t j0 = in.pairs[q0].j, j1 = in.pairs[q1].j;
   const D2 ri{in.rad[i0], in.rad[i1]}, rj{in.rad[j0], in.rad[j1]};
@@ -248,77 +287,93 @@ template <bool kDashpot, bool kFriction, bool kScatter>
   }
   scatter3(in.hist, q0, q1, h);
 
-  const D2 energy = splat(0.5 * c.k_n) * overlap * overlap + splat(0.5 * c.k_s) * dot(h, h);
-  acc.add(overlap[0], in.rmin[q0], energy[0], i0);
-  if (second) acc.add(overlap[1], in.rmin[q1], energy[1], i1);
+  acc.add(overlap[0], in.rmin[q0], i0);
+  if (second) acc.add(overlap[1], in.rmin[q1], i1);
 }
 
-/// Scatter mode runs the pieces in order on one thread: the pairs are sorted by (i, j) with
-/// i < j, so particle k receives the pairs where it is j (all with i < k) before those where it
-/// is i, each in pair order -- the order in which the gather sums them through the incidence.
-/// The pairs apart add nothing there, where the gather adds their +0.0: a sum that starts at
-/// +0.0 never becomes -0.0 under additions, and x + 0.0 = x for every other x, so the sums are
-/// bitwise the gather's.
-template <bool kDashpot, bool kFriction, bool kScatter>
-ContactTally run_pairs(const ContactLaw& c, double mu, double grow_rate, const Inputs& inputs,
-                       std::size_t np, bool sparse) {
-  auto body = [&](std::size_t b, std::size_t e, ContactTally acc) {
-    Block t;
-    const Inputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
-    for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
-      const std::size_t b1 = std::min(e, b0 + kBlock);
-      const std::size_t nt =
-          sparse ? select_touching_sparse(in, b0, b1, t) : select_touching<kScatter>(in, b0, b1, t);
-      for (std::size_t s = 0; s < nt; s += 2)
-        respond2<kDashpot, kFriction, kScatter>(c, mu, grow_rate, in, t, b0, s, s + 1 < nt, acc);
-    }
-    return acc;
-  };
-  if constexpr (kScatter)
-    return par::reduce_in_order(std::size_t{0}, np, kPairGrain, ContactTally{}, body,
-                                ContactTally::join);
-  else
-    return par::reduce(std::size_t{0}, np, kPairGrain, ContactTally{}, body, ContactTally::join);
-}
-
-template <bool kScatter>
-ContactTally run_law(const ContactLaw& c, double mu, double grow_rate, const Inputs& in,
-                     std::size_t np, bool sparse) {
+/// Calls f.template operator()<kDashpot, kFriction>() for the law at hand.
+template <class F>
+decltype(auto) with_law(const ContactLaw& c, double mu, F&& f) {
   const bool dashpot = c.damping == DampingModel::kLinearDashpot;
   const bool friction = mu != 0.0;  // law::spring: mu = 0 zeroes the tangential spring
   if (dashpot)
-    return friction ? run_pairs<true, true, kScatter>(c, mu, grow_rate, in, np, sparse)
-                    : run_pairs<true, false, kScatter>(c, mu, grow_rate, in, np, sparse);
-  return friction ? run_pairs<false, true, kScatter>(c, mu, grow_rate, in, np, sparse)
-                  : run_pairs<false, false, kScatter>(c, mu, grow_rate, in, np, sparse);
+    return friction ? f.template operator()<true, true>() : f.template operator()<true, false>();
+  return friction ? f.template operator()<false, true>() : f.template operator()<false, false>();
+}
+
+template <bool kDashpot, bool kFriction, bool kCross>
+ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
+                       std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse) {
+  Block t;
+  const PairInputs in = inputs;  // a local copy: the kernel's stores cannot alias its pointers
+  ContactTally acc;
+  for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
+    const std::size_t b1 = std::min(e, b0 + kBlock);
+    const std::size_t nt = sparse ? select_sparse<kCross>(in, b0, b1, end_j, t)
+                                  : select_dense<false, kCross>(in, b0, b1, end_j, t);
+    for (std::size_t s = 0; s < nt; s += 2)
+      respond2<kDashpot, kFriction, true>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt, acc);
+  }
+  return acc;
+}
+
+template <bool kDashpot, bool kFriction>
+ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
+                        const PairInputs& inputs, const std::uint32_t* list, std::size_t count) {
+  Block t;
+  const PairInputs in = inputs;
+  ContactTally acc;
+  for (std::size_t b0 = 0; b0 < count; b0 += kBlock) {
+    const std::size_t b1 = std::min(count, b0 + kBlock);
+    const std::size_t nt = select_listed(in, list, b0, b1, t);
+    for (std::size_t s = 0; s < nt; s += 2)
+      respond2<kDashpot, kFriction, false>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
+                                           s + 1 < nt, acc);
+  }
+  return acc;
 }
 
 }  // namespace
 
+ContactTally pairs_owned(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
+                         std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse) {
+  // A piece that ends at the last particle has no cross pairs: the plain loop.
+  const bool cross = end_j != kNoCross;
+  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
+    return cross ? run_owned<kDashpot, kFriction, true>(c, mu, grow_rate, in, b, e, end_j, sparse)
+                 : run_owned<kDashpot, kFriction, false>(c, mu, grow_rate, in, b, e, end_j, sparse);
+  });
+}
+
+ContactTally pairs_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
+                          const std::uint32_t* list, std::size_t count) {
+  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
+    return run_listed<kDashpot, kFriction>(c, mu, grow_rate, in, list, count);
+  });
+}
+
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
-                                 bool sparse, bool scatter, PairForces& out) {
-  const Inputs in{raw(p.position),
-                  raw(p.velocity),
-                  raw(p.omega),
-                  p.radius.data(),
-                  p.target_radius.data(),
-                  out.eta.data(),
-                  out.r_min.data(),
-                  nb.pairs.data(),
-                  raw(nb.history),
-                  raw(out.force),
-                  raw(out.n_cross_ft),
-                  scatter ? raw(out.sum_force) : nullptr,
-                  scatter ? raw(out.sum_ncf) : nullptr,
-                  out.touched.data(),
-                  box.lx,
-                  box.ly};
-  out.scattered = scatter;
-  out.check_touched = !scatter && sparse;
-  const std::size_t np = nb.pairs.size();
-  return scatter ? run_law<true>(c, mu, grow_rate, in, np, sparse)
-                 : run_law<false>(c, mu, grow_rate, in, np, sparse);
+                                 bool sparse, PairForces& out) {
+  const PairInputs in = PairInputs::of(p, box, nb, out);
+  out.check_touched = sparse;
+  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
+    auto body = [&](std::size_t b, std::size_t e, ContactTally acc) {
+      Block t;
+      const PairInputs local = in;
+      for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
+        const std::size_t b1 = std::min(e, b0 + kBlock);
+        const std::size_t nt = sparse ? select_sparse<false>(local, b0, b1, 0, t)
+                                      : select_dense<true, false>(local, b0, b1, 0, t);
+        for (std::size_t s = 0; s < nt; s += 2)
+          respond2<kDashpot, kFriction, false>(c, mu, grow_rate, local, t, Run{b0}, s,
+                                               s + 1 < nt, acc);
+      }
+      return acc;
+    };
+    return par::reduce(std::size_t{0}, nb.pairs.size(), kPairGrain, ContactTally{}, body,
+                       ContactTally::join);
+  });
 }
 
 }  // namespace mgcd::dem::detail

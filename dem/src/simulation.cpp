@@ -69,9 +69,11 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
       neighbors_(options.detector, options.binning),
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
-      reorder_(std::make_unique<detail::ReorderScratch>()) {
+      reorder_(std::make_unique<detail::ReorderScratch>()),
+      pieces_(std::make_unique<detail::PieceScratch>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
+  neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
   law_ = ContactLaw::from(params_);
   state_.box = initial.box;
   ParticleStore& p = state_.particles;
@@ -103,9 +105,11 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
       neighbors_(options.detector, options.binning),
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
-      reorder_(std::make_unique<detail::ReorderScratch>()) {
+      reorder_(std::make_unique<detail::ReorderScratch>()),
+      pieces_(std::make_unique<detail::PieceScratch>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = check_state(state_, params.skin); !e.empty()) throw std::invalid_argument(e);
+  neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
   neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
@@ -130,6 +134,7 @@ std::string Simulation::build_list() {
                                      options_.margins);
   if (!e.empty()) return e;
   detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  pieces_->valid = false;
   // The wall's per-particle data is indexed by slot: it only needs redoing when slots moved.
   if (renumber) wall_->prepare(state_.wall_history);
   return {};
@@ -137,8 +142,35 @@ std::string Simulation::build_list() {
 
 void Simulation::prepare_derived() {
   detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  pieces_->valid = false;
   wall_->prepare(state_.wall_history);
 }
+
+namespace {
+
+// Particles per thread below which a step is too small to split: one piece on the calling
+// thread then (fork and join would cost more than the work).
+constexpr std::size_t kMinParticlesPerPiece = 1000;
+
+std::size_t auto_pieces(std::size_t n) {
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, par::max_threads()));
+  return std::max<std::size_t>(1, std::min(threads, n / kMinParticlesPerPiece));
+}
+
+}  // namespace
+
+void Simulation::prepare_pieces() {
+  detail::PieceScratch& ps = *pieces_;
+  const std::size_t n = state_.particles.size();
+  const std::size_t want = options_.pieces > 0 ? options_.pieces : auto_pieces(n);
+  if (ps.valid && ps.pieces == want) return;
+  if (ps.layout.leaf.empty() || ps.layout.n != n) detail::make_leaves(n, ps.layout);
+  detail::build_pieces(want, state_.neighbors.pairs, neighbors_.incidence().i_start, ps.layout);
+  ps.pieces = want;
+  ps.valid = true;
+}
+
+std::size_t Simulation::force_pieces() const noexcept { return pieces_->layout.pieces(); }
 
 detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // While growing: radii ramp at dR/dt = R_target / (growing_steps dt), gravity is off.
@@ -147,27 +179,40 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // Fewer than a quarter of the listed pairs touched in the last step: the sparse touching test
   // (bitwise the same result, only faster there).
   const bool sparse = 4 * last_.contacts < state_.neighbors.pairs.size();
-  // On one thread the forces go straight into the particles' sums (bitwise the gather's).
-  const bool scatter = par::max_threads() == 1;
+  const detail::FinishArgs fa{law_,        params_.mu_wall,       grow_rate,
+                              growing ? 0.0 : params_.gravity,    kick,
+                              params_.dt,  params_.max_speed,     state_.particles,
+                              state_.wall_history,                *wall_};
   Clock::time_point t = Clock::now();
-  const detail::ContactTally pairs =
-      detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles, state_.box,
-                                  state_.neighbors, sparse, scatter, *pair_forces_);
-  seconds_.forces += seconds_since(t);
-  const detail::GatherTally g =
-      detail::gather_and_kick(law_, params_.mu_wall, grow_rate, growing ? 0.0 : params_.gravity,
-                              kick, params_.dt, params_.max_speed, neighbors_.incidence(),
-                              *pair_forces_, state_.particles, state_.wall_history, *wall_);
-  seconds_.gather += seconds_since(t);
+  detail::ContactTally pairs;
+  detail::GatherTally g;
+  if (options_.force_stage == ForceStage::kGather) {
+    pairs = detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles,
+                                        state_.box, state_.neighbors, sparse, *pair_forces_);
+    seconds_.forces += seconds_since(t);
+    g = detail::gather_and_kick(fa, neighbors_.incidence(), *pair_forces_);
+    seconds_.gather += seconds_since(t);
+  } else {
+    prepare_pieces();
+    const detail::StepTally st =
+        detail::piece_forces(fa, params_.mu_pp, state_.box, state_.neighbors, sparse,
+                             pieces_->layout, *pair_forces_, pieces_->leaf_tally);
+    // One fused pass: its wall time is split in the proportion of its thread seconds.
+    const double wall = seconds_since(t), rest = std::max(0.0, wall - st.cross_seconds);
+    const double busy = st.pair_seconds + st.finish_seconds;
+    const double pair_share = busy > 0.0 ? st.pair_seconds / busy : 0.5;
+    seconds_.forces += st.cross_seconds + rest * pair_share;
+    seconds_.gather += rest * (1.0 - pair_share);
+    pairs = st.pairs;
+    g = st.finish;
+  }
   pair_forces_valid_ = true;
   const detail::ContactTally all = detail::ContactTally::join(pairs, g.wall);
   last_.contacts = pairs.contacts;
   last_.wall_contacts = g.wall.contacts;
   last_.listed_pairs = state_.neighbors.pairs.size();
   last_.max_overlap = all.max_overlap;
-  last_.mean_overlap = all.contacts > 0 ? all.sum_overlap / static_cast<double>(all.contacts) : 0.0;
   last_.max_overlap_ratio = all.max_overlap_ratio;
-  last_.elastic_energy = all.elastic_energy;
   if (all.max_overlap_ratio > params_.max_overlap_ratio) {
     std::ostringstream s;
     s.precision(6);
@@ -316,6 +361,38 @@ std::vector<ContactRecord> Simulation::contacts() const {
     out.push_back(c);
   }
   return out;
+}
+
+double Simulation::elastic_energy() const {
+  const ParticleStore& p = state_.particles;
+  const NeighborState& nb = state_.neighbors;
+  const double kn = 0.5 * law_.k_n, ks = 0.5 * law_.k_s;
+  const auto plus = [](double a, double b) { return a + b; };
+  const double pairs = par::reduce(
+      std::size_t{0}, nb.pairs.size(), 4096, 0.0,
+      [&](std::size_t b, std::size_t e, double acc) {
+        for (std::size_t q = b; q < e; ++q) {
+          const Pair& pr = nb.pairs[q];
+          const double sum = p.radius[pr.i] + p.radius[pr.j];
+          const double d2 = branch(p, state_.box, pr).squaredNorm();
+          if (!(d2 < sum * sum)) continue;
+          const double xi = sum - std::sqrt(d2);
+          acc += kn * xi * xi + ks * nb.history[q].squaredNorm();
+        }
+        return acc;
+      },
+      plus);
+  const double wall = par::reduce(
+      std::size_t{0}, p.size(), 4096, 0.0,
+      [&](std::size_t b, std::size_t e, double acc) {
+        for (std::size_t k = b; k < e; ++k) {
+          const double xi = p.radius[k] - p.position[k].z();
+          if (xi > 0.0) acc += kn * xi * xi + ks * state_.wall_history[k].squaredNorm();
+        }
+        return acc;
+      },
+      plus);
+  return pairs + wall;
 }
 
 std::vector<std::uint32_t> Simulation::coordination() const {

@@ -3,6 +3,7 @@
 # its own executable with the extra label "slow".
 add_executable(mgcd_dem_tests
   test_collisions.cpp
+  test_force_pieces.cpp
   test_measures.cpp
   test_neighbors_determinism.cpp
   test_periodic_and_energy.cpp

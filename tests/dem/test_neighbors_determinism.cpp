@@ -196,12 +196,12 @@ TEST(NeighborList, RenumberingKeepsThePhysics) {
   EXPECT_GT(moved, sa.size() / 2) << "the renumbering should have moved most slots";
 }
 
-// One thread runs the scatter mode (forces added straight into the particles' sums), more run
-// the gather through the incidence: the same state bitwise, and the same contact forces.
-TEST(Determinism, BitwiseForOneTwoFourThreads) {
+// The same state bitwise, and the same contact forces, for any thread count (the forces stage
+// picks its pieces from the thread count; test_force_pieces.cpp forces the cuts).
+TEST(Determinism, BitwiseForOneTwoFourEightThreads) {
   std::vector<std::uint64_t> hashes;
   std::vector<std::vector<ContactRecord>> contacts;
-  for (int threads : {1, 2, 4}) {
+  for (int threads : {1, 2, 4, 8}) {
     par::ThreadLimit limit(threads);
     Simulation sim(mixed_params(), mixed_state());
     testing::expect_ok(sim.run(9000));
@@ -211,6 +211,7 @@ TEST(Determinism, BitwiseForOneTwoFourThreads) {
   }
   EXPECT_EQ(hashes[0], hashes[1]);
   EXPECT_EQ(hashes[0], hashes[2]);
+  EXPECT_EQ(hashes[0], hashes[3]);
   ASSERT_GT(contacts[0].size(), 50u);
   for (std::size_t t = 1; t < contacts.size(); ++t) {
     ASSERT_EQ(contacts[t].size(), contacts[0].size());

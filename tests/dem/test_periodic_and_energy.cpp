@@ -89,7 +89,7 @@ TEST(Energy, ElasticGasConservesEnergy) {
   auto total = [&] {
     const Energies e = energies(sim.particles(), p.gravity);
     // The spring energy of the last force evaluation, at the current positions.
-    return e.kinetic() + e.potential + sim.last_step().elastic_energy;
+    return e.kinetic() + e.potential + sim.elastic_energy();
   };
   testing::expect_ok(sim.step());
   const double e0 = total();

@@ -120,6 +120,29 @@ template <class T, class Body, class Join>
   return detail::reduce_tree<T>(begin, end, grain, leaf, join);
 }
 
+/// The boundaries of the pieces parallel_for() and reduce() make of [begin, end) with `grain`,
+/// left to right: begin, ..., end (one entry when the range is empty).
+inline void piece_bounds(std::size_t begin, std::size_t end, std::size_t grain,
+                         std::vector<std::size_t>& out) {
+  out.assign(1, begin);
+  if (end <= begin) return;
+  if (grain == 0) grain = 1;
+  auto push = [&](std::size_t, std::size_t e) { out.push_back(e); };
+  detail::for_each_piece(begin, end, grain, push);
+}
+
+/// Joins values made per piece of reduce(begin, end, grain, ...) (leaves[k]: piece k, left to
+/// right) in reduce()'s tree: the same result bitwise as if reduce() had made them.
+template <class T, class Join>
+[[nodiscard]] T join_pieces(std::size_t begin, std::size_t end, std::size_t grain,
+                            std::vector<T>& leaves, T identity, Join&& join) {
+  if (end <= begin) return identity;
+  if (grain == 0) grain = 1;
+  std::size_t next = 0;
+  auto leaf = [&](std::size_t, std::size_t) { return std::move(leaves[next++]); };
+  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
+}
+
 /// Runs the callables, possibly at the same time, and returns when all are done.
 template <class... F>
 void invoke(F&&... fs) {

@@ -64,11 +64,12 @@ struct NeighborState {
 /// Each particle's pairs, in the fixed order in which its pair forces are summed: first the
 /// pairs where it is j, then those where it is i, each in increasing pair order. Pairs are
 /// sorted by i, so particle k's i-pairs are the run q in [i_start[k], i_start[k + 1]); its
-/// j-pairs are j_pairs[j_start[k] .. j_start[k + 1]).
+/// j-pairs are j_pairs[j_start[k] .. j_start[k + 1]) (built only when asked for:
+/// NeighborList::set_j_incidence; the forces stage's pieces need the i-runs alone).
 struct Incidence {
   std::vector<std::uint32_t> i_start;  ///< n + 1 entries.
-  std::vector<std::uint32_t> j_start;  ///< n + 1 entries.
-  std::vector<std::uint32_t> j_pairs;  ///< Pair indices sorted by (j, pair index).
+  std::vector<std::uint32_t> j_start;  ///< n + 1 entries, or none.
+  std::vector<std::uint32_t> j_pairs;  ///< Pair indices sorted by (j, pair index), or none.
 };
 
 class NeighborList {
@@ -88,6 +89,8 @@ class NeighborList {
 
   /// Rebuilds only the incidence of state.pairs (after a checkpoint is loaded).
   void rebuild_incidence(const NeighborState& state, std::size_t n);
+  /// Whether builds make the j-pairs of the incidence too (off by default).
+  void set_j_incidence(bool on);
 
   [[nodiscard]] const Incidence& incidence() const noexcept { return incidence_; }
   /// Statistics of the last detector call (levels, cell sizes, seconds).
@@ -95,6 +98,8 @@ class NeighborList {
 
  private:
   void build_incidence(const PairList& pairs, std::size_t n);
+  void build_i_starts(const PairList& pairs, std::size_t n);
+  void build_j_incidence(const PairList& pairs, std::size_t n);
   /// v_ref of the margins (< 0: no margins).
   double reference_speed(const ParticleStore& p, const SpeedMargins& margins);
 
@@ -109,6 +114,7 @@ class NeighborList {
   std::vector<double> speed_;  ///< The speeds at a build, for the margins' reference speed.
   std::vector<std::uint32_t> j_cursor_;  ///< Counting sort by j: a row of n + 1 per piece.
   Incidence incidence_;
+  bool j_incidence_ = false;
 };
 
 }  // namespace mgcd::dem

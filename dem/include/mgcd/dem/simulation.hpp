@@ -45,6 +45,7 @@ struct PairForces;
 struct WallContacts;
 struct KickTally;
 struct ReorderScratch;
+struct PieceScratch;
 }  // namespace detail
 
 enum class Stage : std::uint8_t {
@@ -69,13 +70,9 @@ struct StepStats {
   std::uint64_t wall_contacts = 0;     ///< Particles touching the bottom wall.
   std::uint64_t listed_pairs = 0;      ///< Pairs in the neighbour list.
   double max_overlap = 0.0;            ///< (m), pairs and wall.
-  double mean_overlap = 0.0;           ///< (m), over pair and wall contacts.
   double max_overlap_ratio = 0.0;      ///< Overlap / smaller target radius.
   double kinetic_translational = 0.0;  ///< (J)
   double kinetic_rotational = 0.0;     ///< (J)
-  /// Spring energy 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 of all contacts (J): with kinetic and
-  /// gravitational energy, the total that an elastic frictionless run conserves.
-  double elastic_energy = 0.0;
   double max_speed = 0.0;  ///< (m/s)
   bool rebuilt = false;    ///< The neighbour list was rebuilt in this step.
 };
@@ -101,6 +98,16 @@ struct SimulationState {
   std::vector<Vec3d> wall_history;  ///< Tangential spring with the wall, per particle (m).
 };
 
+/// The forces stage's way of making each particle's sum of pair forces.
+enum class ForceStage : std::uint8_t {
+  /// Owned pieces (production): each thread scatters its piece's pairs straight into its own
+  /// particles' sums; only the pairs that cross into a later piece are stored and read back.
+  kPieces,
+  /// Every listed pair's force stored, then summed per particle through the CSR incidence (the
+  /// reference twin of kPieces, for tests; more memory traffic per pair).
+  kGather,
+};
+
 struct SimulationOptions {
   DetectorOptions detector;  ///< Level plan and cell storage of the multigrid.
   /// How the multigrid finds cross-level pairs. Every choice reports the same sorted pairs, so
@@ -119,6 +126,13 @@ struct SimulationOptions {
   /// are listed, not which touch: a run is the same physics with any margins, though not
   /// bitwise (the renumbering and the sums follow the list). Part of the run's definition.
   SpeedMargins margins;
+  /// How the forces stage sums each particle's pair forces; both give the same state bitwise
+  /// (each particle adds its pairs in increasing partner order).
+  ForceStage force_stage = ForceStage::kPieces;
+  /// Pieces of the forces stage (kPieces): 0 picks them from the thread count and the size of
+  /// the step (one piece on the calling thread when the step is too small to split); any other
+  /// value forces that many. The cut never changes the state (tests check it does not).
+  std::uint32_t pieces = 0;
 };
 
 /// One touching contact, for output (contact network).
@@ -181,6 +195,12 @@ class Simulation {
   [[nodiscard]] std::vector<ContactRecord> contacts() const;
   /// Contacts per particle (pairs, plus 1 when touching the wall).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
+  /// Spring energy 1/2 k_n xi_n^2 + 1/2 k_s |xi_s|^2 of all contacts, pairs and wall (J), from
+  /// the current state: with kinetic and gravitational energy, the total that an elastic
+  /// frictionless run conserves. A pass over the pairs (the same value for any thread count).
+  [[nodiscard]] double elastic_energy() const;
+  /// Pieces the forces stage ran on in the last step (1: on the calling thread).
+  [[nodiscard]] std::size_t force_pieces() const noexcept;
 
  private:
   /// Per-pair and per-particle derived data of the current list (after a resume).
@@ -189,6 +209,9 @@ class Simulation {
   /// the build invalidated.
   [[nodiscard]] std::string build_list();
   detail::KickTally evaluate_forces(bool growing, bool kick);
+  /// The forces stage's pieces for this step: rebuilt after a neighbour build or when the
+  /// thread count changed.
+  void prepare_pieces();
 
   DemParams params_;
   SimulationOptions options_;
@@ -198,6 +221,7 @@ class Simulation {
   std::unique_ptr<detail::PairForces> pair_forces_;
   std::unique_ptr<detail::WallContacts> wall_;
   std::unique_ptr<detail::ReorderScratch> reorder_;
+  std::unique_ptr<detail::PieceScratch> pieces_;
   bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;

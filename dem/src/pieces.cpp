@@ -1,0 +1,106 @@
+#include "pieces.hpp"
+
+#include <algorithm>
+
+#include "mgcd/core/parallel.hpp"
+
+namespace mgcd::dem::detail {
+
+namespace {
+
+// A particle's share of a piece's work, in listed pairs: its closing kick, wall test and sums
+// cost about as much as two listed pairs.
+constexpr std::size_t kParticleWeight = 2;
+
+}  // namespace
+
+void make_leaves(std::size_t n, PieceLayout& out) {
+  std::vector<std::size_t> bounds;
+  par::piece_bounds(0, n, kTallyGrain, bounds);
+  out.n = n;
+  out.leaf.assign(bounds.begin(), bounds.end());
+}
+
+void build_pieces(std::size_t pieces, const PairList& pairs,
+                  const std::vector<std::uint32_t>& i_start, PieceLayout& out) {
+  const std::size_t n = out.n;
+  const std::size_t leaves = out.leaf.size() - 1;
+  const std::size_t want = std::clamp<std::size_t>(pieces, 1, std::max<std::size_t>(leaves, 1));
+  auto cost = [&](std::size_t l) {
+    const std::uint32_t b = out.leaf[l], e = out.leaf[l + 1];
+    return std::size_t{i_start[e] - i_start[b]} + kParticleWeight * (e - b);
+  };
+  std::size_t total = 0;
+  for (std::size_t l = 0; l < leaves; ++l) total += cost(l);
+
+  // Cut after the leaf where the running cost first reaches m / want of the total.
+  out.first.assign(1, 0);
+  out.leaf_of.assign(1, 0);
+  std::size_t run = 0;
+  for (std::size_t l = 0; l + 1 < leaves && out.first.size() < want; ++l) {
+    run += cost(l);
+    // Cut where the running cost reaches the next share, or where every leaf left must start
+    // a piece of its own to make `want` pieces.
+    const std::size_t started = out.first.size();
+    if (run * want >= total * started || leaves - (l + 1) <= want - started) {
+      out.first.push_back(out.leaf[l + 1]);
+      out.leaf_of.push_back(static_cast<std::uint32_t>(l + 1));
+    }
+  }
+  out.first.push_back(static_cast<std::uint32_t>(n));
+  out.leaf_of.push_back(static_cast<std::uint32_t>(leaves));
+  const std::size_t p = out.first.size() - 1;
+  out.pair_first.resize(p + 1);
+  for (std::size_t m = 0; m <= p; ++m) out.pair_first[m] = i_start[out.first[m]];
+
+  // Cross pairs: count them per (source piece, receiving piece), then place them.
+  out.bucket.assign(p * p, 0);
+  auto receiver = [&](std::uint32_t j) {
+    return static_cast<std::size_t>(std::upper_bound(out.first.begin(), out.first.end(), j) -
+                                    out.first.begin()) -
+           1;
+  };
+  par::parallel_for(0, p, 1, [&](std::size_t s0, std::size_t s1) {
+    for (std::size_t s = s0; s < s1; ++s) {
+      const std::uint32_t end = out.first[s + 1];
+      std::uint32_t* row = out.bucket.data() + s * p;
+      for (std::size_t q = out.pair_first[s]; q < out.pair_first[s + 1]; ++q)
+        if (pairs[q].j >= end) ++row[receiver(pairs[q].j)];
+    }
+  });
+  // Offsets: cross pairs by source; incoming by receiver, then source (so ascending pair order).
+  out.cross_first.assign(p + 1, 0);
+  out.in_first.assign(p + 1, 0);
+  for (std::size_t s = 0; s < p; ++s) {
+    std::uint32_t c = 0;
+    for (std::size_t r = 0; r < p; ++r) c += out.bucket[s * p + r];
+    out.cross_first[s + 1] = out.cross_first[s] + c;
+  }
+  std::uint32_t at = 0;
+  for (std::size_t r = 0; r < p; ++r) {
+    out.in_first[r] = at;
+    for (std::size_t s = 0; s < p; ++s) {
+      const std::uint32_t c = out.bucket[s * p + r];
+      out.bucket[s * p + r] = at;
+      at += c;
+    }
+  }
+  out.in_first[p] = at;
+  out.cross.resize(at);
+  out.incoming.resize(at);
+  par::parallel_for(0, p, 1, [&](std::size_t s0, std::size_t s1) {
+    for (std::size_t s = s0; s < s1; ++s) {
+      const std::uint32_t end = out.first[s + 1];
+      std::uint32_t* cursor = out.bucket.data() + s * p;
+      std::uint32_t c = out.cross_first[s];
+      for (std::size_t q = out.pair_first[s]; q < out.pair_first[s + 1]; ++q) {
+        const std::uint32_t j = pairs[q].j;
+        if (j < end) continue;
+        out.cross[c++] = static_cast<std::uint32_t>(q);
+        out.incoming[cursor[receiver(j)]++] = static_cast<std::uint32_t>(q);
+      }
+    }
+  });
+}
+
+}  // namespace mgcd::dem::detail

@@ -1,0 +1,112 @@
+// The forces stage over owned pieces against its reference twin (every pair stored, summed
+// through the incidence): the same state bitwise for any cut into pieces and any thread count,
+// under both damping laws, with and without friction, in a gas and in a bed.
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "fixtures.hpp"
+#include "mgcd/core/parallel.hpp"
+#include "mgcd/core/workloads.hpp"
+
+namespace mgcd::dem {
+namespace {
+
+struct Scene {
+  DemParams params;
+  InitialState initial;
+  std::uint64_t steps;
+};
+
+// 600 spheres R = 2 cm and 150 of R = 4 cm grown in the paper's box over 3000 steps with random
+// initial velocities (a gas first, then a bed), then settling with friction: the sparse and the
+// dense touching tests, the growing stage's damping term, several neighbour builds.
+Scene growing_friction_scene() {
+  Scene s;
+  s.params.mu_pp = 0.5;
+  s.params.mu_wall = 0.5;
+  s.params.growing_steps = 3000;
+  s.params.total_steps = 100000;
+  s.initial = make_growing_state(binary_radii(150, 0.04, 600, 0.02), 3, binary_species(150, 600));
+  workloads::Rng rng(9);
+  for (std::size_t i = 0; i < s.initial.position.size(); ++i)
+    s.initial.velocity.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5),
+                                    rng.uniform(-0.5, 0.5));
+  s.steps = 4500;
+  return s;
+}
+
+// The peers' law (linear dashpot, per-pair eta) on the same kind of bed, frictionless.
+Scene dashpot_scene() {
+  Scene s = growing_friction_scene();
+  s.params.damping = DampingModel::kLinearDashpot;
+  s.params.restitution = 0.3;
+  s.params.mu_pp = 0.0;
+  return s;
+}
+
+struct Outcome {
+  std::uint64_t hash = 0;
+  std::vector<ContactRecord> contacts;
+  StepStats last;
+  std::size_t pieces = 0;
+  std::uint64_t rebuilds = 0;
+};
+
+Outcome run(const Scene& s, ForceStage stage, std::uint32_t pieces, int threads) {
+  par::ThreadLimit limit(threads);
+  SimulationOptions o;
+  o.force_stage = stage;
+  o.pieces = pieces;
+  Simulation sim(s.params, s.initial, o);
+  EXPECT_TRUE(sim.run(s.steps).ok());
+  return {state_hash(sim.state()), sim.contacts(), sim.last_step(), sim.force_pieces(),
+          sim.rebuilds()};
+}
+
+void expect_same(const Outcome& ref, const Outcome& got, const std::string& what) {
+  EXPECT_EQ(got.hash, ref.hash) << what;
+  EXPECT_EQ(got.last.contacts, ref.last.contacts) << what;
+  EXPECT_EQ(got.last.kinetic_translational, ref.last.kinetic_translational) << what;
+  EXPECT_EQ(got.last.kinetic_rotational, ref.last.kinetic_rotational) << what;
+  EXPECT_EQ(got.last.max_overlap_ratio, ref.last.max_overlap_ratio) << what;
+  ASSERT_EQ(got.contacts.size(), ref.contacts.size()) << what;
+  for (std::size_t c = 0; c < ref.contacts.size(); ++c) {
+    ASSERT_EQ(got.contacts[c].i, ref.contacts[c].i) << what;
+    ASSERT_EQ(got.contacts[c].j, ref.contacts[c].j) << what;
+    ASSERT_EQ(got.contacts[c].normal_force, ref.contacts[c].normal_force) << what << " #" << c;
+  }
+}
+
+void check_every_cut(const Scene& s) {
+  const Outcome ref = run(s, ForceStage::kGather, 0, 1);
+  ASSERT_GT(ref.contacts.size(), 100u);
+  ASSERT_GT(ref.rebuilds, 5u);
+  expect_same(ref, run(s, ForceStage::kGather, 0, 4), "gather, 4 threads");
+  for (int threads : {1, 2, 4, 8}) {
+    for (std::uint32_t pieces : {1u, 2u, 3u, 7u}) {
+      const Outcome o = run(s, ForceStage::kPieces, pieces, threads);
+      EXPECT_EQ(o.pieces, pieces);  // 750 spheres: 8 leaves
+      expect_same(ref, o,
+                  std::to_string(pieces) + " pieces, " + std::to_string(threads) + " threads");
+    }
+  }
+}
+
+TEST(ForcePieces, EveryCutGivesTheGathersStateWithFriction) {
+  check_every_cut(growing_friction_scene());
+}
+
+TEST(ForcePieces, EveryCutGivesTheGathersStateUnderTheDashpot) { check_every_cut(dashpot_scene()); }
+
+// More pieces than leaves: the cut stops at one piece per leaf.
+TEST(ForcePieces, NoMorePiecesThanLeaves) {
+  Scene s = growing_friction_scene();
+  s.steps = 10;
+  const Outcome o = run(s, ForceStage::kPieces, 1000, 2);
+  EXPECT_EQ(o.pieces, 8u);  // 750 halved three times: 8 leaves of 93 or 94
+}
+
+}  // namespace
+}  // namespace mgcd::dem
