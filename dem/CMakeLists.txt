@@ -2,6 +2,7 @@
 # measures. Depends on mgcd::core (the detector, the parallel layer); knows no files.
 find_package(Eigen3 CONFIG REQUIRED)
 add_library(mgcd_dem
+  src/bed_density.cpp
   src/forces.cpp
   src/initial_state.cpp
   src/integrator.cpp

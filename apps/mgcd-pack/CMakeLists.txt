@@ -2,7 +2,6 @@
 find_package(spdlog CONFIG REQUIRED)
 find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 add_executable(mgcd-pack
-  bed_density.cpp
   history.cpp
   main.cpp
   pack_options.cpp

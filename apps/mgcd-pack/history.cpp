@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string_view>
 
-#include "bed_density.hpp"
+#include "mgcd/dem/bed_density.hpp"
 #include "mgcd/io/atomic_file.hpp"
 
 namespace mgcd::apps {
@@ -38,7 +38,7 @@ void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
   const std::uint64_t step = sim.step_count();
   if (step == last_step_) return;
   const dem::StepStats& st = sim.last_step();
-  const BedDensity bd = bed_density(sim, sc.measure.below_top);
+  const dem::BedDensity bd = dem::bed_density(sim, sc.measure.below_top);
   rows_.push_back(fmt::format(
       "{},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6f},{:.9g},{},{:.9g},{}", step,
       sim.time(), sim.stage() == dem::Stage::kGrowing ? "growing" : "settling",

@@ -10,7 +10,7 @@
 // Columns: step, time (s), stage (growing while the radii are below their targets, then
 // settling), kinetic_energy, kinetic_translational, kinetic_rotational (J), contacts,
 // wall_contacts, max_overlap (m), max_overlap_ratio, packing_density (Eq. 17 under the bed's
-// top, bed_density.hpp; 0 while the bed is lower than measure.below_top), top (the bed's, m),
+// top, dem/bed_density.hpp; 0 while the bed is lower than measure.below_top), top (the bed's, m),
 // neighbor_builds, highest_top (all spheres, m), airborne (spheres without contact above the
 // bed's top).
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mgcd/dem/measures.hpp"
-#include "bed_density.hpp"
+#include "mgcd/dem/bed_density.hpp"
 #include "mgcd/io/atomic_file.hpp"
 
 namespace mgcd::apps {
@@ -28,7 +28,7 @@ double profile_bin(const dem::Simulation& sim, const io::Scenario& sc) {
 std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, const RunRecord& run) {
   const dem::ParticleStore& p = sim.particles();
   const dem::StepStats& st = sim.last_step();
-  const BedDensity bd = bed_density(sim, sc.measure.below_top);
+  const dem::BedDensity bd = dem::bed_density(sim, sc.measure.below_top);
   const dem::PackingDensity& pd = bd.bed;
 
   json profile = {{"dz", nullptr}, {"z_lo", json::array()}, {"phi", json::array()}};

@@ -7,7 +7,7 @@
 // simulated_time, resumed_from_step (null for a fresh run), threads, wall_seconds,
 // steps_per_second, particle_steps_per_second (both over this process's steps), stage_seconds
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
-// below_top, highest_top, airborne} (Eq. 17 under the bed's top: bed_density.hpp), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
+// below_top, highest_top, airborne} (Eq. 17 under the bed's top: dem/bed_density.hpp), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
 // highest particle top), kinetic_energy (= _translational + _rotational), contacts, wall_contacts, max_overlap,
 // max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[].
 

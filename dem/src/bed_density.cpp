@@ -1,13 +1,13 @@
-#include "bed_density.hpp"
+#include "mgcd/dem/bed_density.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <vector>
 
-namespace mgcd::apps {
+namespace mgcd::dem {
 
-BedDensity bed_density(const dem::Simulation& sim, double below_top) {
-  const dem::ParticleStore& p = sim.particles();
+BedDensity bed_density(const Simulation& sim, double below_top) {
+  const ParticleStore& p = sim.particles();
   const std::vector<std::uint32_t> contacts = sim.coordination();  // wall contacts included
   double highest = -std::numeric_limits<double>::infinity();
   double bed_top = -std::numeric_limits<double>::infinity();
@@ -23,8 +23,8 @@ BedDensity bed_density(const dem::Simulation& sim, double below_top) {
     if (contacts[i] == 0 && p.position[i].z() + p.radius[i] > bed_top) ++out.airborne;
   out.bed.top = bed_top;
   out.bed.plane = bed_top - below_top;
-  out.bed.density = out.bed.plane > 0.0 ? dem::slab_density(p, sim.box(), 0.0, out.bed.plane) : 0.0;
+  out.bed.density = out.bed.plane > 0.0 ? slab_density(p, sim.box(), 0.0, out.bed.plane) : 0.0;
   return out;
 }
 
-}  // namespace mgcd::apps
+}  // namespace mgcd::dem
