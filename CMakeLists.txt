@@ -31,6 +31,33 @@ if(MGCD_SANITIZE)
 endif()
 install(TARGETS mgcd_warnings mgcd_fp EXPORT mgcdTargets)
 
+# The `mgcd` Python module (python/): on by default when pybind11 is found for the interpreter
+# MGCD_PYTHON_EXECUTABLE (Debian's /usr/bin/python3: `.ci/install-deps --python` installs it).
+# A Python extension is a shared object, so the static libraries it links are then compiled as
+# position-independent code; -fno-semantic-interposition keeps that from blocking inlining.
+set(MGCD_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "Interpreter the mgcd Python module is built for")
+set(mgcd_python_default OFF)
+if(NOT MGCD_CORE_ONLY AND EXISTS "${MGCD_PYTHON_EXECUTABLE}")
+  set(Python_EXECUTABLE "${MGCD_PYTHON_EXECUTABLE}")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(mgcd_python_default ON)
+  endif()
+endif()
+option(MGCD_BUILD_PYTHON "Build the mgcd Python module (python/, needs pybind11)" ${mgcd_python_default})
+if(MGCD_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "MGCD_BUILD_PYTHON=ON, but pybind11 was not found for ${MGCD_PYTHON_EXECUTABLE} "
+    "(install it with: bash .ci/install-deps --python)")
+elseif(NOT MGCD_BUILD_PYTHON AND NOT MGCD_CORE_ONLY)
+  message(STATUS "mgcd: the Python module is skipped (pybind11 for ${MGCD_PYTHON_EXECUTABLE} not "
+    "found, or MGCD_BUILD_PYTHON=OFF; `bash .ci/install-deps --python` installs it)")
+endif()
+if(MGCD_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 if(MGCD_PARALLEL STREQUAL "tbb")
@@ -46,6 +73,9 @@ if(NOT MGCD_CORE_ONLY)
   endforeach()
   if(MGCD_BUILD_APPS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
     add_subdirectory(apps)
+  endif()
+  if(MGCD_BUILD_PYTHON)
+    add_subdirectory(python)
   endif()
 endif()
 

@@ -10,3 +10,9 @@ if(NOT MGCD_CORE_ONLY)
     endif()
   endforeach()
 endif()
+
+# The Python module's pytest suites live beside it (python/tests/); registered here, where
+# testing is enabled.
+if(MGCD_BUILD_PYTHON AND NOT MGCD_CORE_ONLY)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/python/tests ${CMAKE_CURRENT_BINARY_DIR}/python)
+endif()
