@@ -94,12 +94,12 @@ TINY_SCENARIO = """seed = 3
 radius = 0.05
 count = 300
 [run]
-growing_steps = 400
-total_steps = 900
+growing_steps = 4000
+total_steps = 6000
 [measure]
 below_top = 0.1
 [output]
-frame_interval = 300
+frame_interval = 1000
 checkpoint_interval = 0
 progress_interval = 0
 """
