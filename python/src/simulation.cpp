@@ -99,7 +99,7 @@ py::dict step_dict(const dem::Simulation& sim) {
   d["kinetic_energy"] = s.kinetic_translational + s.kinetic_rotational;
   d["kinetic_translational"] = s.kinetic_translational;
   d["kinetic_rotational"] = s.kinetic_rotational;
-  d["elastic_energy"] = s.elastic_energy;
+  d["elastic_energy"] = sim.elastic_energy();
   d["contacts"] = s.contacts;
   d["wall_contacts"] = s.wall_contacts;
   d["listed_pairs"] = s.listed_pairs;
