@@ -271,9 +271,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source, const fs
   read_run(Section(source, top.table("run"), "run"), sc.params);
   read_measure(Section(source, top.table("measure"), "measure"), sc.measure);
   read_output(Section(source, top.table("output"), "output"), sc.output, sc.source);
-  sc.params.density = sc.species.empty() ? sc.initial->density : sc.species.front().density;
-
-  detail::finish_scenario(sc);  // Loads the initial file, sets density, hash.
+  detail::finish_scenario(sc);  // Reads the initial file, sets the density, the hash.
   if (const std::string e = dem::validate(sc.params); !e.empty())
     throw Error(fmt::format("'{}': {}", source, e));
   return sc;

@@ -1,4 +1,6 @@
 // From a parsed scenario to the particles a run starts from, and the physics hash.
+#include "scenario_build.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "mgcd/io/error.hpp"
 #include "mgcd/io/initial_files.hpp"
 #include "mgcd/io/scenario.hpp"
-#include "scenario_build.hpp"
 
 namespace mgcd::io {
 
@@ -27,17 +28,22 @@ double ball_volume(double r) { return (4.0 / 3.0) * std::numbers::pi * r * r * r
 
 const char* distribution_name(RadiusDistribution d) {
   switch (d) {
-    case RadiusDistribution::kFixed: return "fixed";
-    case RadiusDistribution::kUniform: return "uniform";
-    case RadiusDistribution::kLognormal: return "lognormal";
+    case RadiusDistribution::kFixed:
+      return "fixed";
+    case RadiusDistribution::kUniform:
+      return "uniform";
+    case RadiusDistribution::kLognormal:
+      return "lognormal";
   }
   return "?";
 }
 
 double draw_radius(const SpeciesSpec& sp, workloads::Rng& rng) {
   switch (sp.distribution) {
-    case RadiusDistribution::kFixed: return sp.radius;
-    case RadiusDistribution::kUniform: return rng.uniform(sp.radius_min, sp.radius_max);
+    case RadiusDistribution::kFixed:
+      return sp.radius;
+    case RadiusDistribution::kUniform:
+      return rng.uniform(sp.radius_min, sp.radius_max);
     case RadiusDistribution::kLognormal:
       for (;;) {  // Box-Muller, truncated by rejection (the bounds are >= e^(-3 sigma) wide).
         const double u1 = 1.0 - rng.uniform();  // (0, 1]
@@ -222,6 +228,9 @@ namespace detail {
 
 void finish_scenario(Scenario& sc) {
   std::uint64_t bytes_hash = 0;
+  // mgcd::dem runs one density: the species' (the parser checked they agree), the CSV file's
+  // key, or the LAMMPS file's atoms' (checked here).
+  double density = sc.species.empty() ? 0.0 : sc.species.front().density;
   if (sc.initial) {
     InitialSpec& in = *sc.initial;
     const std::string bytes = read_all(in.file);
@@ -229,47 +238,56 @@ void finish_scenario(Scenario& sc) {
     const std::string name = in.file.string();
     if (in.format == InitialFormat::kCsv) {
       in.loaded = parse_initial_csv(bytes, name);
-      in.loaded.box = box_for(sc, in.loaded.radius);
-      sc.params.density = in.density;
+      density = in.density;
     } else {
       LammpsData d = parse_lammps_data(bytes, name);
       for (std::size_t i = 1; i < d.density.size(); ++i)
         if (d.density[i] != d.density[0])
-          throw Error(fmt::format("'{}': atom id {} has density {}, atom id {} has {}: mgcd::dem "
-                                  "runs one density per simulation",
-                                  name, d.state.id[i], d.density[i], d.state.id[0],
-                                  d.density[0]));
-      sc.params.density = d.density[0];
+          throw Error(
+              fmt::format("'{}': atom id {} has density {}, atom id {} has {}: mgcd::dem "
+                          "runs one density per simulation",
+                          name, d.state.id[i], d.density[i], d.state.id[0], d.density[0]));
+      density = d.density[0];
       in.loaded = std::move(d.state);
     }
   }
+  sc.params.density = density;
   sc.canonical = canonical_text(sc, bytes_hash);
   sc.physics_hash = fnv1a64(sc.canonical);
 }
 
 }  // namespace detail
 
-dem::InitialState make_initial_state(const Scenario& sc) {
+namespace {
+
+// The species' particles: radii drawn per species, centres uniform in the box (x, y in [0, L),
+// z in [R, H - R]), zero velocities.
+dem::InitialState drawn_state(const Scenario& sc) {
   dem::InitialState s;
-  if (sc.initial) {
-    s = sc.initial->loaded;
-  } else {
-    Drawn d = draw_species(sc);
-    s.box = box_for(sc, d.radius);
-    const std::size_t n = d.radius.size();
-    s.position.resize(n);
-    workloads::Rng rng(sc.seed);
-    const double h = s.box.height;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = d.radius[i];
-      const double x = rng.uniform(0.0, s.box.lx);
-      const double y = rng.uniform(0.0, s.box.ly);
-      const double z = rng.uniform(std::min(r, 0.5 * h), std::max(h - r, 0.5 * h));
-      s.position[i] = dem::Vec3d(x, y, z);
-    }
-    s.radius = std::move(d.radius);
-    s.species = std::move(d.species);
+  Drawn d = draw_species(sc);
+  s.box = box_for(sc, d.radius);
+  const std::size_t n = d.radius.size();
+  s.position.resize(n);
+  workloads::Rng rng(sc.seed);
+  const double h = s.box.height;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = d.radius[i];
+    const double x = rng.uniform(0.0, s.box.lx);
+    const double y = rng.uniform(0.0, s.box.ly);
+    const double z = rng.uniform(std::min(r, 0.5 * h), std::max(h - r, 0.5 * h));
+    s.position[i] = dem::Vec3d(x, y, z);
   }
+  s.radius = std::move(d.radius);
+  s.species = std::move(d.species);
+  return s;
+}
+
+}  // namespace
+
+dem::InitialState make_initial_state(const Scenario& sc) {
+  dem::InitialState s = sc.initial ? sc.initial->loaded : drawn_state(sc);
+  // A CSV file has no box: the [box] rule or sizes give it (a LAMMPS file's is its own).
+  if (sc.initial && sc.initial->format == InitialFormat::kCsv) s.box = box_for(sc, s.radius);
   if (const std::string e = dem::validate(s, sc.params.skin); !e.empty())
     throw Error(fmt::format("'{}': the initial state cannot be run: {}", sc.source.string(), e));
   return s;

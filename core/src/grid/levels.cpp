@@ -17,13 +17,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 constexpr std::size_t kNoBad = std::numeric_limits<std::size_t>::max();
 
-struct SizeRange {
-  double s_min_pos = kInf, s_max = 0.0;
-  Vec3 cmin{kInf, kInf, kInf}, cmax{-kInf, -kInf, -kInf};
-  std::size_t bad = kNoBad;  // lowest invalid box (checked only when asked)
-  WindowHistogram hist;      // the sizes' histogram, when the pass counts it
-};
-
 struct PerLevel {
   std::array<LevelInfo, kMaxLevels> lv;
   int used = 0;
@@ -36,6 +29,14 @@ struct PerLevel {
 };
 
 }  // namespace
+
+// What the size pass finds over all boxes.
+struct SizeRange {
+  double s_min_pos = kInf, s_max = 0.0;
+  Vec3 cmin{kInf, kInf, kInf}, cmax{-kInf, -kInf, -kInf};
+  std::size_t bad = kNoBad;  // lowest invalid box (checked only when asked)
+  WindowHistogram hist;      // the sizes' histogram, when the pass counts it
+};
 
 std::string LevelAssignment::assign(std::span<const Aabb> boxes, const Domain& domain,
                                     const LevelPlanOptions& options, Strategy strategy,
@@ -54,29 +55,14 @@ Status LevelAssignment::assign_checked(std::span<const Aabb> boxes, const Domain
   return Status::Ok();
 }
 
-std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& domain,
-                                 const LevelPlanOptions& options, Strategy strategy,
-                                 bool single_level, std::size_t* first_bad) {
-  const std::size_t n = boxes.size();
-  const BoxCheck check(domain);
-  const bool checked = first_bad != nullptr;
-  // The cost model's size histogram is counted in this pass (one pass over the boxes fewer)
-  // unless the previous call came out on one level (monosize input, as a DEM's is on every
-  // call): there the histogram is not needed and the counting would only cost. Speed only: the
-  // histogram is build_histogram()'s either way.
-  const bool want_hist = !single_level && options.cost_model && options.thresholds.empty();
-  SizeRange init;
-  bool count_hist = want_hist && !last_single_;
-  if (count_hist) {
-    std::size_t first = 0;
-    while (first < n && !(longest_side(boxes[first]) > 0.0)) ++first;
-    if (first < n && std::isfinite(longest_side(boxes[first])))
-      init.hist.base = window_base_for(longest_side(boxes[first]));
-    else
-      count_hist = false;
-  }
-  const SizeRange range = par::reduce(
-      std::size_t{0}, n, kGrain, init,
+namespace {
+
+// The size pass: every box's longest side and centre (checked when `checked`), reduced over
+// fixed chunks; with `count_hist` the cost model's size histogram from init.hist's window too.
+SizeRange size_pass(std::span<const Aabb> boxes, const BoxCheck& check, bool checked,
+                    bool count_hist, const SizeRange& init) {
+  return par::reduce(
+      std::size_t{0}, boxes.size(), kGrain, init,
       [&](std::size_t b, std::size_t e, SizeRange r) {
         for (std::size_t i = b; i < e; ++i) {
           if (checked && !check(boxes[i]) && i < r.bad) r.bad = i;
@@ -103,60 +89,20 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
         }
         return a;
       });
-  if (range.bad != kNoBad) {  // the range is meaningless; the caller reports the box
-    *first_bad = range.bad;
-    return {};
-  }
-  if (!single_level) {
-    if (std::string err = check_level_plan_options(options); !err.empty()) return err;
-  }
-  // Every coordinate lies within half the largest side of the centre range.
-  max_abs_ = 0.0;
-  for (int k = 0; k < 3; ++k)
-    if (n > 0)
-      max_abs_ = std::max({max_abs_, std::fabs(range.cmin[k]) + 0.5 * range.s_max,
-                           std::fabs(range.cmax[k]) + 0.5 * range.s_max});
-  if (single_level || (options.thresholds.empty() && !(range.s_max > 1.25 * range.s_min_pos))) {
-    // One size band (monosize within 25 %, or points only): one level, whatever the plan.
-    plan_.thresholds.clear();
-  } else if (options.cost_model && options.thresholds.empty()) {
-    double volume = 1.0;
-    for (int k = 0; k < 3; ++k)
-      volume *= domain.periodic[k] ? domain.period(k)
-                                   : std::max(range.cmax[k] - range.cmin[k], 0.0) + range.s_max;
-    if (!(count_hist && range.hist.to_histogram(range.s_min_pos, range.s_max, histogram_)))
-      build_histogram(boxes, range.s_min_pos, range.s_max, histogram_);
-    cost_model_plan(histogram_, volume, strategy, plan_);
-  } else {
-    make_level_plan(range.s_min_pos, range.s_max, options, plan_);
-  }
-  const int M = plan_.levels();
-  single_ = M == 1;
-  if (want_hist) last_single_ = single_;
-  if (single_) {
-    // Everything native to the one level: the size pass already has what the level needs.
-    LevelInfo one;
-    one.count = n;
-    one.s_max = range.s_max;
-    one.cmin = range.cmin;
-    one.cmax = range.cmax;
-    info_.assign(1, one);
-    order_.clear();  // the identity: ids_from() gives nullptr
-    begin_.assign({std::size_t{0}, n});
-    suffix_min_.assign(1, range.cmin);
-    suffix_max_.assign(1, range.cmax);
-    return {};
-  }
+}
 
-  level_.resize(n);
-  // Locals for the loop: a store to level_ (uint8) may alias anything, and the box and threshold
+// The level pass: each box's level by the plan's thresholds into `level`, and each level's
+// count, largest side and centre range.
+PerLevel level_pass(std::span<const Aabb> boxes, const LevelPlan& plan, std::uint8_t* level) {
+  // Locals for the loop: a store to level (uint8) may alias anything, and the box and threshold
   // pointers would be reloaded after every one.
   const Aabb* bx = boxes.data();
-  std::uint8_t* lv = level_.data();
-  const double* th = plan_.thresholds.data();
-  const int nth = static_cast<int>(plan_.thresholds.size());
-  const PerLevel per = par::reduce(
-      std::size_t{0}, n, kGrain, PerLevel{},
+  std::uint8_t* lv = level;
+  const double* th = plan.thresholds.data();
+  const int nth = static_cast<int>(plan.thresholds.size());
+  const int M = plan.levels();
+  return par::reduce(
+      std::size_t{0}, boxes.size(), kGrain, PerLevel{},
       [bx, lv, th, nth](std::size_t b, std::size_t e, PerLevel acc) {
         for (std::size_t i = b; i < e; ++i) {
           const Aabb& box = bx[i];
@@ -187,8 +133,96 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
         }
         return a;
       });
+}
+
+}  // namespace
+
+std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& domain,
+                                 const LevelPlanOptions& options, Strategy strategy,
+                                 bool single_level, std::size_t* first_bad) {
+  const std::size_t n = boxes.size();
+  const bool checked = first_bad != nullptr;
+  // The cost model's size histogram is counted in the size pass (one pass over the boxes fewer)
+  // unless the previous call came out on one level (monosize input, as a DEM's is on every
+  // call): there the histogram is not needed and the counting would only cost. Speed only: the
+  // histogram is build_histogram()'s either way.
+  const bool want_hist = !single_level && options.cost_model && options.thresholds.empty();
+  SizeRange init;
+  bool count_hist = want_hist && !last_single_;
+  if (count_hist) {
+    std::size_t first = 0;
+    while (first < n && !(longest_side(boxes[first]) > 0.0)) ++first;
+    if (first < n && std::isfinite(longest_side(boxes[first])))
+      init.hist.base = window_base_for(longest_side(boxes[first]));
+    else
+      count_hist = false;
+  }
+  const SizeRange range = size_pass(boxes, BoxCheck(domain), checked, count_hist, init);
+  if (range.bad != kNoBad) {  // the range is meaningless; the caller reports the box
+    *first_bad = range.bad;
+    return {};
+  }
+  if (!single_level) {
+    if (std::string err = check_level_plan_options(options); !err.empty()) return err;
+  }
+  // Every coordinate lies within half the largest side of the centre range.
+  max_abs_ = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (n > 0)
+      max_abs_ = std::max({max_abs_, std::fabs(range.cmin[k]) + 0.5 * range.s_max,
+                           std::fabs(range.cmax[k]) + 0.5 * range.s_max});
+  choose_plan(boxes, domain, options, strategy, single_level, range, count_hist);
+  const int M = plan_.levels();
+  single_ = M == 1;
+  if (want_hist) last_single_ = single_;
+  if (single_)
+    assign_one_level(range, n);
+  else
+    assign_levels(boxes);
+  return {};
+}
+
+void LevelAssignment::choose_plan(std::span<const Aabb> boxes, const Domain& domain,
+                                  const LevelPlanOptions& options, Strategy strategy,
+                                  bool single_level, const SizeRange& range, bool counted_hist) {
+  if (single_level || (options.thresholds.empty() && !(range.s_max > 1.25 * range.s_min_pos))) {
+    // One size band (monosize within 25 %, or points only): one level, whatever the plan.
+    plan_.thresholds.clear();
+  } else if (options.cost_model && options.thresholds.empty()) {
+    double volume = 1.0;
+    for (int k = 0; k < 3; ++k)
+      volume *= domain.periodic[k] ? domain.period(k)
+                                   : std::max(range.cmax[k] - range.cmin[k], 0.0) + range.s_max;
+    if (!(counted_hist && range.hist.to_histogram(range.s_min_pos, range.s_max, histogram_)))
+      build_histogram(boxes, range.s_min_pos, range.s_max, histogram_);
+    cost_model_plan(histogram_, volume, strategy, plan_);
+  } else {
+    make_level_plan(range.s_min_pos, range.s_max, options, plan_);
+  }
+}
+
+void LevelAssignment::assign_one_level(const SizeRange& range, std::size_t n) {
+  // Everything native to the one level: the size pass already has what the level needs.
+  LevelInfo one;
+  one.count = n;
+  one.s_max = range.s_max;
+  one.cmin = range.cmin;
+  one.cmax = range.cmax;
+  info_.assign(1, one);
+  order_.clear();  // the identity: ids_from() gives nullptr
+  begin_.assign({std::size_t{0}, n});
+  suffix_min_.assign(1, range.cmin);
+  suffix_max_.assign(1, range.cmax);
+}
+
+void LevelAssignment::assign_levels(std::span<const Aabb> boxes) {
+  const std::size_t n = boxes.size();
+  const int M = plan_.levels();
+  level_.resize(n);
+  const PerLevel per = level_pass(boxes, plan_, level_.data());
   info_.assign(per.lv.begin(), per.lv.begin() + M);
 
+  // The ids sorted by level (stable: by id within a level), and each level's start.
   order_.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) order_[i] = static_cast<std::uint32_t>(i);
@@ -214,7 +248,6 @@ std::string LevelAssignment::run(std::span<const Aabb> boxes, const Domain& doma
     suffix_min_[static_cast<std::size_t>(m)] = lo;
     suffix_max_[static_cast<std::size_t>(m)] = hi;
   }
-  return {};
 }
 
 void LevelAssignment::pairs_per_level(const PairList& pairs, bool finer_side,

@@ -17,6 +17,8 @@
 
 namespace mgcd::detail {
 
+struct SizeRange;
+
 struct LevelInfo {
   std::size_t count = 0;
   double s_max = 0.0;                 // longest side among the natives
@@ -62,9 +64,16 @@ class LevelAssignment {
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
+  // The steps of an assignment: the size pass (and the checks), the plan, then every box's
+  // level and the ids sorted by level (or, on one level, nothing per box).
   std::string run(std::span<const Aabb> boxes, const Domain& domain,
                   const LevelPlanOptions& options, Strategy strategy, bool single_level,
                   std::size_t* first_bad);
+  void choose_plan(std::span<const Aabb> boxes, const Domain& domain,
+                   const LevelPlanOptions& options, Strategy strategy, bool single_level,
+                   const SizeRange& range, bool counted_hist);
+  void assign_one_level(const SizeRange& range, std::size_t n);
+  void assign_levels(std::span<const Aabb> boxes);
 
   LevelPlan plan_;
   SizeHistogram histogram_;

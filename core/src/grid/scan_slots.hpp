@@ -128,87 +128,22 @@ void scan_face_anchor(const GridGeometry& g, const CellGrid& A, const CellGrid& 
   }
 }
 
-// Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
-// fast path: fixed key offsets per stencil column, forward-only cursors over the packed keys,
-// the candidates gathered branch-free. The rest (faces, periodic wraps, grids of one or two
-// cells per axis) take the general path.
+// scan_slots' general path, for an anchor beside a face, across a periodic face or on a grid
+// of one or two cells per axis: the stencil's columns with their images and shifts (made once
+// per anchor cell), a cursor per column over the target slots.
 template <bool Self, bool Periodic>
-void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a0,
-                std::size_t a1, WorkerPairs& out) {
-  const Slot* kb = B.slot.data();
-  const std::uint64_t* KA = A.keys.data();
-  const std::uint64_t* KB = B.keys.data();
-  const std::size_t nb = B.size();
-  const double period[3] = {g.ax[0].period, g.ax[1].period, g.ax[2].period};
-  const std::uint64_t zmax = g.z_max();
-
-  // Fast path: the columns as key offsets (unsigned wrap-around arithmetic for negatives).
-  const std::uint64_t dy = std::uint64_t{1} << g.bits_z;
-  const std::uint64_t dx = std::uint64_t{1} << (g.bits_y + g.bits_z);
-  constexpr int kWindows = Self ? 4 : 9;
-  std::uint64_t delta[kWindows];
-  int windows = 0;
-  if constexpr (Self) {
-    // The anchor's own column is scanned from the slot after it; these four lie above it.
-    delta[windows++] = dy;
-    delta[windows++] = dx - dy;
-    delta[windows++] = dx;
-    delta[windows++] = dx + dy;
-  } else {
-    for (int i = -1; i <= 1; ++i)
-      for (int j = -1; j <= 1; ++j)
-        delta[windows++] = static_cast<std::uint64_t>(i) * dx + static_cast<std::uint64_t>(j) * dy;
-  }
-  for (std::uint64_t& d : delta) d -= 1;  // offsets of the windows' low keys
-  std::size_t fast[kWindows] = {};
-  bool fast_ready = false;
-  const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
-  CandidateBatch<Periodic> cand;
-  cand.shifted = Periodic && (A.wrapped() || B.wrapped());
-
-  std::size_t cursor[9] = {};
-  // Face anchors of a half stencil take scan_face_anchor when every periodic axis has 3 cells
-  // or more (no cell is then its own neighbour's image).
-  bool faces_direct = Self;
-  for (int k = 0; k < 3; ++k) faces_direct &= !g.ax[k].periodic || g.ax[k].n >= 3;
-  std::size_t face_cursor[9] = {};
+struct GeneralStencil {
   AxisImage xs[3], ys[3], zs[3];
   ZRun runs[3];
   std::uint64_t prev_key = ~std::uint64_t{0};
   int nxs = 0, nys = 0, nr = 0;
-  // The half stencil's windows lie at x and x + 1, and their keys beside an open y or z face
-  // fall into no member's cell (see GridGeometry): only periodic axes have faces to take the
-  // general path (their neighbours across the face are images). The full stencil reads x - 1.
-  const bool ox = Self && !g.ax[0].periodic, oy = Self && !g.ax[1].periodic,
-             oz = Self && !g.ax[2].periodic;
-  for (std::size_t a = a0; a < a1; ++a) {
-    const std::uint64_t ka = KA[a];
-    std::int64_t x, y, z;
-    g.decode(ka, x, y, z);
-    const bool interior = (ox | ((x >= 1) & (x + 1 < nx))) & (oy | ((y >= 1) & (y + 1 < ny))) &
-                          (oz | ((z >= 1) & (z + 1 < nz)));
-    if (interior) [[likely]] {
-      if (!fast_ready) [[unlikely]] {
-        for (int w = 0; w < kWindows; ++w)
-          fast[w] = static_cast<std::size_t>(std::lower_bound(KB, KB + nb, ka + delta[w]) - KB);
-        fast_ready = true;
-      }
-      cand.make_room(A, B, period, out);
-      if constexpr (Self) cand.take(A, B, period, out, a, KB, a + 1, ka + 1);
-#pragma GCC unroll 9
-      for (int w = 0; w < kWindows; ++w) {
-        const std::uint64_t klo = ka + delta[w];
-        fast[w] = advance_key(KB, nb, fast[w], klo);
-        cand.take(A, B, period, out, a, KB, fast[w], klo + 2);
-      }
-      continue;
-    }
-    if constexpr (Self) {
-      if (faces_direct) {
-        scan_face_anchor<Periodic>(g, A, B, a, ka, x, y, z, face_cursor, period, out);
-        continue;
-      }
-    }
+  std::size_t cursor[9] = {};
+
+  void scan(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a,
+            std::uint64_t ka, std::int64_t x, std::int64_t y, std::int64_t z, const double* period,
+            WorkerPairs& out) {
+    const Slot* kb = B.slot.data();
+    const std::size_t nb = B.size();
     if (ka != prev_key) {  // neighbours of a new cell
       prev_key = ka;
       nxs = axis_images(g.ax[0], x - 1, x + 1, xs);
@@ -220,7 +155,7 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
       for (int yi = 0; yi < nys; ++yi) {
         const std::uint64_t base = g.column(xs[xi].c, ys[yi].c);
         if constexpr (Self) {
-          if (base + zmax < ka) continue;  // the whole column lies below the anchor
+          if (base + g.z_max() < ka) continue;  // the whole column lies below the anchor
         }
         std::size_t& cur = cursor[xs[xi].slot * 3 + ys[yi].slot];
         for (int r = 0; r < nr; ++r) {
@@ -257,6 +192,85 @@ void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std
         }
       }
     }
+  }
+};
+
+// Interior anchors (no neighbour cell outside the grid, none across a periodic face) take a
+// fast path: fixed key offsets per stencil column, forward-only cursors over the packed keys,
+// the candidates gathered branch-free. The rest (faces, periodic wraps, grids of one or two
+// cells per axis) take the general path.
+template <bool Self, bool Periodic>
+void scan_slots(const GridGeometry& g, const CellGrid& A, const CellGrid& B, std::size_t a0,
+                std::size_t a1, WorkerPairs& out) {
+  const std::uint64_t* KA = A.keys.data();
+  const std::uint64_t* KB = B.keys.data();
+  const std::size_t nb = B.size();
+  const double period[3] = {g.ax[0].period, g.ax[1].period, g.ax[2].period};
+
+  // Fast path: the columns as key offsets (unsigned wrap-around arithmetic for negatives).
+  const std::uint64_t dy = std::uint64_t{1} << g.bits_z;
+  const std::uint64_t dx = std::uint64_t{1} << (g.bits_y + g.bits_z);
+  constexpr int kWindows = Self ? 4 : 9;
+  std::uint64_t delta[kWindows];
+  int windows = 0;
+  if constexpr (Self) {
+    // The anchor's own column is scanned from the slot after it; these four lie above it.
+    delta[windows++] = dy;
+    delta[windows++] = dx - dy;
+    delta[windows++] = dx;
+    delta[windows++] = dx + dy;
+  } else {
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        delta[windows++] = static_cast<std::uint64_t>(i) * dx + static_cast<std::uint64_t>(j) * dy;
+  }
+  for (std::uint64_t& d : delta) d -= 1;  // offsets of the windows' low keys
+  std::size_t fast[kWindows] = {};
+  bool fast_ready = false;
+  const std::int64_t nx = g.ax[0].n, ny = g.ax[1].n, nz = g.ax[2].n;
+  CandidateBatch<Periodic> cand;
+  cand.shifted = Periodic && (A.wrapped() || B.wrapped());
+
+  // Face anchors of a half stencil take scan_face_anchor when every periodic axis has 3 cells
+  // or more (no cell is then its own neighbour's image).
+  bool faces_direct = Self;
+  for (int k = 0; k < 3; ++k) faces_direct &= !g.ax[k].periodic || g.ax[k].n >= 3;
+  std::size_t face_cursor[9] = {};
+  GeneralStencil<Self, Periodic> general;
+  // The half stencil's windows lie at x and x + 1, and their keys beside an open y or z face
+  // fall into no member's cell (see GridGeometry): only periodic axes have faces to take the
+  // general path (their neighbours across the face are images). The full stencil reads x - 1.
+  const bool ox = Self && !g.ax[0].periodic, oy = Self && !g.ax[1].periodic,
+             oz = Self && !g.ax[2].periodic;
+  for (std::size_t a = a0; a < a1; ++a) {
+    const std::uint64_t ka = KA[a];
+    std::int64_t x, y, z;
+    g.decode(ka, x, y, z);
+    const bool interior = (ox | ((x >= 1) & (x + 1 < nx))) & (oy | ((y >= 1) & (y + 1 < ny))) &
+                          (oz | ((z >= 1) & (z + 1 < nz)));
+    if (interior) [[likely]] {
+      if (!fast_ready) [[unlikely]] {
+        for (int w = 0; w < kWindows; ++w)
+          fast[w] = static_cast<std::size_t>(std::lower_bound(KB, KB + nb, ka + delta[w]) - KB);
+        fast_ready = true;
+      }
+      cand.make_room(A, B, period, out);
+      if constexpr (Self) cand.take(A, B, period, out, a, KB, a + 1, ka + 1);
+#pragma GCC unroll 9
+      for (int w = 0; w < kWindows; ++w) {
+        const std::uint64_t klo = ka + delta[w];
+        fast[w] = advance_key(KB, nb, fast[w], klo);
+        cand.take(A, B, period, out, a, KB, fast[w], klo + 2);
+      }
+      continue;
+    }
+    if constexpr (Self) {
+      if (faces_direct) {
+        scan_face_anchor<Periodic>(g, A, B, a, ka, x, y, z, face_cursor, period, out);
+        continue;
+      }
+    }
+    general.scan(g, A, B, a, ka, x, y, z, period, out);
   }
   cand.test(A, B, period, out);
 }

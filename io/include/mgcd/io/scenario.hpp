@@ -66,7 +66,9 @@ struct InitialSpec {
   std::filesystem::path file;  ///< Resolved against the scenario's folder.
   InitialFormat format = InitialFormat::kCsv;
   double density = 7800.0;     ///< (kg/m^3) CSV only (a LAMMPS file has its own column).
-  dem::InitialState loaded;    ///< The file's particles and box, read by parse_scenario.
+  /// The file's particles (and a LAMMPS file's box) as parse_scenario read them; the run's
+  /// state is made from them by make_initial_state.
+  dem::InitialState loaded;
 };
 
 /// [measure]: Eq. 17 and the phi(z) profile of the summary.
@@ -106,9 +108,11 @@ struct Scenario {
 /// Reads and parses a scenario file; throws Error naming the file (missing, unreadable, bad).
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
 
-/// The particles the run starts from: radii drawn per species (seeded), centres uniform in the
-/// box (x, y in [0, L), z in [R, H - R]), zero velocities; or the [initial] file. Checks the
+/// The particles the run starts from, made here and only here: radii drawn per species
+/// (seeded), centres uniform in the box (x, y in [0, L), z in [R, H - R]), zero velocities; or
+/// the [initial] file's particles, in the box the file (LAMMPS) or [box] (CSV) gives. Checks the
 /// result with dem's validate (box side vs. radii and skin) and throws Error naming the file.
+/// (The density is the scenario's params.density, set once by parse_scenario.)
 [[nodiscard]] dem::InitialState make_initial_state(const Scenario& scenario);
 
 /// "0x" and 16 hex digits.
