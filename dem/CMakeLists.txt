@@ -17,6 +17,7 @@ add_library(mgcd_dem
   src/simulation.cpp
   src/stability.cpp
   src/state_hash.cpp
+  src/step_profile.cpp
 )
 add_library(mgcd::dem ALIAS mgcd_dem)
 set_target_properties(mgcd_dem PROPERTIES EXPORT_NAME dem OUTPUT_NAME mgcd_dem)

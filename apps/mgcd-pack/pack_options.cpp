@@ -19,8 +19,12 @@ void add_pack_options(CLI::App& app, PackArgs& a) {
                "Write into a non-empty output folder, replacing an earlier run's files there");
   app.add_flag("--quiet", a.quiet, "No progress lines (warnings and errors still print)");
   app.add_flag("--tune-threads", a.tune_threads,
-               "Time a short window of the scenario at 1 .. P threads, print the table and the "
-               "recommended count, write nothing");
+               "Time a window of the scenario at 1 .. P threads (from its start, or from the "
+               "checkpoint given with --resume), print the table, the recommended count and a "
+               "projection to 8, 16 and 64 threads; write nothing");
+  app.add_option("--tune-steps", a.tune_steps,
+                 "With --tune-threads: timed steps per thread count (default: about 2 s of one "
+                 "thread)");
   app.footer(
       "Exit codes: 0 done (step limit or settled); 2 bad command line, scenario, checkpoint or "
       "output folder, or an I/O error; 3 the simulation blew up (outputs up to then are kept); "
@@ -37,10 +41,13 @@ PackOptions check_pack_options(const CLI::App& app, const PackArgs& a) {
   o.force = a.force;
   o.quiet = a.quiet;
   o.tune_threads = a.tune_threads;
+  o.tune_steps = a.tune_steps;
   if (app.count("--out") > 0 && o.out.empty()) throw AppError("--out must not be empty");
   if (app.count("--resume") > 0 && o.resume.empty()) throw AppError("--resume must not be empty");
-  if (o.tune_threads && !o.resume.empty())
-    throw AppError("--tune-threads times the scenario from its start; it does not take --resume");
+  if (app.count("--tune-steps") > 0 && !o.tune_threads)
+    throw AppError("--tune-steps is an option of --tune-threads");
+  if (app.count("--tune-steps") > 0 && o.tune_steps == 0)
+    throw AppError("--tune-steps must be at least 1");
   return o;
 }
 

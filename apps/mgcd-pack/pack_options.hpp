@@ -2,6 +2,7 @@
 // The command line of mgcd-pack: raw values as CLI11 fills them in, and their checked form.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
 namespace mgcd::apps {
@@ -14,6 +15,7 @@ struct PackArgs {
   bool force = false;
   bool quiet = false;
   bool tune_threads = false;
+  std::uint64_t tune_steps = 0;
 };
 
 struct PackOptions {
@@ -25,6 +27,7 @@ struct PackOptions {
   bool force = false;
   bool quiet = false;
   bool tune_threads = false;
+  std::uint64_t tune_steps = 0;  ///< --tune-steps (0: about two seconds of one thread).
 };
 
 void add_pack_options(CLI::App& app, PackArgs& args);

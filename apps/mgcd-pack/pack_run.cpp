@@ -87,7 +87,7 @@ int resolve_threads(const PackOptions& o, const io::Scenario& sc) {
 int run_pack(const PackOptions& o) {
   const io::Scenario sc = io::load_scenario(o.scenario);
   const int threads_wanted = resolve_threads(o, sc);
-  if (o.tune_threads) return tune_threads(sc, threads_wanted);
+  if (o.tune_threads) return tune_threads(sc, TuneRequest{threads_wanted, o.resume, o.tune_steps});
 
   const par::ThreadLimit limit(threads_wanted);
   const int threads = par::max_threads();
@@ -96,12 +96,7 @@ int run_pack(const PackOptions& o) {
   std::optional<io::Checkpoint> checkpoint;
   if (!o.resume.empty()) {
     checkpoint = io::load_checkpoint(o.resume);
-    if (checkpoint->scenario_hash != sc.physics_hash)
-      throw AppError(fmt::format(
-          "checkpoint '{}' belongs to another scenario (its hash {}, '{}' has {}): resume with "
-          "the scenario that wrote it (threads, output and measure settings may differ)",
-          o.resume, io::hash_hex(checkpoint->scenario_hash), o.scenario,
-          io::hash_hex(sc.physics_hash)));
+    io::check_resume_hash(checkpoint->scenario_hash, sc, o.resume);
   }
   const fs::path out = o.out.empty() ? fs::path(sc.output.folder) : fs::path(o.out);
   std::error_code ec;

@@ -1,5 +1,7 @@
 #include "mgcd/core/parallel.hpp"
 
+#include <algorithm>
+#include <mutex>
 #include <thread>
 
 namespace mgcd::par {
@@ -49,5 +51,107 @@ int hardware_threads() noexcept {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
 }
+
+}  // namespace mgcd::par
+
+// ---- the profiler (detail/region_profile.hpp) ----
+
+namespace mgcd::par {
+
+namespace {
+
+const char*& current_label() noexcept {
+  thread_local const char* label = nullptr;
+  return label;
+}
+
+struct Recorder {
+  std::mutex mutex;
+  std::vector<ProfileEntry> entries;
+  std::int64_t start = 0;
+
+  RegionStats& of(const char* label) {
+    const std::string name = label != nullptr ? label : "other";
+    for (ProfileEntry& e : entries)
+      if (e.label == name) return e.stats;
+    entries.push_back({name, {}});
+    return entries.back().stats;
+  }
+};
+Recorder& recorder() {
+  static Recorder r;
+  return r;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::atomic<bool>& profiling_flag() noexcept {
+  static std::atomic<bool> on{false};
+  return on;
+}
+int& region_depth() noexcept {
+  thread_local int depth = 0;
+  return depth;
+}
+
+Region::Region() noexcept : outer_(region_depth()++ == 0) {
+  if (outer_) start_ = now_ns();
+}
+
+Region::~Region() {
+  --region_depth();
+  if (!outer_) return;
+  const double wall = 1e-9 * static_cast<double>(now_ns() - start_);
+  const std::uint64_t pieces = pieces_.load();
+  Recorder& r = recorder();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  RegionStats& s = r.of(current_label());
+  ++s.calls;
+  s.pieces += pieces;
+  s.wall += wall;
+  s.busy += 1e-9 * static_cast<double>(busy_.load());
+  s.longest += 1e-9 * static_cast<double>(longest_.load());
+  if (pieces <= 1) {
+    ++s.single_calls;
+    s.single += wall;
+  }
+}
+
+void Region::add(std::int64_t ns) noexcept {
+  busy_.fetch_add(ns, std::memory_order_relaxed);
+  pieces_.fetch_add(1, std::memory_order_relaxed);
+  std::int64_t seen = longest_.load(std::memory_order_relaxed);
+  while (ns > seen && !longest_.compare_exchange_weak(seen, ns, std::memory_order_relaxed)) {
+  }
+}
+
+}  // namespace detail
+
+void profile_start() {
+  Recorder& r = recorder();
+  {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.entries.clear();
+    r.start = detail::now_ns();
+  }
+  detail::profiling_flag().store(true);
+}
+
+ProfileReport profile_stop() {
+  detail::profiling_flag().store(false);
+  Recorder& r = recorder();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  ProfileReport out;
+  out.regions = r.entries;
+  out.wall = 1e-9 * static_cast<double>(detail::now_ns() - r.start);
+  return out;
+}
+
+ProfileLabel::ProfileLabel(const char* label) noexcept : previous_(current_label()) {
+  current_label() = label;
+}
+ProfileLabel::~ProfileLabel() { current_label() = previous_; }
 
 }  // namespace mgcd::par

@@ -14,11 +14,16 @@ constexpr std::size_t kPairGrain = 4096;
 }  // namespace
 
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
-                   PairForces& out) {
+                   bool stored, PairForces& out) {
   const std::size_t np = nb.pairs.size();
-  out.force.resize(np);
-  out.n_cross_ft.resize(np);
-  out.r_min.resize(np);
+  out.normal_force.resize(np);
+  if (stored) {
+    out.force.resize(np);
+    out.n_cross_ft.resize(np);
+  } else {  // (the memory of the reference path's arrays goes back)
+    std::vector<Vec3d>().swap(out.force);
+    std::vector<Vec3d>().swap(out.n_cross_ft);
+  }
   const bool dashpot = law.damping == DampingModel::kLinearDashpot;
   out.eta.resize(dashpot ? np : 0);
   out.touched.resize(np);
@@ -30,7 +35,6 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
   par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t q = b; q < e; ++q) {
       const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
-      out.r_min[q] = std::min(p.target_radius[i], p.target_radius[j]);
       if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
       // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
       const Vec3d& h = nb.history[q];

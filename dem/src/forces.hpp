@@ -24,17 +24,20 @@ namespace mgcd::dem::detail {
 
 /// Per-pair results of the forces stage, indexed like NeighborState::pairs.
 struct PairForces {
-  /// On i (N), per listed pair: written for every pair that touches (the contact output reads
-  /// it); after a dense reference pass also zero for the pairs apart.
+  /// Signed normal force (N, > 0 repulsive) of each listed pair that touched at the last forces
+  /// stage (the contact output reads it); stale for the pairs apart.
+  std::vector<double> normal_force;
+  /// The reference path only (ForceStage::kGather; empty otherwise): per listed pair the force
+  /// on i (N) and n x F_t (N), zero for the pairs apart after a dense pass.
   std::vector<Vec3d> force;
-  /// n x F_t (N): written for the cross pairs of the production path and for every pair in the
-  /// reference path (the sums read it from there); not kept up to date elsewhere.
   std::vector<Vec3d> n_cross_ft;
+  /// The production path's cross pairs, by their place in PieceLayout::cross: force on i and
+  /// n x F_t, read back by the pieces that own the other end.
+  std::vector<Vec3d> cross_force;
+  std::vector<Vec3d> cross_ncf;
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
-  /// Smaller target radius of each listed pair (the overlap guard's scale).
-  std::vector<double> r_min;
   /// Per listed pair: 1 if it touched at the last forces stage (after a build: if it has a
   /// history). A pair whose flag is 0 has a zero history.
   std::vector<std::uint8_t> touched;
@@ -43,16 +46,17 @@ struct PairForces {
   std::vector<Vec3d> sum_force;  ///< Per particle (n): the scatter's sums; all zero outside a step.
   std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside a step.
 
-  /// Whether force[q] is the force of listed pair q at the last forces stage (else the pair did
-  /// not touch).
+  /// Whether normal_force[q] is the force of listed pair q at the last forces stage (else the
+  /// pair did not touch).
   [[nodiscard]] bool has_force(std::size_t q) const noexcept { return touched[q] != 0; }
 };
 
-/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs (and the
-/// per-particle sums for p, zeroed when their size changes) and fills the dashpot coefficients,
-/// the pairs' smaller target radii and the touched flags (from the histories).
+/// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs (the force and
+/// n x F_t of every pair only when `stored`: the reference path), and the per-particle sums for
+/// p (zeroed when their size changes), and fills the dashpot coefficients and the touched flags
+/// (from the histories).
 void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
-                   PairForces& out);
+                   bool stored, PairForces& out);
 
 /// What a force stage saw: contacts and overlaps (pairs or wall). Counts and maxima only, so
 /// that any split of the contacts into pieces, joined in any order, gives the same tally
@@ -94,11 +98,13 @@ struct PairInputs {
   const double* __restrict rad;
   const double* __restrict target;
   const double* __restrict eta;
-  const double* __restrict rmin;
   const Pair* __restrict pairs;
   double* __restrict hist;
-  double* __restrict force;
-  double* __restrict ncf;
+  double* __restrict normal;   ///< Per pair: the signed normal force.
+  double* __restrict force;    ///< Per pair (reference path).
+  double* __restrict ncf;      ///< Per pair (reference path).
+  double* __restrict cross_f;  ///< Per cross pair (production path).
+  double* __restrict cross_t;
   double* __restrict acc_f;          ///< Per-particle force sums (the scatter).
   double* __restrict acc_t;          ///< Per-particle n x F_t sums (the scatter).
   std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
@@ -114,15 +120,15 @@ struct PairInputs {
 /// results either way.
 ///
 /// pairs_owned: pairs [b, e) in order, each touching pair's force added straight into its two
-/// particles' sums (j's, then i's) and stored in force[]; the pairs with j >= end_j (cross
+/// particles' sums (j's, then i's); the pairs with j >= end_j (cross
 /// pairs, done before) are left alone (end_j = kNoCross: the last piece, none).
 inline constexpr std::uint32_t kNoCross = 0xFFFFFFFFu;
 ContactTally pairs_owned(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
                          std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse);
-/// pairs_listed: the pairs list[0 .. count), each stored in force[] and n_cross_ft[] (pairs
-/// apart keep their old values: read only those whose touched flag is set).
+/// pairs_listed: the pairs list[c] for c in [c0, c1), each stored at c in cross_force[] and
+/// cross_ncf[] (pairs apart keep their old values: read only those whose touched flag is set).
 ContactTally pairs_listed(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
-                          const std::uint32_t* list, std::size_t count);
+                          const std::uint32_t* list, std::size_t c0, std::size_t c1);
 
 /// Reference forces stage: every listed pair in parallel, stored per pair (force, n_cross_ft),
 /// for gather_and_kick.
@@ -180,17 +186,37 @@ struct StepTally {
   double pair_seconds = 0.0;    ///< Thread seconds in the second pass's pair work ...
   double finish_seconds = 0.0;  ///< ... and in its finish (to split the stage's wall time).
 };
+/// Per leaf of the layout, the listed pairs whose i it holds that touch now (the geometric test
+/// alone: the work estimate of build_pieces).
+void count_touching(const PairInputs& in, const PieceLayout& layout,
+                    const std::vector<std::uint32_t>& i_start, std::vector<std::uint32_t>& out);
+
+/// One piece's part of the second pass, and where its time went.
+struct PieceTally {
+  ContactTally pairs;
+  double pair_seconds = 0.0;    ///< Summed over the pieces (thread seconds).
+  double finish_seconds = 0.0;  ///< Likewise.
+  static PieceTally join(PieceTally a, const PieceTally& b) noexcept {
+    a.pairs = ContactTally::join(a.pairs, b.pairs);
+    a.pair_seconds += b.pair_seconds;
+    a.finish_seconds += b.finish_seconds;
+    return a;
+  }
+};
+
 /// What the production path keeps between steps: the layout (valid until the next neighbour
-/// build or a change of the piece count) and the per-leaf tallies.
+/// build or a change of the piece count) and the per-leaf and per-piece tallies.
 struct PieceScratch {
   PieceLayout layout;
   std::vector<GatherTally> leaf_tally;
+  std::vector<ContactTally> cross_tally;
+  std::vector<PieceTally> own_tally;
+  std::vector<std::uint32_t> leaf_touching;
   std::size_t pieces = 0;  ///< The piece count the layout was built for (0: none yet).
   bool valid = false;
 };
 
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
-                       bool sparse, const PieceLayout& layout, PairForces& pf,
-                       std::vector<GatherTally>& leaf_tally);
+                       bool sparse, PieceScratch& scratch, PairForces& pf);
 
 }  // namespace mgcd::dem::detail

@@ -10,7 +10,22 @@ namespace {
 constexpr std::size_t kGrain = 2048;  // particles per piece: 8 pieces for 10^4 (two threads balance)
 }  // namespace
 
-TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb) {
+namespace {
+
+/// Particles whose radius has not changed since the build (all of them once settling) rank by
+/// squared displacement: sqrt is monotone, so only the two winners need one.
+struct Moved {
+  TopTwo squared;  ///< |u|^2 of particles with R = R(build).
+  TopTwo linear;   ///< |u| + (R - R(build)) of the others.
+  static Moved join(Moved a, const Moved& b) noexcept {
+    a.squared = TopTwo::join(a.squared, b.squared);
+    a.linear = TopTwo::join(a.linear, b.linear);
+    return a;
+  }
+};
+
+Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                       std::size_t b, std::size_t e, Moved acc) {
   const double half = 0.5 * dt;
   const bool grow = grow_fraction >= 0.0;
   double* __restrict pos = raw(p.position);
@@ -24,41 +39,53 @@ TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neigh
   const double* __restrict target = p.target_radius.data();
   const double* __restrict ref_x = raw(nb.ref_position);
   const double* __restrict ref_r = nb.ref_radius.data();
-  // Particles whose radius has not changed since the build (all of them once settling) rank
-  // by squared displacement: sqrt is monotone, so only the two winners need one.
-  struct Moved {
-    TopTwo squared;  ///< |u|^2 of particles with R = R(build).
-    TopTwo linear;   ///< |u| + (R - R(build)) of the others.
-  };
-  const Moved moved = par::reduce(
-      std::size_t{0}, p.size(), kGrain, Moved{},
-      [&](std::size_t b, std::size_t e, Moved acc) {
-        for (std::size_t i = b; i < e; ++i) {
-          const V3 v = load(vel, i) + (half * inv_m[i]) * load(force, i);
-          store(vel, i, v);
-          store(om, i, load(om, i) + (half * inv_i[i]) * load(torque, i));
-          const V3 x = load(pos, i) + dt * v;
-          store(pos, i, x);
-          if (grow) rad[i] = grow_fraction * target[i];
-          const double growth = rad[i] - ref_r[i];
-          const V3 u = x - load(ref_x, i);
-          const double u2 = dot(u, u);
-          if (growth == 0.0)
-            acc.squared.add(u2);
-          else
-            acc.linear.add(std::sqrt(u2) + growth);
-        }
-        return acc;
-      },
-      [](Moved a, const Moved& b) {
-        a.squared = TopTwo::join(a.squared, b.squared);
-        a.linear = TopTwo::join(a.linear, b.linear);
-        return a;
-      });
+  for (std::size_t i = b; i < e; ++i) {
+    const V3 v = load(vel, i) + (half * inv_m[i]) * load(force, i);
+    store(vel, i, v);
+    store(om, i, load(om, i) + (half * inv_i[i]) * load(torque, i));
+    const V3 x = load(pos, i) + dt * v;
+    store(pos, i, x);
+    if (grow) rad[i] = grow_fraction * target[i];
+    const double growth = rad[i] - ref_r[i];
+    const V3 u = x - load(ref_x, i);
+    const double u2 = dot(u, u);
+    if (growth == 0.0)
+      acc.squared.add(u2);
+    else
+      acc.linear.add(std::sqrt(u2) + growth);
+  }
+  return acc;
+}
+
+TopTwo largest(const Moved& moved) {
   TopTwo d = moved.linear;
   d.add(std::sqrt(moved.squared.first));
   d.add(std::sqrt(moved.squared.second));
   return d;
+}
+
+}  // namespace
+
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb) {
+  return largest(par::reduce(
+      std::size_t{0}, p.size(), kGrain, Moved{},
+      [&](std::size_t b, std::size_t e, Moved acc) {
+        return kick_drift_range(p, dt, grow_fraction, nb, b, e, acc);
+      },
+      Moved::join));
+}
+
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                  const std::vector<std::uint32_t>& first) {
+  // The top two are exact maxima: any cut, joined in any order, gives the same two numbers.
+  const std::size_t pieces = first.size() - 1;
+  std::vector<Moved> moved(pieces);  // (a few entries: one per piece)
+  par::for_pieces(pieces, [&](std::size_t m) {
+    moved[m] = kick_drift_range(p, dt, grow_fraction, nb, first[m], first[m + 1], Moved{});
+  });
+  Moved all;
+  for (const Moved& m : moved) all = Moved::join(all, m);
+  return largest(all);
 }
 
 }  // namespace mgcd::dem::detail

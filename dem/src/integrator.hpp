@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "mgcd/dem/detail/v3.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
@@ -44,6 +45,10 @@ struct TopTwo {
 /// R_k(build)) (displacement plus radius growth since the last neighbour build), for
 /// list_expired.
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb);
+/// As kick_drift, over the given pieces of the slots (first: P + 1 boundaries, 0 .. n), piece m
+/// on the thread that runs piece m of the forces stage (par::for_pieces).
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                  const std::vector<std::uint32_t>& first);
 
 /// Whether the neighbour list must be rebuilt, given the two largest d_k of kick_drift.
 [[nodiscard]] inline bool list_expired(const TopTwo& d, double skin, RebuildTest test) noexcept {

@@ -13,11 +13,23 @@ namespace mgcd::dem::detail {
 
 PairInputs PairInputs::of(const ParticleStore& p, const PackingBox& box, NeighborState& nb,
                           PairForces& pf) noexcept {
-  return PairInputs{raw(p.position),   raw(p.velocity),       raw(p.omega),
-                    p.radius.data(),   p.target_radius.data(), pf.eta.data(),
-                    pf.r_min.data(),   nb.pairs.data(),        raw(nb.history),
-                    raw(pf.force),     raw(pf.n_cross_ft),     raw(pf.sum_force),
-                    raw(pf.sum_ncf),   pf.touched.data(),      box.lx,
+  return PairInputs{raw(p.position),
+                    raw(p.velocity),
+                    raw(p.omega),
+                    p.radius.data(),
+                    p.target_radius.data(),
+                    pf.eta.data(),
+                    nb.pairs.data(),
+                    raw(nb.history),
+                    pf.normal_force.data(),
+                    raw(pf.force),
+                    raw(pf.n_cross_ft),
+                    raw(pf.cross_force),
+                    raw(pf.cross_ncf),
+                    raw(pf.sum_force),
+                    raw(pf.sum_ncf),
+                    pf.touched.data(),
+                    box.lx,
                     box.ly};
 }
 
@@ -39,13 +51,21 @@ struct Run {
   std::size_t base;
   [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept { return base + s; }
 };
-/// ... or pair list[base + s] (the cross pairs).
+/// ... or pair list[base + s] (the cross pairs), stored at base + s.
 struct Listed {
   const std::uint32_t* list;
   std::size_t base;
   [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept {
     return list[base + s];
   }
+  [[gnu::always_inline]] std::size_t slot(std::size_t s) const noexcept { return base + s; }
+};
+
+/// Where pass 2 puts a touching pair's force besides its normal force.
+enum class Out {
+  kScatter,  ///< Straight into both particles' sums (a piece's interior pairs).
+  kCross,    ///< Into the cross pairs' buffers (Listed::slot).
+  kStored,   ///< Into the per-pair arrays (the reference path).
 };
 
 /// The touching test of pair q into slot s (law::normal's); false when apart. Pairs apart lose
@@ -91,7 +111,7 @@ std::size_t select_sparse(const PairInputs& inputs, std::size_t b0, std::size_t 
   return nt;
 }
 
-/// Pass 1 over the listed pairs list[b0 .. b1) (slot s: list[b0 + s]).
+/// Pass 1 over the listed pairs list[b0 .. b1) (slot s: pair list[b0 + s]).
 std::size_t select_listed(const PairInputs& inputs, const std::uint32_t* list, std::size_t b0,
                           std::size_t b1, Block& t) {
   const PairInputs in = inputs;
@@ -216,9 +236,9 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
 }
 
 /// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
-/// output for the touching pairs s and s + 1 of the block (pairs idx(slot)), then the tally.
-/// kScatter: the forces go into the sums (and force[]); else into force[] and n_cross_ft[].
-template <bool kDashpot, bool kFriction, bool kScatter, class Index>
+/// output (as kOut says) for the touching pairs s and s + 1 of the block (pairs idx(slot)),
+/// then the tally.
+template <bool kDashpot, bool kFriction, Out kOut, class Index>
 [[gnu::always_inline]] inline void respond2(const ContactLaw& c, double mu, double grow_rate,
                                             const PairInputs& in, const Block& t, Index idx,
                                             std::size_t s, bool second, ContactTally& acc) {
@@ -278,17 +298,27 @@ template <bool kDashpot, bool kFriction, bool kScatter, class Index>
   // law::output
   const W3 f{fn * n.x + ft.x, fn * n.y + ft.y, fn * n.z + ft.z};
   const W3 ncf = cross(n, ft);
-  scatter3(in.force, q0, q1, f);
-  if constexpr (kScatter) {
+  in.normal[q0] = fn[0];
+  in.normal[q1] = fn[1];  // (q1 == q0 with equal lanes when there is no second pair)
+  if constexpr (kOut == Out::kScatter) {
     add_to_sums(in, i0, j0, f, ncf, 0);
     if (second) add_to_sums(in, i1, j1, f, ncf, 1);
+  } else if constexpr (kOut == Out::kCross) {
+    const auto c0 = static_cast<std::uint32_t>(idx.slot(s0));
+    const auto c1 = static_cast<std::uint32_t>(idx.slot(s1));
+    scatter3(in.cross_f, c0, c1, f);
+    scatter3(in.cross_t, c0, c1, ncf);
   } else {
+    scatter3(in.force, q0, q1, f);
     scatter3(in.ncf, q0, q1, ncf);
   }
   scatter3(in.hist, q0, q1, h);
 
-  acc.add(overlap[0], in.rmin[q0], i0);
-  if (second) acc.add(overlap[1], in.rmin[q1], i1);
+  // The overlap guard's scale: the smaller target radius.
+  const D2 ti{in.target[i0], in.target[i1]}, tj{in.target[j0], in.target[j1]};
+  const D2 r_min = select(tj < ti, tj, ti);
+  acc.add(overlap[0], r_min[0], i0);
+  if (second) acc.add(overlap[1], r_min[1], i1);
 }
 
 /// Calls f.template operator()<kDashpot, kFriction>() for the law at hand.
@@ -312,23 +342,25 @@ ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const P
     const std::size_t nt = sparse ? select_sparse<kCross>(in, b0, b1, end_j, t)
                                   : select_dense<false, kCross>(in, b0, b1, end_j, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, true>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt, acc);
+      respond2<kDashpot, kFriction, Out::kScatter>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt,
+                                                   acc);
   }
   return acc;
 }
 
 template <bool kDashpot, bool kFriction>
 ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
-                        const PairInputs& inputs, const std::uint32_t* list, std::size_t count) {
+                        const PairInputs& inputs, const std::uint32_t* list, std::size_t c0,
+                        std::size_t c1) {
   Block t;
   const PairInputs in = inputs;
   ContactTally acc;
-  for (std::size_t b0 = 0; b0 < count; b0 += kBlock) {
-    const std::size_t b1 = std::min(count, b0 + kBlock);
+  for (std::size_t b0 = c0; b0 < c1; b0 += kBlock) {
+    const std::size_t b1 = std::min(c1, b0 + kBlock);
     const std::size_t nt = select_listed(in, list, b0, b1, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, false>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
-                                           s + 1 < nt, acc);
+      respond2<kDashpot, kFriction, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
+                                                 s + 1 < nt, acc);
   }
   return acc;
 }
@@ -345,10 +377,31 @@ ContactTally pairs_owned(const ContactLaw& c, double mu, double grow_rate, const
   });
 }
 
+void count_touching(const PairInputs& inputs, const PieceLayout& layout,
+                    const std::vector<std::uint32_t>& i_start, std::vector<std::uint32_t>& out) {
+  const std::size_t leaves = layout.leaf.size() - 1;
+  out.resize(leaves);
+  par::parallel_for(0, leaves, 16, [&](std::size_t l0, std::size_t l1) {
+    const PairInputs in = inputs;
+    for (std::size_t l = l0; l < l1; ++l) {
+      std::uint32_t c = 0;
+      for (std::size_t q = i_start[layout.leaf[l]]; q < i_start[layout.leaf[l + 1]]; ++q) {
+        const Pair pr = in.pairs[q];
+        V3 d = load(in.x, pr.i) - load(in.x, pr.j);
+        d.x -= static_cast<double>(pr.shift[0]) * in.lx;
+        d.y -= static_cast<double>(pr.shift[1]) * in.ly;
+        const double sum = in.rad[pr.i] + in.rad[pr.j];
+        c += dot(d, d) < sum * sum ? 1u : 0u;
+      }
+      out[l] = c;
+    }
+  });
+}
+
 ContactTally pairs_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
-                          const std::uint32_t* list, std::size_t count) {
+                          const std::uint32_t* list, std::size_t c0, std::size_t c1) {
   return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
-    return run_listed<kDashpot, kFriction>(c, mu, grow_rate, in, list, count);
+    return run_listed<kDashpot, kFriction>(c, mu, grow_rate, in, list, c0, c1);
   });
 }
 
@@ -366,8 +419,8 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
         const std::size_t nt = sparse ? select_sparse<false>(local, b0, b1, 0, t)
                                       : select_dense<true, false>(local, b0, b1, 0, t);
         for (std::size_t s = 0; s < nt; s += 2)
-          respond2<kDashpot, kFriction, false>(c, mu, grow_rate, local, t, Run{b0}, s,
-                                               s + 1 < nt, acc);
+          respond2<kDashpot, kFriction, Out::kStored>(c, mu, grow_rate, local, t, Run{b0}, s,
+                                                      s + 1 < nt, acc);
       }
       return acc;
     };

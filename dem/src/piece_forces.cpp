@@ -13,47 +13,37 @@ namespace mgcd::dem::detail {
 
 namespace {
 
-/// Adds the stored forces of the pairs list[0 .. count) whose touched flag is set to one end's
-/// sums: to j's (sign -1: the incoming cross pairs) or to i's (+1: the outgoing ones).
+/// Adds the stored forces of the cross pairs c in [c0, c1) (PieceLayout::cross order; their
+/// pairs cross[c]) whose touched flag is set to one end's sums: to j's (the incoming cross
+/// pairs, through `slots`, the list of c's) or to i's (the outgoing ones, c itself).
 template <bool kToJ>
-void add_stored(const PairInputs& inputs, const std::uint32_t* list, std::size_t count) {
+void add_stored(const PairInputs& inputs, const std::uint32_t* cross, const std::uint32_t* slots,
+                std::size_t c0, std::size_t c1) {
   const PairInputs in = inputs;
-  for (std::size_t c = 0; c < count; ++c) {
-    const std::size_t q = list[c];
+  for (std::size_t k = c0; k < c1; ++k) {
+    const std::size_t c = kToJ ? slots[k] : k;
+    const std::size_t q = cross[c];
     if (!in.touched[q]) continue;  // apart: its +0.0 would change no sum
     const Pair pr = in.pairs[q];
-    const std::size_t k = kToJ ? pr.j : pr.i;
-    double* f = in.acc_f + 3 * k;
-    double* t = in.acc_t + 3 * k;
-    const double* fq = in.force + 3 * q;
-    const double* cq = in.ncf + 3 * q;
+    const std::size_t to = kToJ ? pr.j : pr.i;
+    double* f = in.acc_f + 3 * to;
+    double* t = in.acc_t + 3 * to;
+    const double* fc = in.cross_f + 3 * c;
+    const double* tc = in.cross_t + 3 * c;
     if constexpr (kToJ) {
-      f[0] -= fq[0];
-      f[1] -= fq[1];
-      f[2] -= fq[2];
+      f[0] -= fc[0];
+      f[1] -= fc[1];
+      f[2] -= fc[2];
     } else {
-      f[0] += fq[0];
-      f[1] += fq[1];
-      f[2] += fq[2];
+      f[0] += fc[0];
+      f[1] += fc[1];
+      f[2] += fc[2];
     }
-    t[0] += cq[0];
-    t[1] += cq[1];
-    t[2] += cq[2];
+    t[0] += tc[0];
+    t[1] += tc[1];
+    t[2] += tc[2];
   }
 }
-
-/// One piece's part of a step, and where its time went.
-struct PieceTally {
-  ContactTally pairs;
-  double pair_seconds = 0.0;    ///< Summed over the pieces (thread seconds).
-  double finish_seconds = 0.0;  ///< Likewise.
-  static PieceTally join(PieceTally a, const PieceTally& b) noexcept {
-    a.pairs = ContactTally::join(a.pairs, b.pairs);
-    a.pair_seconds += b.pair_seconds;
-    a.finish_seconds += b.finish_seconds;
-    return a;
-  }
-};
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point& t) {
@@ -66,8 +56,9 @@ double since(Clock::time_point& t) {
 }  // namespace
 
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
-                       bool sparse, const PieceLayout& layout, PairForces& pf,
-                       std::vector<GatherTally>& leaf_tally) {
+                       bool sparse, PieceScratch& scratch, PairForces& pf) {
+  const PieceLayout& layout = scratch.layout;
+  std::vector<GatherTally>& leaf_tally = scratch.leaf_tally;
   const PairInputs in = PairInputs::of(a.p, box, nb, pf);
   const std::size_t pieces = layout.pieces();
   pf.check_touched = false;
@@ -75,20 +66,20 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
 
   // Pass 1: the cross pairs of every piece, stored per pair.
   auto cross_piece = [&](std::size_t m) {
-    const std::uint32_t c0 = layout.cross_first[m], c1 = layout.cross_first[m + 1];
-    return pairs_listed(a.law, mu, a.grow_rate, in, layout.cross.data() + c0, c1 - c0);
+    return pairs_listed(a.law, mu, a.grow_rate, in, layout.cross.data(), layout.cross_first[m],
+                        layout.cross_first[m + 1]);
   };
   // Pass 2: incoming cross pairs, the interior scatter, outgoing cross pairs, the finish.
   auto own_piece = [&](std::size_t m) {
     PieceTally t;
     Clock::time_point clock = Clock::now();
-    const std::uint32_t i0 = layout.in_first[m], i1 = layout.in_first[m + 1];
-    add_stored<true>(in, layout.incoming.data() + i0, i1 - i0);
+    add_stored<true>(in, layout.cross.data(), layout.incoming.data(), layout.in_first[m],
+                     layout.in_first[m + 1]);
     const std::uint32_t end_j = m + 1 < pieces ? layout.first[m + 1] : kNoCross;
     t.pairs = pairs_owned(a.law, mu, a.grow_rate, in, layout.pair_first[m],
                           layout.pair_first[m + 1], end_j, sparse);
-    const std::uint32_t c0 = layout.cross_first[m], c1 = layout.cross_first[m + 1];
-    add_stored<false>(in, layout.cross.data() + c0, c1 - c0);
+    add_stored<false>(in, layout.cross.data(), nullptr, layout.cross_first[m],
+                      layout.cross_first[m + 1]);
     t.pair_seconds = since(clock);
     for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
       leaf_tally[l] = finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf);
@@ -102,22 +93,26 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
   if (pieces <= 1) {
     if (pieces == 1) own = own_piece(0);
   } else {
+    // Piece m runs on the same thread in both passes and every step (par::for_pieces), so its
+    // particles and pairs stay in that core's cache; the tallies are joined in piece order.
+    std::vector<ContactTally>& cross_tally = scratch.cross_tally;
+    std::vector<PieceTally>& own_tally = scratch.own_tally;
+    cross_tally.resize(pieces);
+    own_tally.resize(pieces);
     Clock::time_point clock = Clock::now();
-    cross = par::reduce(
-        std::size_t{0}, pieces, 1, ContactTally{},
-        [&](std::size_t b, std::size_t e, ContactTally acc) {
-          for (std::size_t m = b; m < e; ++m) acc = ContactTally::join(acc, cross_piece(m));
-          return acc;
-        },
-        ContactTally::join);
+    {
+      par::ProfileLabel label("forces: cross pairs");
+      par::for_pieces(pieces, [&](std::size_t m) { cross_tally[m] = cross_piece(m); });
+    }
     cross_seconds = since(clock);
-    own = par::reduce(
-        std::size_t{0}, pieces, 1, PieceTally{},
-        [&](std::size_t b, std::size_t e, PieceTally acc) {
-          for (std::size_t m = b; m < e; ++m) acc = PieceTally::join(acc, own_piece(m));
-          return acc;
-        },
-        PieceTally::join);
+    {
+      par::ProfileLabel label("forces: pieces");
+      par::for_pieces(pieces, [&](std::size_t m) { own_tally[m] = own_piece(m); });
+    }
+    for (std::size_t m = 0; m < pieces; ++m) {
+      cross = ContactTally::join(cross, cross_tally[m]);
+      own = PieceTally::join(own, own_tally[m]);
+    }
   }
   StepTally out;
   out.pairs = ContactTally::join(cross, own.pairs);

@@ -8,8 +8,9 @@ namespace mgcd::dem::detail {
 
 namespace {
 
-// A particle's share of a piece's work, in listed pairs: its closing kick, wall test and sums
-// cost about as much as two listed pairs.
+// A piece's work in units of a listed pair's touching test: a touching pair's law costs about
+// three more, a particle's closing kick, wall test and sums about two.
+constexpr std::size_t kTouchingWeight = 3;
 constexpr std::size_t kParticleWeight = 2;
 
 }  // namespace
@@ -22,13 +23,16 @@ void make_leaves(std::size_t n, PieceLayout& out) {
 }
 
 void build_pieces(std::size_t pieces, const PairList& pairs,
-                  const std::vector<std::uint32_t>& i_start, PieceLayout& out) {
+                  const std::vector<std::uint32_t>& i_start,
+                  const std::vector<std::uint32_t>& leaf_touching, PieceLayout& out) {
   const std::size_t n = out.n;
   const std::size_t leaves = out.leaf.size() - 1;
   const std::size_t want = std::clamp<std::size_t>(pieces, 1, std::max<std::size_t>(leaves, 1));
   auto cost = [&](std::size_t l) {
     const std::uint32_t b = out.leaf[l], e = out.leaf[l + 1];
-    return std::size_t{i_start[e] - i_start[b]} + kParticleWeight * (e - b);
+    const std::size_t touching = l < leaf_touching.size() ? leaf_touching[l] : 0;
+    return std::size_t{i_start[e] - i_start[b]} + kTouchingWeight * touching +
+           kParticleWeight * (e - b);
   };
   std::size_t total = 0;
   for (std::size_t l = 0; l < leaves; ++l) total += cost(l);
@@ -96,8 +100,8 @@ void build_pieces(std::size_t pieces, const PairList& pairs,
       for (std::size_t q = out.pair_first[s]; q < out.pair_first[s + 1]; ++q) {
         const std::uint32_t j = pairs[q].j;
         if (j < end) continue;
+        out.incoming[cursor[receiver(j)]++] = c;
         out.cross[c++] = static_cast<std::uint32_t>(q);
-        out.incoming[cursor[receiver(j)]++] = static_cast<std::uint32_t>(q);
       }
     }
   });

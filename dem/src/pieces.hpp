@@ -40,8 +40,8 @@ struct PieceLayout {
   /// cross_first[m+1]).
   std::vector<std::uint32_t> cross;
   std::vector<std::uint32_t> cross_first;
-  /// The cross pairs whose j a piece owns, in increasing pair order: incoming[in_first[m] ..
-  /// in_first[m+1]).
+  /// The cross pairs whose j a piece owns, as places c in `cross`, increasing (so in pair
+  /// order): incoming[in_first[m] .. in_first[m+1]).
   std::vector<std::uint32_t> incoming;
   std::vector<std::uint32_t> in_first;
   std::vector<std::uint32_t> bucket;  ///< Scratch: cross-pair counts per (source, receiver).
@@ -55,10 +55,13 @@ struct PieceLayout {
 /// The leaves of [0, n) (kTallyGrain pieces of the halving split, left to right).
 void make_leaves(std::size_t n, PieceLayout& out);
 
-/// Cuts the particles into at most `pieces` pieces of whole leaves with about equal work
-/// (listed pairs plus a particle's share), then lists the cross pairs and each piece's incoming
-/// ones. i_start: the incidence's first pair of every particle (n + 1 entries).
+/// Cuts the particles into `pieces` pieces of whole leaves (fewer if there are fewer leaves)
+/// with about equal work -- listed pairs, touching pairs (leaf_touching: per leaf, the pairs
+/// whose i it holds that touch; may be empty) and particles, each with its weight -- then lists
+/// the cross pairs and each piece's incoming ones. i_start: the incidence's first pair of every
+/// particle (n + 1 entries).
 void build_pieces(std::size_t pieces, const PairList& pairs,
-                  const std::vector<std::uint32_t>& i_start, PieceLayout& out);
+                  const std::vector<std::uint32_t>& i_start,
+                  const std::vector<std::uint32_t>& leaf_touching, PieceLayout& out);
 
 }  // namespace mgcd::dem::detail

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,7 +134,8 @@ std::string Simulation::build_list() {
   std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors,
                                      options_.margins);
   if (!e.empty()) return e;
-  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+                        options_.force_stage == ForceStage::kGather, *pair_forces_);
   pieces_->valid = false;
   // The wall's per-particle data is indexed by slot: it only needs redoing when slots moved.
   if (renumber) wall_->prepare(state_.wall_history);
@@ -141,7 +143,8 @@ std::string Simulation::build_list() {
 }
 
 void Simulation::prepare_derived() {
-  detail::prepare_pairs(law_, state_.particles, state_.neighbors, *pair_forces_);
+  detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+                        options_.force_stage == ForceStage::kGather, *pair_forces_);
   pieces_->valid = false;
   wall_->prepare(state_.wall_history);
 }
@@ -165,7 +168,14 @@ void Simulation::prepare_pieces() {
   const std::size_t want = options_.pieces > 0 ? options_.pieces : auto_pieces(n);
   if (ps.valid && ps.pieces == want) return;
   if (ps.layout.leaf.empty() || ps.layout.n != n) detail::make_leaves(n, ps.layout);
-  detail::build_pieces(want, state_.neighbors.pairs, neighbors_.incidence().i_start, ps.layout);
+  const std::vector<std::uint32_t>& i_start = neighbors_.incidence().i_start;
+  if (want > 1)
+    detail::count_touching(
+        detail::PairInputs::of(state_.particles, state_.box, state_.neighbors, *pair_forces_),
+        ps.layout, i_start, ps.leaf_touching);
+  detail::build_pieces(want, state_.neighbors.pairs, i_start, ps.leaf_touching, ps.layout);
+  pair_forces_->cross_force.resize(ps.layout.cross_pairs());
+  pair_forces_->cross_ncf.resize(ps.layout.cross_pairs());
   ps.pieces = want;
   ps.valid = true;
 }
@@ -190,13 +200,14 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
     pairs = detail::compute_pair_forces(law_, params_.mu_pp, grow_rate, state_.particles,
                                         state_.box, state_.neighbors, sparse, *pair_forces_);
     seconds_.forces += seconds_since(t);
+    par::ProfileLabel label("gather");
     g = detail::gather_and_kick(fa, neighbors_.incidence(), *pair_forces_);
     seconds_.gather += seconds_since(t);
   } else {
     prepare_pieces();
     const detail::StepTally st =
-        detail::piece_forces(fa, params_.mu_pp, state_.box, state_.neighbors, sparse,
-                             pieces_->layout, *pair_forces_, pieces_->leaf_tally);
+        detail::piece_forces(fa, params_.mu_pp, state_.box, state_.neighbors, sparse, *pieces_,
+                             *pair_forces_);
     // One fused pass: its wall time is split in the proportion of its thread seconds.
     const double wall = seconds_since(t), rest = std::max(0.0, wall - st.cross_seconds);
     const double busy = st.pair_seconds + st.finish_seconds;
@@ -237,13 +248,21 @@ RunStatus Simulation::step() {
   ParticleStore& p = state_.particles;
 
   Clock::time_point t = Clock::now();
+  std::optional<par::ProfileLabel> label(std::in_place, "integrate");
+  const double grow_fraction =
+      k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0;
+  // On the forces stage's pieces when there are several (the same particles on the same thread
+  // as in the last forces stage), else in fixed parallel pieces; the same result either way.
+  const detail::PieceLayout& layout = pieces_->layout;
+  const bool on_pieces = options_.force_stage == ForceStage::kPieces && layout.n == p.size() &&
+                         layout.pieces() > 0;
   last_.rebuilt = detail::list_expired(
-      detail::kick_drift(
-          p, params_.dt, k < grow ? static_cast<double>(k + 1) / static_cast<double>(grow) : -1.0,
-          state_.neighbors),
+      on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first)
+                : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors),
       params_.skin, options_.rebuild_test);
   seconds_.integrate += seconds_since(t);
 
+  label.emplace("detect");
   if (last_.rebuilt) {
     if (std::string e = build_list(); !e.empty()) {
       status_ = RunStatus{RunEnd::kError, "step " + std::to_string(k) + ": " + e};
@@ -252,7 +271,9 @@ RunStatus Simulation::step() {
   }
   seconds_.detect += seconds_since(t);
 
+  label.emplace("forces");
   const detail::KickTally kt = evaluate_forces(/*growing=*/k < grow, /*kick=*/true);
+  label.reset();
   ++seconds_.steps;
   ++state_.step;
 
@@ -324,14 +345,13 @@ std::vector<ContactRecord> Simulation::contacts() const {
     const double d2 = d.squaredNorm();
     if (!(d2 < sum * sum)) continue;
     const double dist = std::sqrt(d2);
-    const Vec3d n = dist > 0.0 ? Vec3d(d / dist) : Vec3d(0.0, 0.0, 1.0);
     ContactRecord c;
     c.i = pr.i;
     c.j = pr.j;
     c.shift = pr.shift;
     c.overlap = sum - dist;
     if (have_forces && pf.has_force(q)) {
-      c.normal_force = pf.force[q].dot(n);
+      c.normal_force = pf.normal_force[q];
     } else {
       Vec3d h = nb.history[q];
       ContactForce cf;

@@ -158,8 +158,12 @@ void line(std::string& out, std::string_view key, std::string_view v) {
   out.push_back('\n');
 }
 
-std::string canonical_text(const Scenario& sc, std::uint64_t initial_bytes_hash) {
-  std::string s = "mgcd-scenario 1\n";
+// Format 2 leaves out the run-control keys (when the run stops, and its blow-up guards): they
+// decide when a run ends, never how a step goes, so a run can be extended (resumed with more
+// steps, another settled criterion or other guards) and stay bitwise the same up to where it
+// was. Format 1 had them: checkpoints written before carry its hash (legacy_hash).
+std::string canonical_text(const Scenario& sc, std::uint64_t initial_bytes_hash, int format) {
+  std::string s = format == 1 ? "mgcd-scenario 1\n" : "mgcd-scenario 2\n";
   line(s, "seed", sc.seed);
   if (!sc.initial || sc.initial->format == InitialFormat::kCsv) {
     line(s, "box.explicit", std::uint64_t{sc.box.explicit_size});
@@ -202,13 +206,17 @@ std::string canonical_text(const Scenario& sc, std::uint64_t initial_bytes_hash)
   line(s, "material.density", p.density);
   line(s, "run.dt", p.dt);
   line(s, "run.growing_steps", p.growing_steps);
-  line(s, "run.total_steps", p.total_steps);
-  line(s, "run.settled_ke_per_particle", p.settled_ke_per_particle);
-  line(s, "run.settle_min_steps", p.settle_min_steps);
+  if (format == 1) {
+    line(s, "run.total_steps", p.total_steps);
+    line(s, "run.settled_ke_per_particle", p.settled_ke_per_particle);
+    line(s, "run.settle_min_steps", p.settle_min_steps);
+  }
   line(s, "run.skin", p.skin);
   line(s, "run.gravity", p.gravity);
-  line(s, "run.max_speed", p.max_speed);
-  line(s, "run.max_overlap_ratio", p.max_overlap_ratio);
+  if (format == 1) {
+    line(s, "run.max_speed", p.max_speed);
+    line(s, "run.max_overlap_ratio", p.max_overlap_ratio);
+  }
   return s;
 }
 
@@ -252,11 +260,25 @@ void finish_scenario(Scenario& sc) {
     }
   }
   sc.params.density = density;
-  sc.canonical = canonical_text(sc, bytes_hash);
+  sc.canonical = canonical_text(sc, bytes_hash, 2);
   sc.physics_hash = fnv1a64(sc.canonical);
+  sc.legacy_hash = fnv1a64(canonical_text(sc, bytes_hash, 1));
 }
 
 }  // namespace detail
+
+void check_resume_hash(std::uint64_t checkpoint_hash, const Scenario& sc,
+                       const std::filesystem::path& checkpoint) {
+  if (checkpoint_hash == sc.physics_hash || checkpoint_hash == sc.legacy_hash) return;
+  throw Error(fmt::format(
+      "checkpoint '{}' belongs to another scenario (its hash {}, '{}' has {}): resume with the "
+      "scenario that wrote it. Only run.total_steps, run.settled_ke_per_particle, "
+      "run.settle_min_steps, run.max_speed and run.max_overlap_ratio (and the threads, output "
+      "and measure settings) may differ -- or none of them, for a checkpoint written by mgcd "
+      "before run extension",
+      checkpoint.string(), hash_hex(checkpoint_hash), sc.source.string(),
+      hash_hex(sc.physics_hash)));
+}
 
 namespace {
 

@@ -33,6 +33,7 @@ if(TARGET mgcd-pack)
   add_executable(mgcd_pack_tests
     test_mgcd_pack.cpp
     test_mgcd_pack_errors.cpp
+    test_mgcd_pack_extend.cpp
     test_mgcd_pack_signals.cpp
   )
   target_include_directories(mgcd_pack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)

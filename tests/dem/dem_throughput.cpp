@@ -4,6 +4,9 @@
 //
 //   mgcd_dem_throughput --data data.M --skin 0.005 --windows early:0:5000,late:80000:5000
 //   mgcd_dem_throughput --grow 10000 --windows settled:300000:5000
+//   mgcd_dem_throughput --data data.M --skin 0.005 --windows late:0:5000 --threads 2 --profile 8,16,64
+//   (a stage profile of the window -- serial seconds, critical path, bytes per particle-step --
+//   and projections to 8, 16, 64 threads: dem/include/mgcd/dem/step_profile.hpp)
 //   (--binning rebin|single, --storage sorted|hash: the multigrid's variant; same results)
 //   (--rebuild pair|half: the list's rebuild test, SimulationOptions::rebuild_test; --reorder-every
 //   N: SimulationOptions::reorder_every; --margin-quantile Q, --margin-ratio R:
@@ -28,6 +31,7 @@
 
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
+#include "mgcd/dem/step_profile.hpp"
 
 namespace {
 
@@ -173,6 +177,7 @@ int main(int argc, char** argv) {
   bool morton = false;
   std::vector<int> threads = {1, 2};
   std::vector<Window> windows = {{"early", 0, 5000}};
+  std::vector<int> profile;  // --profile P,...: a stage profile and projections to P threads
   DemParams p;
   SimulationOptions options;
   p.damping = DampingModel::kLinearDashpot;
@@ -224,6 +229,8 @@ int main(int argc, char** argv) {
     else if (k == "--threads") {
       threads.clear();
       for (const auto& t : split(val(), ',')) threads.push_back(std::stoi(t));
+    } else if (k == "--profile") {
+      for (const auto& t : split(val(), ',')) profile.push_back(std::stoi(t));
     } else if (k == "--windows") {
       windows.clear();
       for (const auto& w : split(val(), ',')) {
@@ -314,6 +321,21 @@ int main(int argc, char** argv) {
           static_cast<double>(run.state().neighbors.detector_pairs) / n);
       std::fflush(stdout);
       after = run.state();
+    }
+    if (!profile.empty()) {
+      // One thread, one piece; the last --threads count with its own cut; then that thread
+      // count with the window cut into P pieces for each projection (same state every time).
+      auto window = [&](int t, std::uint32_t pieces) {
+        mgcd::par::ThreadLimit limit(t);
+        Simulation run(p, at, options);
+        return profile_steps(run, w.steps, pieces);
+      };
+      const StepProfile one = window(1, 1);
+      const StepProfile measured = window(threads.back(), 0);
+      std::vector<Projection> projections;
+      for (int q : profile)
+        projections.push_back(project(one, window(threads.back(), static_cast<std::uint32_t>(q)), q));
+      std::printf("%s", format_profile(one, measured, projections).c_str());
     }
     sim = Simulation(p, std::move(after), options);
   }

@@ -314,8 +314,12 @@ TEST(OldCheckpoint, Version1FileStillLoads) {
   EXPECT_EQ(c.state.particles.size(), 80u);
   EXPECT_EQ(mgcd::dem::state_hash(c.state), 0x8bb900bb85cbed1cull);
   const mgcd::io::Scenario sc = mgcd::io::load_scenario(dir / "checkpoint_v1.toml");
-  EXPECT_EQ(c.scenario_hash, sc.physics_hash);
+  // Written before run extension: it carries the format-1 hash, which the scenario still
+  // computes (legacy_hash), and it may be resumed under that scenario.
+  EXPECT_EQ(c.scenario_hash, sc.legacy_hash);
   EXPECT_EQ(c.scenario_hash, 0x2718ebd1b107639full);
+  EXPECT_NE(sc.physics_hash, sc.legacy_hash);
+  EXPECT_NO_THROW(mgcd::io::check_resume_hash(c.scenario_hash, sc, dir / "checkpoint_v1.bin"));
   // And it resumes: the run goes on from there under the same scenario.
   mgcd::dem::DemParams p = sc.params;
   p.total_steps = 30200;

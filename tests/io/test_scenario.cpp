@@ -279,7 +279,17 @@ below_top = 0.2
   EXPECT_EQ(a.canonical, b.canonical);
   EXPECT_NE(a.physics_hash, parse(std::string(kMinimal) + "[material]\nk_n = 2e7\n").physics_hash);
   EXPECT_NE(a.physics_hash, parse("seed = 2\n" + std::string(kMinimal)).physics_hash);
-  EXPECT_NE(a.physics_hash, parse(std::string(kMinimal) + "[run]\ntotal_steps = 30000\n").physics_hash);
+  // The keys that only decide when a run ends are not in it (a run can be extended) ...
+  EXPECT_EQ(a.physics_hash, parse(std::string(kMinimal) + "[run]\ntotal_steps = 30000\n").physics_hash);
+  EXPECT_EQ(a.physics_hash,
+            parse(std::string(kMinimal) +
+                  "[run]\nsettled_ke_per_particle = 1e-3\nsettle_min_steps = 7\nmax_speed = 50\n"
+                  "max_overlap_ratio = 0.1\n")
+                .physics_hash);
+  // ... while those of the step are; and the legacy (format 1) hash still has them all.
+  EXPECT_NE(a.physics_hash, parse(std::string(kMinimal) + "[run]\ndt = 2e-5\n").physics_hash);
+  EXPECT_NE(a.physics_hash, parse(std::string(kMinimal) + "[run]\nskin = 0.004\n").physics_hash);
+  EXPECT_NE(a.legacy_hash, parse(std::string(kMinimal) + "[run]\ntotal_steps = 30000\n").legacy_hash);
   EXPECT_EQ(mgcd::io::hash_hex(a.physics_hash).size(), 18u);
   // Stable across builds and platforms: the canonical text is fixed, and so is FNV-1a.
   EXPECT_EQ(mgcd::io::fnv1a64("a"), 0xaf63dc4c8601ec8cull);

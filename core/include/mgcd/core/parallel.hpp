@@ -11,10 +11,13 @@
 /// std::thread, for ThreadSanitizer, which cannot see inside Debian's uninstrumented libtbb).
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "mgcd/core/detail/region_profile.hpp"
 #include "mgcd/core/detail/split_tree.hpp"
 
 #if MGCD_PARALLEL_TBB
@@ -56,12 +59,10 @@ class ThreadLimit {
 /// True in the serial build (-DMGCD_PARALLEL=serial).
 [[nodiscard]] bool serial_backend() noexcept;
 
-/// Calls f(b, e) on pieces [b, e) that cover [begin, end). Pieces are at most `grain` long and
-/// their boundaries depend only on (begin, end, grain), never on the thread count.
+namespace detail {
+
 template <class F>
-void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) {
-  if (end <= begin) return;
-  if (grain == 0) grain = 1;
+void for_impl(std::size_t begin, std::size_t end, std::size_t grain, F&& f) {
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::parallel_for(
       oneapi::tbb::blocked_range<std::size_t>(begin, end, grain),
@@ -69,21 +70,17 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) 
       oneapi::tbb::simple_partitioner{});
 #elif MGCD_PARALLEL_THREADS
   std::vector<std::pair<std::size_t, std::size_t>> pieces;
-  detail::split_pieces(begin, end, grain, pieces);
-  detail::run_indexed(pieces.size(), [&](std::size_t k) { f(pieces[k].first, pieces[k].second); });
+  split_pieces(begin, end, grain, pieces);
+  run_indexed(pieces.size(), [&](std::size_t k) { f(pieces[k].first, pieces[k].second); });
 #else
   // Same pieces as the simple partitioner would make, run in order.
-  detail::for_each_piece(begin, end, grain, f);
+  for_each_piece(begin, end, grain, f);
 #endif
 }
 
-/// Deterministic reduction: body(b, e, acc) -> acc over pieces as in parallel_for, joined by
-/// join(left, right) in a fixed tree. The result is bitwise the same for any thread count.
 template <class T, class Body, class Join>
-[[nodiscard]] T reduce(std::size_t begin, std::size_t end, std::size_t grain, T identity,
-                       Body&& body, Join&& join) {
-  if (end <= begin) return identity;
-  if (grain == 0) grain = 1;
+T reduce_impl(std::size_t begin, std::size_t end, std::size_t grain, T identity, Body&& body,
+              Join&& join) {
 #if MGCD_PARALLEL_TBB
   return oneapi::tbb::parallel_deterministic_reduce(
       oneapi::tbb::blocked_range<std::size_t>(begin, end, grain), identity,
@@ -93,19 +90,92 @@ template <class T, class Body, class Join>
       join, oneapi::tbb::simple_partitioner{});
 #elif MGCD_PARALLEL_THREADS
   std::vector<std::pair<std::size_t, std::size_t>> pieces;
-  detail::split_pieces(begin, end, grain, pieces);
+  split_pieces(begin, end, grain, pieces);
   std::vector<std::optional<T>> leaves(pieces.size());
-  detail::run_indexed(pieces.size(), [&](std::size_t k) {
+  run_indexed(pieces.size(), [&](std::size_t k) {
     leaves[k].emplace(body(pieces[k].first, pieces[k].second, T(identity)));
   });
   // Join in the tree the splitting made: leaves come out of it left to right.
   std::size_t next = 0;
   auto leaf = [&](std::size_t, std::size_t) { return std::move(*leaves[next++]); };
-  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
+  return reduce_tree<T>(begin, end, grain, leaf, join);
 #else
   auto leaf = [&](std::size_t lo, std::size_t hi) { return body(lo, hi, T(identity)); };
-  return detail::reduce_tree<T>(begin, end, grain, leaf, join);
+  return reduce_tree<T>(begin, end, grain, leaf, join);
 #endif
+}
+
+}  // namespace detail
+
+/// Calls f(b, e) on pieces [b, e) that cover [begin, end). Pieces are at most `grain` long and
+/// their boundaries depend only on (begin, end, grain), never on the thread count.
+template <class F>
+void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) {
+  if (end <= begin) return;
+  if (grain == 0) grain = 1;
+  if (detail::profiling()) [[unlikely]] {
+    detail::Region region;
+    auto timed = [&](std::size_t b, std::size_t e) { region.piece(f, b, e); };
+    detail::for_impl(begin, end, grain, timed);
+    return;
+  }
+  detail::for_impl(begin, end, grain, f);
+}
+
+/// Calls f(k) for every k in [0, count), at the same time where threads allow, each piece on
+/// the same thread from call to call while the thread count stays (a static assignment, for
+/// owner-computes stages: a piece's data stays in one core's cache across stages and steps).
+/// For work whose result does not depend on which thread runs which piece.
+template <class F>
+void for_pieces(std::size_t count, F&& f) {
+  if (count == 0) return;
+  auto run = [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) f(k);
+  };
+  auto dispatch = [&](auto& body) {
+#if MGCD_PARALLEL_TBB
+    oneapi::tbb::parallel_for(
+        oneapi::tbb::blocked_range<std::size_t>(0, count, 1),
+        [&](const oneapi::tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+        oneapi::tbb::static_partitioner{});
+#elif MGCD_PARALLEL_THREADS
+    detail::run_indexed(count, [&](std::size_t k) { body(k, k + 1); });
+#else
+    body(std::size_t{0}, count);
+#endif
+  };
+  if (detail::profiling()) [[unlikely]] {
+    detail::Region region;
+    auto timed = [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) region.piece(run, k, k + 1);
+    };
+    if (count == 1)
+      timed(0, 1);
+    else
+      dispatch(timed);
+    return;
+  }
+  if (count == 1)
+    run(0, 1);  // one piece: on the calling thread, no fork
+  else
+    dispatch(run);
+}
+
+/// Deterministic reduction: body(b, e, acc) -> acc over pieces as in parallel_for, joined by
+/// join(left, right) in a fixed tree. The result is bitwise the same for any thread count.
+template <class T, class Body, class Join>
+[[nodiscard]] T reduce(std::size_t begin, std::size_t end, std::size_t grain, T identity,
+                       Body&& body, Join&& join) {
+  if (end <= begin) return identity;
+  if (grain == 0) grain = 1;
+  if (detail::profiling()) [[unlikely]] {
+    detail::Region region;
+    auto timed = [&](std::size_t b, std::size_t e, T acc) {
+      return region.piece_value<T>(body, b, e, std::move(acc));
+    };
+    return detail::reduce_impl<T>(begin, end, grain, std::move(identity), timed, join);
+  }
+  return detail::reduce_impl<T>(begin, end, grain, std::move(identity), body, join);
 }
 
 /// reduce() run on the calling thread, its pieces in order (left to right): the same pieces and
@@ -142,6 +212,43 @@ template <class T, class Join>
   auto leaf = [&](std::size_t, std::size_t) { return std::move(leaves[next++]); };
   return detail::reduce_tree<T>(begin, end, grain, leaf, join);
 }
+
+/// What the parallel calls did while profiling (profile_start .. profile_stop), per label.
+struct RegionStats {
+  std::uint64_t calls = 0;         ///< Outermost parallel calls.
+  std::uint64_t pieces = 0;        ///< Pieces they ran.
+  std::uint64_t single_calls = 0;  ///< Calls that ran one piece.
+  double wall = 0.0;               ///< Seconds their calling threads spent in them.
+  double busy = 0.0;               ///< Thread-seconds inside their pieces.
+  /// Sum over the calls of each call's longest piece: the calls' critical path (a call's
+  /// pieces are independent), what no number of threads can beat.
+  double longest = 0.0;
+  double single = 0.0;  ///< Wall seconds of the calls that ran one piece (serial work).
+};
+struct ProfileEntry {
+  std::string label;
+  RegionStats stats;
+};
+struct ProfileReport {
+  std::vector<ProfileEntry> regions;  ///< In the order their labels were first used.
+  double wall = 0.0;                  ///< Seconds from profile_start to profile_stop.
+};
+/// Starts recording every outermost parallel call of this process (clears earlier records).
+void profile_start();
+/// Stops recording and returns what was recorded.
+[[nodiscard]] ProfileReport profile_stop();
+
+/// Labels the parallel calls this thread starts while it lives ("other" without one).
+class ProfileLabel {
+ public:
+  explicit ProfileLabel(const char* label) noexcept;
+  ~ProfileLabel();
+  ProfileLabel(const ProfileLabel&) = delete;
+  ProfileLabel& operator=(const ProfileLabel&) = delete;
+
+ private:
+  const char* previous_;
+};
 
 /// Runs the callables, possibly at the same time, and returns when all are done.
 template <class... F>

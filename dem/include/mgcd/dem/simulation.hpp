@@ -201,6 +201,8 @@ class Simulation {
   [[nodiscard]] double elastic_energy() const;
   /// Pieces the forces stage ran on in the last step (1: on the calling thread).
   [[nodiscard]] std::size_t force_pieces() const noexcept;
+  /// Sets SimulationOptions::pieces from the next step on (the state does not depend on it).
+  void set_pieces(std::uint32_t pieces) noexcept { options_.pieces = pieces; }
 
  private:
   /// Per-pair and per-particle derived data of the current list (after a resume).

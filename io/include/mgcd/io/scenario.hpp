@@ -11,10 +11,13 @@
 /// make_initial_state(), onto dem::InitialState.
 ///
 /// Hash: physics_hash is FNV-1a 64 of a canonical text of everything that determines the
-/// trajectory (box, species, material, run, seed, and the bytes of the initial-state file),
-/// with numbers written as their shortest round-trip text. Output, measure and thread settings
-/// are left out, so a run resumed with another thread count, frame interval or output folder
-/// keeps its hash; a checkpoint is only resumed under a scenario with the same hash.
+/// trajectory (box, species, material, the run's dt, growing steps, skin and gravity, seed, and
+/// the bytes of the initial-state file), with numbers written as their shortest round-trip text.
+/// Output, measure and thread settings are left out, and so are the keys that only decide when a
+/// run ends (run.total_steps, run.settled_ke_per_particle, run.settle_min_steps, run.max_speed,
+/// run.max_overlap_ratio): a run resumed with another thread count, frame interval or output
+/// folder, or extended with more steps, keeps its hash; a checkpoint is only resumed under a
+/// scenario with the same hash (check_resume_hash).
 
 #include <cstdint>
 #include <filesystem>
@@ -99,6 +102,9 @@ struct Scenario {
   OutputSpec output;
   std::string canonical;          ///< The normalised physics text the hash is taken of.
   std::uint64_t physics_hash = 0;
+  /// The hash of the format-1 text, which also covered the run-control keys: checkpoints
+  /// written before run extension carry it.
+  std::uint64_t legacy_hash = 0;
 };
 
 /// Parses scenario text. `source` names it in messages; relative [initial] paths are resolved
@@ -117,6 +123,12 @@ struct Scenario {
 
 /// "0x" and 16 hex digits.
 [[nodiscard]] std::string hash_hex(std::uint64_t hash);
+
+/// Throws Error (naming both files and what may differ) unless a checkpoint with this scenario
+/// hash may be resumed under `scenario`: its physics hash, or for a checkpoint written before
+/// run extension the legacy hash of the same [run] table.
+void check_resume_hash(std::uint64_t checkpoint_hash, const Scenario& scenario,
+                       const std::filesystem::path& checkpoint);
 
 /// FNV-1a 64 of bytes (the hash the scenario uses), continuing from `h`.
 [[nodiscard]] std::uint64_t fnv1a64(std::string_view bytes,
