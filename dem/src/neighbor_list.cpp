@@ -13,6 +13,8 @@ namespace {
 
 constexpr std::size_t kGrain = 4096;      // particles per parallel piece
 constexpr std::size_t kPairBlock = 8192;  // candidate pairs per filter/merge block
+// Listed pairs from which a build gives its scratch back (memory over the next build's speed).
+constexpr std::size_t kLeanPairs = std::size_t{1} << 16;
 // The incidence's counting sort: a piece per this many pairs, at most kIncidencePieces (each
 // piece clears and sweeps a row of n counters).
 constexpr std::size_t kIncidencePiece = 32768;
@@ -152,6 +154,16 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   ++state.builds;
   state.detector_pairs = c;
   build_incidence(state.pairs, n);
+  // A big list does not keep its double buffers and the detector's raw pairs between builds
+  // (after the swaps they hold the last list's data): about 55 bytes per listed pair and 12 per
+  // candidate, against a few per cent more time for the next build to fault them in again.
+  if (state.pairs.size() >= kLeanPairs) {
+    for (auto* v : {&new_pairs_, &candidates_}) PairList().swap(*v);
+    std::vector<Vec3d>().swap(new_history_);
+    std::vector<Vec3d>().swap(new_ref_position_);
+    std::vector<double>().swap(new_ref_radius_);
+    std::vector<double>().swap(speed_);
+  }
   return {};
 }
 
