@@ -7,6 +7,7 @@ add_library(mgcd_core
   src/multigrid.cpp
   src/multilevel_boxing.cpp
   src/parallel.cpp
+  src/team.cpp
   src/single_grid.cpp
   src/validate.cpp
   src/workloads.cpp

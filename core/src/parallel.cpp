@@ -136,6 +136,7 @@ void profile_start() {
     r.entries.clear();
     r.start = detail::now_ns();
   }
+  detail::charge_scope(nullptr);  // (not profiling yet: only sets this thread's mark)
   detail::profiling_flag().store(true);
 }
 
@@ -149,9 +150,34 @@ ProfileReport profile_stop() {
   return out;
 }
 
+namespace detail {
+namespace {
+std::int64_t& scope_mark() noexcept {
+  thread_local std::int64_t mark = 0;
+  return mark;
+}
+}  // namespace
+
+// Charges the time since the last label change on this thread to `label` (exclusive scopes).
+void charge_scope(const char* label) noexcept {
+  const std::int64_t now = now_ns();
+  std::int64_t& mark = scope_mark();
+  if (profiling() && mark != 0 && region_depth() == 0) {
+    Recorder& r = recorder();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.of(label).scope += 1e-9 * static_cast<double>(now - mark);
+  }
+  mark = now;
+}
+}  // namespace detail
+
 ProfileLabel::ProfileLabel(const char* label) noexcept : previous_(current_label()) {
+  if (detail::profiling()) detail::charge_scope(previous_);
   current_label() = label;
 }
-ProfileLabel::~ProfileLabel() { current_label() = previous_; }
+ProfileLabel::~ProfileLabel() {
+  if (detail::profiling()) detail::charge_scope(current_label());
+  current_label() = previous_;
+}
 
 }  // namespace mgcd::par

@@ -142,7 +142,8 @@ GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const Pai
             tz += ncf[3 * q + 2];
           }
         };
-        finish(a, b, e, sums, acc);
+        finish(a, b, e, sums, acc);  // one leaf: [b, e) is a kTallyGrain piece
+        acc.kick.seal();
         return acc;
       },
       GatherTally::join);
@@ -164,6 +165,7 @@ GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, 
     sum_t[3 * k + 2] = 0.0;
   };
   finish(a, b, e, sums, acc);
+  acc.kick.seal();
   return acc;
 }
 

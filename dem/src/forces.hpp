@@ -174,7 +174,7 @@ struct FinishArgs {
 /// summed per leaf of kTallyGrain particles in reduce()'s tree.
 GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const PairForces& pf);
 
-/// The finish of particles [b, e) from the scatter's sums in pf (which it zeroes).
+/// The finish of particles [b, e) (one leaf) from the scatter's sums in pf (which it zeroes).
 GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf);
 
 /// The production forces stage over the pieces of `layout` (see the top of this file): the
@@ -194,10 +194,12 @@ void count_touching(const PairInputs& in, const PieceLayout& layout,
 /// One piece's part of the second pass, and where its time went.
 struct PieceTally {
   ContactTally pairs;
+  GatherTally finish;  ///< Its leaves' finishes, joined (exact: in any order).
   double pair_seconds = 0.0;    ///< Summed over the pieces (thread seconds).
   double finish_seconds = 0.0;  ///< Likewise.
   static PieceTally join(PieceTally a, const PieceTally& b) noexcept {
     a.pairs = ContactTally::join(a.pairs, b.pairs);
+    a.finish = GatherTally::join(a.finish, b.finish);
     a.pair_seconds += b.pair_seconds;
     a.finish_seconds += b.finish_seconds;
     return a;
@@ -208,13 +210,23 @@ struct PieceTally {
 /// build or a change of the piece count) and the per-leaf and per-piece tallies.
 struct PieceScratch {
   PieceLayout layout;
-  std::vector<GatherTally> leaf_tally;
   std::vector<ContactTally> cross_tally;
   std::vector<PieceTally> own_tally;
   std::vector<std::uint32_t> leaf_touching;
+  std::vector<double> leaf_cost;   ///< The cut's estimate of each leaf's work (rebalanced).
+  std::vector<double> leaf_scale;  ///< What rebalancing learned: measured over counted work.
+  /// Thread seconds of each piece's second pass since the cut, and the steps they cover: the
+  /// measured balance (the cut never changes the state, so it may follow the clock).
+  std::vector<double> piece_seconds;
+  std::uint64_t timed_steps = 0;
   std::size_t pieces = 0;  ///< The piece count the layout was built for (0: none yet).
   bool valid = false;
 };
+
+/// After `timed_steps` steps on a cut whose slowest piece took more than `tolerance` times the
+/// mean: scales each leaf's cost by its piece's measured time per unit of estimate, so that the
+/// next cut follows the clock. Returns whether it did (the layout must then be rebuilt).
+bool rebalance(PieceScratch& scratch, std::uint64_t min_steps, double tolerance);
 
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
                        bool sparse, PieceScratch& scratch, PairForces& pf);

@@ -10,7 +10,9 @@
 // bitwise the same for any thread count.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "mgcd/dem/detail/v3.hpp"
@@ -55,17 +57,59 @@ TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neigh
   return test == RebuildTest::kHalfSkin ? d.first > 0.5 * skin : d.first + d.second > skin;
 }
 
+/// An exact sum of doubles, so that any split into pieces joined in any order gives the same
+/// bits: each piece's (a leaf's) double sum, made in a fixed order, is added as a fixed-point
+/// integer of 2^-64 J (a 128-bit word: sums up to 2^63 J). A value that does not fit (a blow-up:
+/// inf, NaN, or beyond 2^62 J per leaf) makes the total NaN.
+__extension__ using Int128 = __int128;  // (GCC and Clang; pedantic ISO C++ has no 128-bit type)
+
+struct ExactSum {
+  Int128 fixed = 0;
+  bool bad = false;
+
+  void add(double leaf_sum) noexcept {
+    constexpr double kScale = 0x1p64, kLimit = 0x1p62;
+    if (!(std::fabs(leaf_sum) < kLimit)) {
+      bad = true;
+      return;
+    }
+    fixed += static_cast<Int128>(leaf_sum * kScale);
+  }
+  static ExactSum join(ExactSum a, const ExactSum& b) noexcept {
+    a.fixed += b.fixed;
+    a.bad = a.bad || b.bad;
+    return a;
+  }
+  [[nodiscard]] double value() const noexcept {
+    return bad ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(fixed) * 0x1p-64;
+  }
+};
+
+/// What the closing kicks saw. Within a leaf (a fixed range of kTallyGrain particles) the kinetic
+/// energies run as doubles in slot order; seal() moves them into the exact sums, which join in
+/// any order: the energies do not depend on how leaves are grouped into pieces or threads.
 struct KickTally {
-  double kinetic_translational = 0.0;  ///< (J)
+  double kinetic_translational = 0.0;  ///< (J) this leaf's running sum (until sealed)
   double kinetic_rotational = 0.0;     ///< (J)
+  ExactSum translational;              ///< Sealed leaves.
+  ExactSum rotational;
   double max_speed2 = 0.0;             ///< (m^2/s^2)
   /// First particle (lowest slot) whose speed or spin surface speed is above the limit or not
   /// a number; all ones if none.
   std::uint64_t first_bad = ~std::uint64_t{0};
 
+  void seal() noexcept {
+    translational.add(kinetic_translational);
+    rotational.add(kinetic_rotational);
+    kinetic_translational = kinetic_rotational = 0.0;
+  }
+  [[nodiscard]] double translational_energy() const noexcept { return translational.value(); }
+  [[nodiscard]] double rotational_energy() const noexcept { return rotational.value(); }
+
+  /// Joins sealed tallies.
   static KickTally join(KickTally a, const KickTally& b) noexcept {
-    a.kinetic_translational += b.kinetic_translational;
-    a.kinetic_rotational += b.kinetic_rotational;
+    a.translational = ExactSum::join(a.translational, b.translational);
+    a.rotational = ExactSum::join(a.rotational, b.rotational);
     a.max_speed2 = std::max(a.max_speed2, b.max_speed2);
     a.first_bad = std::min(a.first_bad, b.first_bad);
     return a;

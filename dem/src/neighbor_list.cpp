@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "mgcd/core/multigrid.hpp"
 #include "mgcd/core/parallel.hpp"
@@ -14,7 +15,7 @@ namespace {
 constexpr std::size_t kGrain = 4096;      // particles per parallel piece
 constexpr std::size_t kPairBlock = 8192;  // candidate pairs per filter/merge block
 // Listed pairs from which a build gives its scratch back (memory over the next build's speed).
-constexpr std::size_t kLeanPairs = std::size_t{1} << 16;
+constexpr std::size_t kLeanPairs = std::size_t{1} << 20;
 // The incidence's counting sort: a piece per this many pairs, at most kIncidencePieces (each
 // piece clears and sweeps a row of n counters).
 constexpr std::size_t kIncidencePiece = 32768;
@@ -47,15 +48,52 @@ double NeighborList::reference_speed(const ParticleStore& p, const SpeedMargins&
   if (!(margins.quantile > 0.0 && margins.quantile < 1.0) || !(margins.max_ratio > 1.0) || n < 2)
     return -1.0;
   speed_.resize(n);
-  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+  const auto max = [](double a, double b) { return std::max(a, b); };
+  const double v_max = par::reduce(std::size_t{0}, n, kGrain, 0.0, [&](std::size_t b, std::size_t e, double acc) {
     for (std::size_t i = b; i < e; ++i) {
       const double v = p.velocity[i].norm();
       speed_[i] = std::isfinite(v) ? v : 0.0;  // (a NaN speed is the stability guard's to report)
+      acc = std::max(acc, speed_[i]);
     }
-  });
+    return acc;
+  }, max);
   const auto k = static_cast<std::size_t>(margins.quantile * static_cast<double>(n - 1));
-  std::nth_element(speed_.begin(), speed_.begin() + static_cast<std::ptrdiff_t>(k), speed_.end());
-  return speed_[k];
+  if (!(v_max > 0.0)) return 0.0;
+  // The k-th smallest speed without a serial pass over all of them: count the speeds per bucket
+  // of [0, v_max] (a monotone map, in parallel), then select inside the bucket holding rank k.
+  constexpr std::size_t kBuckets = 1024;
+  const double scale = static_cast<double>(kBuckets) / v_max;
+  auto bucket = [&](double v) {
+    return std::min(kBuckets - 1, static_cast<std::size_t>(v * scale));
+  };
+  using Counts = std::vector<std::uint32_t>;
+  const Counts counts = par::reduce(
+      std::size_t{0}, n, kGrain, Counts(kBuckets, 0),
+      [&](std::size_t b, std::size_t e, Counts acc) {
+        for (std::size_t i = b; i < e; ++i) ++acc[bucket(speed_[i])];
+        return acc;
+      },
+      [](Counts a, const Counts& b) {
+        for (std::size_t c = 0; c < kBuckets; ++c) a[c] += b[c];
+        return a;
+      });
+  std::size_t below = 0, hit = 0;
+  while (below + counts[hit] <= k) below += counts[hit++];
+  using Values = std::vector<double>;
+  Values in_bucket = par::reduce(
+      std::size_t{0}, n, kGrain, Values{},
+      [&](std::size_t b, std::size_t e, Values acc) {
+        for (std::size_t i = b; i < e; ++i)
+          if (bucket(speed_[i]) == hit) acc.push_back(speed_[i]);
+        return acc;
+      },
+      [](Values a, const Values& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+      });
+  const auto r = static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(in_bucket.begin(), in_bucket.begin() + r, in_bucket.end());
+  return in_bucket[static_cast<std::size_t>(r)];
 }
 
 std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, double skin,
@@ -65,6 +103,7 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   boxes_.resize(n);
   new_ref_position_.resize(n);
   new_ref_radius_.resize(n);
+  std::optional<par::ProfileLabel> label(std::in_place, "detect: boxes");
   const double v_ref = reference_speed(p, margins);
   const bool with_margins = v_ref >= 0.0;
   // Listed radii R + m + skin/2 stay below a quarter of the shorter periodic side, so that two
@@ -95,12 +134,14 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   domain.lo = {0.0, 0.0, 0.0};
   domain.hi = {box.lx, box.ly, box.height};
   domain.periodic = {true, true, false};
+  label.emplace("detect: multigrid");
   if (Status st = detector_->detect(boxes_, domain, candidates_); !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
   // Keep the candidates whose listed spheres overlap (within R_i + m_i + R_j + m_j + skin),
   // compacted in place to the front of their block (branch free: about half are dropped); then
   // carry their history.
+  label.emplace("detect: filter, merge");
   const std::size_t c = candidates_.size();
   const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
   block_count_.assign(blocks + 1, 0);
@@ -153,6 +194,7 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   state.ref_radius.swap(new_ref_radius_);
   ++state.builds;
   state.detector_pairs = c;
+  label.emplace("detect: incidence");
   build_incidence(state.pairs, n);
   // A big list does not keep its double buffers and the detector's raw pairs between builds
   // (after the swaps they hold the last list's data): about 55 bytes per listed pair and 12 per

@@ -58,16 +58,18 @@ double since(Clock::time_point& t) {
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
                        bool sparse, PieceScratch& scratch, PairForces& pf) {
   const PieceLayout& layout = scratch.layout;
-  std::vector<GatherTally>& leaf_tally = scratch.leaf_tally;
   const PairInputs in = PairInputs::of(a.p, box, nb, pf);
   const std::size_t pieces = layout.pieces();
   pf.check_touched = false;
-  leaf_tally.resize(layout.leaf.size() - 1);
 
   // Pass 1: the cross pairs of every piece, stored per pair.
+  // Pass 1 writes nothing a piece owns (only the cross pairs' buffers, histories and flags), so
+  // its pairs are shared out evenly, whichever piece they belong to: the last piece has none of
+  // its own (cross pairs point forward), and with two pieces all would fall to the first.
   auto cross_piece = [&](std::size_t m) {
-    return pairs_listed(a.law, mu, a.grow_rate, in, layout.cross.data(), layout.cross_first[m],
-                        layout.cross_first[m + 1]);
+    const std::size_t c = layout.cross.size();
+    return pairs_listed(a.law, mu, a.grow_rate, in, layout.cross.data(), c * m / pieces,
+                        c * (m + 1) / pieces);
   };
   // Pass 2: incoming cross pairs, the interior scatter, outgoing cross pairs, the finish.
   auto own_piece = [&](std::size_t m) {
@@ -82,7 +84,8 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
                       layout.cross_first[m + 1]);
     t.pair_seconds = since(clock);
     for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
-      leaf_tally[l] = finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf);
+      t.finish = GatherTally::join(t.finish,
+                                   finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf));
     t.finish_seconds = since(clock);
     return t;
   };
@@ -109,19 +112,54 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
       par::ProfileLabel label("forces: pieces");
       par::for_pieces(pieces, [&](std::size_t m) { own_tally[m] = own_piece(m); });
     }
+    scratch.piece_seconds.resize(pieces, 0.0);
     for (std::size_t m = 0; m < pieces; ++m) {
       cross = ContactTally::join(cross, cross_tally[m]);
       own = PieceTally::join(own, own_tally[m]);
+      scratch.piece_seconds[m] += own_tally[m].pair_seconds + own_tally[m].finish_seconds;
     }
+    ++scratch.timed_steps;
   }
   StepTally out;
   out.pairs = ContactTally::join(cross, own.pairs);
-  out.finish = par::join_pieces(std::size_t{0}, layout.n, kTallyGrain, leaf_tally, GatherTally{},
-                                GatherTally::join);
+  out.finish = own.finish;
   out.cross_seconds = cross_seconds;
   out.pair_seconds = own.pair_seconds;
   out.finish_seconds = own.finish_seconds;
   return out;
+}
+
+bool rebalance(PieceScratch& scratch, std::uint64_t min_steps, double tolerance) {
+  const PieceLayout& layout = scratch.layout;
+  const std::size_t pieces = layout.pieces();
+  if (pieces < 2 || scratch.timed_steps < min_steps || scratch.piece_seconds.size() != pieces ||
+      scratch.leaf_cost.size() + 1 != layout.leaf.size())
+    return false;
+  std::vector<double> seconds(pieces, 0.0), cost(pieces, 0.0);
+  seconds.swap(scratch.piece_seconds);  // (the timers start again either way)
+  scratch.piece_seconds.assign(pieces, 0.0);
+  scratch.timed_steps = 0;
+  double total_s = 0.0, slowest = 0.0, total_c = 0.0;
+  for (std::size_t m = 0; m < pieces; ++m) {
+    total_s += seconds[m];
+    slowest = std::max(slowest, seconds[m]);
+    for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
+      cost[m] += scratch.leaf_cost[l];
+    total_c += cost[m];
+  }
+  if (!(total_s > 0.0) || !(total_c > 0.0) ||
+      slowest * static_cast<double>(pieces) <= tolerance * total_s)
+    return false;
+  for (std::size_t m = 0; m < pieces; ++m) {
+    if (!(cost[m] > 0.0) || !(seconds[m] > 0.0)) continue;
+    // The piece's measured share over its estimated share: > 1 where the estimate was low.
+    const double f = (seconds[m] / total_s) / (cost[m] / total_c);
+    for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l) {
+      scratch.leaf_cost[l] *= f;
+      if (l < scratch.leaf_scale.size()) scratch.leaf_scale[l] *= f;
+    }
+  }
+  return true;
 }
 
 }  // namespace mgcd::dem::detail

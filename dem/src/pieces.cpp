@@ -22,31 +22,40 @@ void make_leaves(std::size_t n, PieceLayout& out) {
   out.leaf.assign(bounds.begin(), bounds.end());
 }
 
+void leaf_costs(const std::vector<std::uint32_t>& i_start,
+                const std::vector<std::uint32_t>& leaf_touching, const PieceLayout& layout,
+                std::vector<double>& out) {
+  const std::size_t leaves = layout.leaf.size() - 1;
+  out.resize(leaves);
+  for (std::size_t l = 0; l < leaves; ++l) {
+    const std::uint32_t b = layout.leaf[l], e = layout.leaf[l + 1];
+    const std::size_t touching = l < leaf_touching.size() ? leaf_touching[l] : 0;
+    out[l] = static_cast<double>(std::size_t{i_start[e] - i_start[b]} +
+                                 kTouchingWeight * touching + kParticleWeight * (e - b));
+  }
+}
+
 void build_pieces(std::size_t pieces, const PairList& pairs,
-                  const std::vector<std::uint32_t>& i_start,
-                  const std::vector<std::uint32_t>& leaf_touching, PieceLayout& out) {
+                  const std::vector<std::uint32_t>& i_start, const std::vector<double>& leaf_cost,
+                  PieceLayout& out) {
   const std::size_t n = out.n;
   const std::size_t leaves = out.leaf.size() - 1;
   const std::size_t want = std::clamp<std::size_t>(pieces, 1, std::max<std::size_t>(leaves, 1));
-  auto cost = [&](std::size_t l) {
-    const std::uint32_t b = out.leaf[l], e = out.leaf[l + 1];
-    const std::size_t touching = l < leaf_touching.size() ? leaf_touching[l] : 0;
-    return std::size_t{i_start[e] - i_start[b]} + kTouchingWeight * touching +
-           kParticleWeight * (e - b);
-  };
-  std::size_t total = 0;
+  auto cost = [&](std::size_t l) { return l < leaf_cost.size() ? leaf_cost[l] : 1.0; };
+  double total = 0.0;
   for (std::size_t l = 0; l < leaves; ++l) total += cost(l);
 
   // Cut after the leaf where the running cost first reaches m / want of the total.
   out.first.assign(1, 0);
   out.leaf_of.assign(1, 0);
-  std::size_t run = 0;
+  double run = 0.0;
   for (std::size_t l = 0; l + 1 < leaves && out.first.size() < want; ++l) {
     run += cost(l);
     // Cut where the running cost reaches the next share, or where every leaf left must start
     // a piece of its own to make `want` pieces.
     const std::size_t started = out.first.size();
-    if (run * want >= total * started || leaves - (l + 1) <= want - started) {
+    if (run * static_cast<double>(want) >= total * static_cast<double>(started) ||
+        leaves - (l + 1) <= want - started) {
       out.first.push_back(out.leaf[l + 1]);
       out.leaf_of.push_back(static_cast<std::uint32_t>(l + 1));
     }

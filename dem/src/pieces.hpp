@@ -55,13 +55,17 @@ struct PieceLayout {
 /// The leaves of [0, n) (kTallyGrain pieces of the halving split, left to right).
 void make_leaves(std::size_t n, PieceLayout& out);
 
+/// The estimated work of each leaf: its listed pairs, touching pairs (leaf_touching: per leaf,
+/// the pairs whose i it holds that touch; may be empty) and particles, each with its weight.
+void leaf_costs(const std::vector<std::uint32_t>& i_start,
+                const std::vector<std::uint32_t>& leaf_touching, const PieceLayout& layout,
+                std::vector<double>& out);
+
 /// Cuts the particles into `pieces` pieces of whole leaves (fewer if there are fewer leaves)
-/// with about equal work -- listed pairs, touching pairs (leaf_touching: per leaf, the pairs
-/// whose i it holds that touch; may be empty) and particles, each with its weight -- then lists
-/// the cross pairs and each piece's incoming ones. i_start: the incidence's first pair of every
-/// particle (n + 1 entries).
+/// with about equal cost (leaf_cost, per leaf), then lists the cross pairs and each piece's
+/// incoming ones. i_start: the incidence's first pair of every particle (n + 1 entries).
 void build_pieces(std::size_t pieces, const PairList& pairs,
-                  const std::vector<std::uint32_t>& i_start,
-                  const std::vector<std::uint32_t>& leaf_touching, PieceLayout& out);
+                  const std::vector<std::uint32_t>& i_start, const std::vector<double>& leaf_cost,
+                  PieceLayout& out);
 
 }  // namespace mgcd::dem::detail

@@ -128,12 +128,15 @@ Stage Simulation::stage() const noexcept {
 std::string Simulation::build_list() {
   const std::uint32_t every = options_.reorder_every;
   const bool renumber = every > 0 && state_.neighbors.builds % every == 0;
-  if (renumber)
+  if (renumber) {
+    par::ProfileLabel label("detect: renumber");
     detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
                               *reorder_);
+  }
   std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors,
                                      options_.margins);
   if (!e.empty()) return e;
+  par::ProfileLabel label("detect: pair data");
   detail::prepare_pairs(law_, state_.particles, state_.neighbors,
                         options_.force_stage == ForceStage::kGather, *pair_forces_);
   pieces_->valid = false;
@@ -154,6 +157,10 @@ namespace {
 // Particles per thread below which a step is too small to split: one piece on the calling
 // thread then (fork and join would cost more than the work).
 constexpr std::size_t kMinParticlesPerPiece = 1000;
+// The cut is redone from the pieces' measured times when, over this many steps, the slowest
+// piece took more than this much of the mean.
+constexpr std::uint64_t kRebalanceSteps = 64;
+constexpr double kRebalanceTolerance = 1.04;
 
 std::size_t auto_pieces(std::size_t n) {
   const std::size_t threads = static_cast<std::size_t>(std::max(1, par::max_threads()));
@@ -166,14 +173,29 @@ void Simulation::prepare_pieces() {
   detail::PieceScratch& ps = *pieces_;
   const std::size_t n = state_.particles.size();
   const std::size_t want = options_.pieces > 0 ? options_.pieces : auto_pieces(n);
-  if (ps.valid && ps.pieces == want) return;
-  if (ps.layout.leaf.empty() || ps.layout.n != n) detail::make_leaves(n, ps.layout);
   const std::vector<std::uint32_t>& i_start = neighbors_.incidence().i_start;
-  if (want > 1)
-    detail::count_touching(
-        detail::PairInputs::of(state_.particles, state_.box, state_.neighbors, *pair_forces_),
-        ps.layout, i_start, ps.leaf_touching);
-  detail::build_pieces(want, state_.neighbors.pairs, i_start, ps.leaf_touching, ps.layout);
+  if (ps.valid && ps.pieces == want) {
+    // Every so many steps the cut follows the measured times of its pieces.
+    if (!detail::rebalance(ps, kRebalanceSteps, kRebalanceTolerance)) return;
+  } else {
+    if (ps.layout.leaf.empty() || ps.layout.n != n) {
+      detail::make_leaves(n, ps.layout);
+      ps.leaf_scale.clear();
+    }
+    if (want > 1)
+      detail::count_touching(
+          detail::PairInputs::of(state_.particles, state_.box, state_.neighbors, *pair_forces_),
+          ps.layout, i_start, ps.leaf_touching);
+    else
+      ps.leaf_touching.clear();
+    // The estimate from the new list, times what the clock taught the earlier cuts.
+    detail::leaf_costs(i_start, ps.leaf_touching, ps.layout, ps.leaf_cost);
+    ps.leaf_scale.resize(ps.leaf_cost.size(), 1.0);
+    for (std::size_t l = 0; l < ps.leaf_cost.size(); ++l) ps.leaf_cost[l] *= ps.leaf_scale[l];
+    ps.piece_seconds.clear();
+    ps.timed_steps = 0;
+  }
+  detail::build_pieces(want, state_.neighbors.pairs, i_start, ps.leaf_cost, ps.layout);
   pair_forces_->cross_force.resize(ps.layout.cross_pairs());
   pair_forces_->cross_ncf.resize(ps.layout.cross_pairs());
   ps.pieces = want;
@@ -277,8 +299,8 @@ RunStatus Simulation::step() {
   ++seconds_.steps;
   ++state_.step;
 
-  last_.kinetic_translational = kt.kinetic_translational;
-  last_.kinetic_rotational = kt.kinetic_rotational;
+  last_.kinetic_translational = kt.translational_energy();
+  last_.kinetic_rotational = kt.rotational_energy();
   last_.max_speed = std::sqrt(kt.max_speed2);
   if (kt.first_bad < p.size()) {
     const std::size_t b = kt.first_bad;
@@ -296,7 +318,7 @@ RunStatus Simulation::step() {
   if (k >= grow && params_.settled_ke_per_particle > 0.0 && p.size() > 0 &&
       state_.step - grow >= params_.settle_min_steps) {
     const double ke =
-        (kt.kinetic_translational + kt.kinetic_rotational) / static_cast<double>(p.size());
+        (last_.kinetic_translational + last_.kinetic_rotational) / static_cast<double>(p.size());
     if (ke < params_.settled_ke_per_particle) {
       std::ostringstream s;
       s.precision(6);

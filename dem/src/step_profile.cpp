@@ -110,7 +110,8 @@ std::string format_profile(const StepProfile& one, const StepProfile& measured,
   s << "one thread: " << std::fixed << 1e6 * t1 << " us/step\n";
   s << measured.threads << " threads, " << measured.pieces << " pieces: " << measured.wall * us
     << " us/step (" << t1 / (measured.wall / steps) << "x one thread)\n";
-  s << "stage                 calls/step  wall us  work us  path us  serial us  pieces/call\n";
+  s << "stage                 calls/step  wall us  work us  path us  serial us  pieces/call"
+       "  outside us\n";
   for (const par::ProfileEntry& e : measured.stages) {
     const par::RegionStats& r = e.stats;
     s.width(22);
@@ -126,8 +127,9 @@ std::string format_profile(const StepProfile& one, const StepProfile& measured,
     s.width(11);
     s << r.single * us;
     s.width(13);
-    s << (r.calls > 0 ? static_cast<double>(r.pieces) / static_cast<double>(r.calls) : 0.0)
-      << "\n";
+    s << (r.calls > 0 ? static_cast<double>(r.pieces) / static_cast<double>(r.calls) : 0.0);
+    s.width(12);
+    s << std::max(0.0, r.scope - r.wall) * us << "\n";
   }
   s.width(22);
   s << std::left << "outside parallel calls" << std::right;

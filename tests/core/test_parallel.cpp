@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -73,6 +75,66 @@ TEST(Parallel, ReduceInOrderRunsPiecesInOrderAndMatchesReduce) {
 TEST(Parallel, ThreadLimitCapsParallelism) {
   par::ThreadLimit one(1);
   EXPECT_EQ(par::max_threads(), 1);
+}
+
+}  // namespace
+}  // namespace mgcd
+
+namespace mgcd {
+namespace {
+
+// for_pieces: every piece once per call, piece k on the same thread in every call (the
+// owner-computes contract), pieces beyond the thread count wrap around, a nested call runs on
+// the calling thread, and an exception reaches the caller after every piece has run.
+TEST(ParallelPieces, EveryPieceOnceOnTheSameThreadEveryCall) {
+  for (int threads : {1, 2, 4}) {
+    par::ThreadLimit limit(threads);
+    const std::size_t pieces = 7;
+    std::vector<std::thread::id> first(pieces);
+    for (int call = 0; call < 200; ++call) {
+      std::vector<std::atomic<int>> hits(pieces);
+      std::vector<std::thread::id> who(pieces);
+      par::for_pieces(pieces, [&](std::size_t k) {
+        hits[k].fetch_add(1);
+        who[k] = std::this_thread::get_id();
+        volatile double s = 0;  // some work, so that the helpers are really needed
+        for (int i = 0; i < 2000; ++i) s = s + std::sqrt(static_cast<double>(i + k));
+      });
+      for (std::size_t k = 0; k < pieces; ++k) {
+        ASSERT_EQ(hits[k].load(), 1) << "piece " << k << " call " << call;
+        if (call == 0)
+          first[k] = who[k];
+        else
+          ASSERT_EQ(who[k], first[k]) << "piece " << k << " moved thread, call " << call;
+      }
+      // Piece k and piece k + T share a thread; piece 0 is the caller's.
+      ASSERT_EQ(who[0], std::this_thread::get_id());
+      const int t = par::max_threads();
+      for (std::size_t k = 0; k + static_cast<std::size_t>(t) < pieces; ++k)
+        ASSERT_EQ(who[k], who[k + static_cast<std::size_t>(t)]);
+    }
+  }
+}
+
+TEST(ParallelPieces, NestedCallsAndExceptions) {
+  par::ThreadLimit limit(2);
+  std::atomic<int> inner{0};
+  par::for_pieces(2, [&](std::size_t) {
+    const std::thread::id me = std::this_thread::get_id();
+    par::for_pieces(3, [&](std::size_t) {
+      EXPECT_EQ(std::this_thread::get_id(), me);
+      inner.fetch_add(1);
+    });
+  });
+  EXPECT_EQ(inner.load(), 6);
+  std::atomic<int> ran{0};
+  EXPECT_THROW(par::for_pieces(4,
+                               [&](std::size_t k) {
+                                 ran.fetch_add(1);
+                                 if (k == 1) throw std::runtime_error("piece 1");
+                               }),
+               std::runtime_error);
+  EXPECT_EQ(ran.load(), 4);
 }
 
 }  // namespace

@@ -13,12 +13,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "mgcd/core/detail/region_profile.hpp"
 #include "mgcd/core/detail/split_tree.hpp"
+#include "mgcd/core/detail/team.hpp"
 
 #if MGCD_PARALLEL_TBB
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -122,43 +125,33 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) 
   detail::for_impl(begin, end, grain, f);
 }
 
-/// Calls f(k) for every k in [0, count), at the same time where threads allow, each piece on
-/// the same thread from call to call while the thread count stays (a static assignment, for
-/// owner-computes stages: a piece's data stays in one core's cache across stages and steps).
-/// For work whose result does not depend on which thread runs which piece.
+/// Calls f(k) for every k in [0, count), at the same time where threads allow, piece k always on
+/// thread k mod T of a team of T = max_threads() threads (the caller is thread 0; a static
+/// assignment, for owner-computes stages: a piece's data stays in one core's cache across stages
+/// and steps; detail/team.hpp). For work whose result does not depend on which thread runs
+/// which piece.
 template <class F>
 void for_pieces(std::size_t count, F&& f) {
   if (count == 0) return;
-  auto run = [&](std::size_t b, std::size_t e) {
-    for (std::size_t k = b; k < e; ++k) f(k);
-  };
+  auto run = [&](std::size_t k) { f(k); };
   auto dispatch = [&](auto& body) {
-#if MGCD_PARALLEL_TBB
-    oneapi::tbb::parallel_for(
-        oneapi::tbb::blocked_range<std::size_t>(0, count, 1),
-        [&](const oneapi::tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
-        oneapi::tbb::static_partitioner{});
-#elif MGCD_PARALLEL_THREADS
-    detail::run_indexed(count, [&](std::size_t k) { body(k, k + 1); });
+#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
+    using Body = std::remove_reference_t<decltype(body)>;
+    detail::team_run(
+        count, static_cast<std::size_t>(max_threads()),
+        [](void* ctx, std::size_t k) { (*static_cast<Body*>(ctx))(k); }, &body);
 #else
-    body(std::size_t{0}, count);
+    for (std::size_t k = 0; k < count; ++k) body(k);
 #endif
   };
   if (detail::profiling()) [[unlikely]] {
     detail::Region region;
-    auto timed = [&](std::size_t b, std::size_t e) {
-      for (std::size_t k = b; k < e; ++k) region.piece(run, k, k + 1);
-    };
-    if (count == 1)
-      timed(0, 1);
-    else
-      dispatch(timed);
+    auto piece = [&](std::size_t b, std::size_t) { run(b); };
+    auto timed = [&](std::size_t k) { region.piece(piece, k, k + 1); };
+    dispatch(timed);
     return;
   }
-  if (count == 1)
-    run(0, 1);  // one piece: on the calling thread, no fork
-  else
-    dispatch(run);
+  dispatch(run);
 }
 
 /// Deterministic reduction: body(b, e, acc) -> acc over pieces as in parallel_for, joined by
@@ -224,6 +217,9 @@ struct RegionStats {
   /// pieces are independent), what no number of threads can beat.
   double longest = 0.0;
   double single = 0.0;  ///< Wall seconds of the calls that ran one piece (serial work).
+  /// Wall seconds the label was the calling thread's innermost one (its scope, less the scopes
+  /// of labels inside it): scope - wall is its serial time outside parallel calls.
+  double scope = 0.0;
 };
 struct ProfileEntry {
   std::string label;
@@ -250,6 +246,12 @@ class ProfileLabel {
   const char* previous_;
 };
 
+/// Time between every such thread's labels (profiling only): the innermost label of the calling
+/// thread is charged its scope (RegionStats::scope).
+namespace detail {
+void charge_scope(const char* label) noexcept;
+}
+
 /// Runs the callables, possibly at the same time, and returns when all are done.
 template <class... F>
 void invoke(F&&... fs) {
@@ -270,19 +272,34 @@ class TaskGroup {
  public:
   template <class F>
   void run(F&& f) {
+    if (detail::profiling()) [[unlikely]] {  // the tasks up to wait() are one profiled call
+      if (!region_) region_.emplace();
+      run_plain([this, fn = std::forward<F>(f)]() {
+        auto body = [&](std::size_t, std::size_t) { fn(); };
+        region_->piece(body, 0, 1);
+      });
+      return;
+    }
+    run_plain(std::forward<F>(f));
+  }
+  void wait() {
+#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
+    group_.wait();
+#endif
+    region_.reset();
+  }
+
+ private:
+  template <class F>
+  void run_plain(F&& f) {
 #if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
     group_.run(std::forward<F>(f));
 #else
     f();
 #endif
   }
-  void wait() {
-#if MGCD_PARALLEL_TBB || MGCD_PARALLEL_THREADS
-    group_.wait();
-#endif
-  }
 
- private:
+  std::optional<detail::Region> region_;
 #if MGCD_PARALLEL_TBB
   oneapi::tbb::task_group group_;
 #elif MGCD_PARALLEL_THREADS
