@@ -28,6 +28,8 @@ inline void cpu_relax() noexcept {
 // microseconds apart, a step's serial parts and its neighbour build (on the task scheduler)
 // take longer.
 constexpr std::chrono::microseconds kSpin{200};
+// Polls of the pending count the caller makes before it sleeps (a few microseconds).
+constexpr unsigned kCallerSpins = 4096;
 
 thread_local bool in_piece = false;
 
@@ -57,7 +59,16 @@ class Team {
     generation_.store((call_ << 8) | threads, std::memory_order_release);
     generation_.notify_all();
     run_share(0);
-    while (pending_.load(std::memory_order_acquire) != 0) cpu_relax();
+    // Spin a little for the helpers, then sleep until the last one is done (it notifies): a
+    // spinning caller on a busy or oversubscribed machine takes the core a helper needs.
+    for (unsigned spin = 0;; ++spin) {
+      const std::size_t left = pending_.load(std::memory_order_acquire);
+      if (left == 0) break;
+      if (spin < kCallerSpins)
+        cpu_relax();
+      else
+        pending_.wait(left, std::memory_order_acquire);
+    }
     if (error_) std::rethrow_exception(error_);
   }
 
@@ -80,24 +91,27 @@ class Team {
     for (;;) {
       std::uint64_t g = generation_.load(std::memory_order_acquire);
       if (g == seen) {
+        // Spin for the next call only while there is a core for every thread of the last one.
+        const bool spin_ok = (seen & 0xFF) <= hardware_;
         const auto until = std::chrono::steady_clock::now() + kSpin;
         for (unsigned spin = 0; g == seen; ++spin) {
-          cpu_relax();
-          g = generation_.load(std::memory_order_acquire);
-          if ((spin & 255) == 255 && std::chrono::steady_clock::now() > until) {
+          if (spin_ok && ((spin & 255) != 255 || std::chrono::steady_clock::now() < until)) {
+            cpu_relax();
+          } else {
             generation_.wait(seen, std::memory_order_acquire);
-            g = generation_.load(std::memory_order_acquire);
           }
+          g = generation_.load(std::memory_order_acquire);
         }
       }
       seen = g;
       if (stop_.load(std::memory_order_acquire)) return;
       if (index >= (g & 0xFF)) continue;  // not in this call
       run_share(index);
-      pending_.fetch_sub(1, std::memory_order_release);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
     }
   }
 
+  const std::size_t hardware_ = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> helpers_;
   std::atomic<std::uint64_t> generation_{0};  ///< call << 8 | threads of the latest call.
   std::uint64_t call_ = 0;

@@ -139,3 +139,56 @@ TEST(ParallelPieces, NestedCallsAndExceptions) {
 
 }  // namespace
 }  // namespace mgcd
+
+namespace mgcd {
+namespace {
+
+// The profiler: outermost calls only, by label, with their pieces, work and longest piece; a
+// label's scope; nothing recorded when off.
+TEST(ParallelProfile, RecordsOutermostCallsByLabel) {
+  par::ThreadLimit limit(2);
+  auto spin = [] {
+    volatile double s = 0;
+    for (int i = 0; i < 20000; ++i) s = s + std::sqrt(static_cast<double>(i));
+  };
+  par::parallel_for(0, 8, 1, [&](std::size_t, std::size_t) { spin(); });  // off: not recorded
+  par::profile_start();
+  {
+    par::ProfileLabel label("outer");
+    par::parallel_for(0, 8, 1, [&](std::size_t, std::size_t) {
+      spin();
+      par::parallel_for(0, 4, 1, [&](std::size_t, std::size_t) { spin(); });  // nested
+    });
+    par::for_pieces(3, [&](std::size_t) { spin(); });
+    par::TaskGroup g;
+    g.run(spin);
+    g.run(spin);
+    g.wait();
+  }
+  {
+    par::ProfileLabel label("single");
+    par::parallel_for(0, 1, 1, [&](std::size_t, std::size_t) { spin(); });
+  }
+  const par::ProfileReport r = par::profile_stop();
+  par::parallel_for(0, 8, 1, [&](std::size_t, std::size_t) { spin(); });  // off again
+  const par::RegionStats* outer = nullptr;
+  const par::RegionStats* single = nullptr;
+  for (const par::ProfileEntry& e : r.regions) {
+    if (e.label == "outer") outer = &e.stats;
+    if (e.label == "single") single = &e.stats;
+  }
+  ASSERT_NE(outer, nullptr);
+  ASSERT_NE(single, nullptr);
+  EXPECT_EQ(outer->calls, 3u);            // parallel_for, for_pieces, the task group
+  EXPECT_EQ(outer->pieces, 8u + 3u + 2u);  // the nested calls are inside their pieces
+  EXPECT_GT(outer->busy, 0.0);
+  EXPECT_LE(outer->longest, outer->busy);
+  EXPECT_GE(outer->scope, outer->wall * 0.99);
+  EXPECT_EQ(single->calls, 1u);
+  EXPECT_EQ(single->single_calls, 1u);
+  EXPECT_GT(single->single, 0.0);
+  EXPECT_GE(r.wall, outer->wall + single->wall);
+}
+
+}  // namespace
+}  // namespace mgcd
