@@ -124,17 +124,7 @@ DetectOptions check_detect_options(const CLI::App& app, const DetectArgs& a) {
 }
 
 Domain resolve_domain(const DetectOptions& o, std::span<const Aabb> boxes) {
-  if (o.have_domain) return o.domain;
-  Domain d;
-  if (boxes.empty()) return d;
-  d.lo = boxes.front().lo;
-  d.hi = boxes.front().hi;
-  for (const Aabb& b : boxes)
-    for (int k = 0; k < 3; ++k) {
-      d.lo[k] = std::min(d.lo[k], b.lo[k]);
-      d.hi[k] = std::max(d.hi[k], b.hi[k]);
-    }
-  return d;
+  return o.have_domain ? o.domain : Domain::bounding(boxes);
 }
 
 const char* storage_name(CellStorage storage) noexcept {

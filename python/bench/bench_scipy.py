@@ -13,7 +13,8 @@ the two sides run in turn (interleaved), `--repeats` times; medians are reported
   mgcd   Detector.detect_spheres (broad phase + exact test): "cold" is a new Detector per call,
          "warm" one Detector reused (the median of the calls after the first).
   scipy  what a user does: build the tree (counted), query_pairs(2 r_max, output_type="ndarray")
-         (no workers= in SciPy's query_pairs: one thread), then the exact test |d| <= r_i + r_j
+         (SciPy's query_pairs has no workers=: one thread, timed once per case and size and
+         shown in each thread count's row), then the exact test |d| <= r_i + r_j
          in NumPy, in chunks of 2^22 pairs; with threads > 1 also query_ball_point(workers=t)
          over chunks of points, pairs i < j kept, the same exact test. The sort into mgcd's
          (i, j) order, used to check that the pair sets are equal, is not counted.
@@ -125,15 +126,24 @@ def race(args):
     rows = []
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     threads = [int(t) for t in args.threads.split(",")]
+    # warm-up: imports, first-touch and thread pools are not counted
+    c0, r0, _ = spheres("mono", 20000, seed=99)
+    mgcd.Detector().detect_spheres(c0, r0)
+    scipy_query_pairs(c0, r0)
+    scipy_ball_point(c0[:1000], r0[:1000], 2)
     for case in args.cases.split(","):
         for n in sizes:
             c, r, length = spheres(case, n)
             pred = predicted_candidates(r, length)
+            query_pairs_times = None  # query_pairs has no workers=: timed in the first row only
+            first_reference = None
             for t in threads:
                 warm_det = mgcd.Detector()
                 reference = None
                 cold, warm, sq, sb = [], [], [], []
                 scipy_ok = pred <= args.scipy_max_pairs
+                # one SciPy run where it takes minutes (beyond 3e7 candidate pairs)
+                scipy_repeats = args.scipy_repeats if pred <= 3e7 else 1
                 ball_ok = t > 1 and pred <= args.ball_max_pairs
                 cand_q = cand_b = None
                 for rep in range(args.repeats):
@@ -143,16 +153,23 @@ def race(args):
                     if rep > 0 or args.repeats == 1:
                         warm.append(s)
                     reference = p
-                    if scipy_ok and (rep < args.scipy_repeats):
+                    if first_reference is None:
+                        first_reference = p
+                    assert np.array_equal(p, first_reference), f"{case} {n}: threads changed the pairs"
+                    if scipy_ok and rep < scipy_repeats and query_pairs_times is None:
                         s, (q, cand_q) = timed(lambda: scipy_query_pairs(c, r))
                         sq.append(s)
                         assert np.array_equal(sorted_pairs(q), reference), f"{case} {n}: pair sets differ"
                         del q
-                    if ball_ok and (rep < args.scipy_repeats):
+                    if ball_ok and rep < scipy_repeats:
                         s, (q, cand_b) = timed(lambda: scipy_ball_point(c, r, t))
                         sb.append(s)
                         assert np.array_equal(sorted_pairs(q), reference), f"{case} {n}: pair sets differ"
                         del q
+                if query_pairs_times is None and sq:
+                    query_pairs_times, query_pairs_candidates = sq, cand_q
+                elif query_pairs_times is not None:
+                    sq, cand_q = query_pairs_times, query_pairs_candidates
                 med = lambda v: statistics.median(v) if v else float("nan")
                 row = {
                     "case": case, "n": n, "ratio": CASES[case], "threads": t,
@@ -170,10 +187,18 @@ def race(args):
                 row["same_pairs"] = "checked" if (sq or sb) else "scipy not run"
                 rows.append(row)
                 print(json.dumps(row), flush=True)
-    with open(out_dir / "scipy_race.csv", "w", newline="") as f:
+    # Rows of earlier runs for other cases stay (the cases can be run one at a time).
+    csv_file = out_dir / "scipy_race.csv"
+    key = lambda row: (row["case"], str(row["n"]), str(row["threads"]))
+    new_keys = {key(row) for row in rows}
+    old = []
+    if csv_file.exists():
+        with open(csv_file, newline="") as f:
+            old = [row for row in csv.DictReader(f) if key(row) not in new_keys]
+    with open(csv_file, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
-        w.writerows(rows)
+        w.writerows(old + rows)
     meta = {"python": sys.version.split()[0], "mgcd": mgcd.__version__,
             "hardware_threads": mgcd.hardware_threads(), "args": vars(args)}
     try:
@@ -182,7 +207,8 @@ def race(args):
         meta["numpy"] = np.__version__
     except ImportError:
         pass
-    (out_dir / "scipy_race.json").write_text(json.dumps(meta, indent=2) + "\n")
+    (out_dir / f"scipy_race_{args.cases.replace(',', '_')}.json").write_text(
+        json.dumps(meta, indent=2) + "\n")
 
 
 def overhead(args):

@@ -16,8 +16,7 @@ namespace {
 
 std::string shape_text(const py::array& a) {
   std::string s = "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k)
-    s += fmt::format("{}{}", k ? ", " : "", a.shape(k));
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) s += fmt::format("{}{}", k ? ", " : "", a.shape(k));
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
@@ -30,15 +29,15 @@ std::string expected_shape(py::ssize_t cols) {
 DoubleRows double_rows(py::handle obj, std::string_view name, py::ssize_t cols) {
   const py::module_ np = py::module_::import("numpy");
   py::array a = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj)
-                                                : py::array(np.attr("asarray")(obj));
+                                               : py::array(np.attr("asarray")(obj));
   const char kind = a.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')
     throw py::value_error(fmt::format("{}: dtype {} is not a real number type (expected float64)",
                                       name, py::str(a.dtype()).cast<std::string>()));
   const bool shape_ok = cols == 0 ? a.ndim() == 1 : (a.ndim() == 2 && a.shape(1) == cols);
   if (!shape_ok)
-    throw py::value_error(fmt::format("{}: shape {} (expected {})", name, shape_text(a),
-                                      expected_shape(cols)));
+    throw py::value_error(
+        fmt::format("{}: shape {} (expected {})", name, shape_text(a), expected_shape(cols)));
   DoubleRows out;
   constexpr int kInPlace = py::array::c_style;
   if (py::isinstance<py::array_t<double, kInPlace>>(a) &&
@@ -98,23 +97,9 @@ DomainArg domain_arg(py::handle domain, std::string_view periodic) {
       throw py::value_error("periodic: periodic axes need a domain (the periods are its extents)");
     for (int k = 0; k < 3; ++k)
       if (out.domain.periodic[k] && !(out.domain.hi[k] > out.domain.lo[k]))
-        throw py::value_error(
-            fmt::format("domain: periodic axis {} needs min < max", "xyz"[k]));
+        throw py::value_error(fmt::format("domain: periodic axis {} needs min < max", "xyz"[k]));
   }
   return out;
-}
-
-Domain bounding_box(std::span<const Aabb> boxes) {
-  Domain d;
-  if (boxes.empty()) return d;
-  d.lo = boxes.front().lo;
-  d.hi = boxes.front().hi;
-  for (const Aabb& b : boxes)
-    for (int k = 0; k < 3; ++k) {
-      d.lo[k] = std::min(d.lo[k], b.lo[k]);
-      d.hi[k] = std::max(d.hi[k], b.hi[k]);
-    }
-  return d;
 }
 
 void throw_status(const Status& status) {
@@ -135,9 +120,14 @@ void throw_status(const Status& status) {
   throw std::runtime_error(status.message);
 }
 
+CallThreads::CallThreads(std::optional<int> threads) {
+  if (threads) limit_.emplace(*threads);
+}
+
 std::optional<int> thread_arg(std::optional<int> threads) {
   if (threads && *threads < 1)
-    throw py::value_error(fmt::format("threads: {} (expected None or a positive integer)", *threads));
+    throw py::value_error(
+        fmt::format("threads: {} (expected None or a positive integer)", *threads));
   return threads;
 }
 

@@ -18,6 +18,7 @@
 
 #include "mgcd/core/domain.hpp"
 #include "mgcd/core/pair.hpp"
+#include "mgcd/core/parallel.hpp"
 #include "mgcd/core/status.hpp"
 
 namespace mgcd::python {
@@ -52,12 +53,9 @@ void write_pairs(std::span<const Pair> pairs, std::int64_t* ij, std::int8_t* shi
 /// Throws ValueError on malformed values, on periodic axes without a domain or with hi <= lo.
 struct DomainArg {
   Domain domain;
-  bool given = false;  ///< False: use bounding_box() of the inputs.
+  bool given = false;  ///< False: use Domain::bounding() of the inputs.
 };
 [[nodiscard]] DomainArg domain_arg(py::handle domain, std::string_view periodic);
-
-/// The open bounding box of boxes given as (n, 6) rows.
-[[nodiscard]] Domain bounding_box(std::span<const Aabb> boxes);
 
 /// Throws the Python exception for a failed Status: ValueError for bad input (the message
 /// names the box), MemoryError for kResourceLimit, RuntimeError otherwise.
@@ -65,5 +63,15 @@ struct DomainArg {
 
 /// A thread count argument: None (all cores) or >= 1 (ValueError otherwise).
 [[nodiscard]] std::optional<int> thread_arg(std::optional<int> threads);
+
+/// The thread cap of a call or a stretch of steps (none: all cores); process-wide while it
+/// lives, as mgcd::par::ThreadLimit is. Construct it without the GIL.
+class CallThreads {
+ public:
+  explicit CallThreads(std::optional<int> threads);
+
+ private:
+  std::optional<par::ThreadLimit> limit_;
+};
 
 }  // namespace mgcd::python

@@ -16,19 +16,7 @@ namespace mgcd::python {
 namespace {
 
 constexpr Method kMethods[] = {Method::kMultigrid, Method::kMultigridSingleInsert,
-                               Method::kSingleGrid, Method::kMultilevelBoxing,
-                               Method::kBruteForce};
-
-/// The thread cap of one call (process-wide while it lives, as mgcd::par::ThreadLimit is).
-class CallThreads {
- public:
-  explicit CallThreads(std::optional<int> threads) {
-    if (threads) limit_.emplace(*threads);
-  }
-
- private:
-  std::optional<par::ThreadLimit> limit_;
-};
+                               Method::kSingleGrid, Method::kMultilevelBoxing, Method::kBruteForce};
 
 /// The output arrays of one call, allocated with the GIL held and filled without it.
 struct PairArrays {
@@ -55,7 +43,8 @@ struct PairArrays {
 CellStorage storage_arg(std::string_view name) {
   if (name == "sorted") return CellStorage::kSorted;
   if (name == "hash") return CellStorage::kHash;
-  throw py::value_error(fmt::format("storage: '{}' is unknown (expected 'sorted' or 'hash')", name));
+  throw py::value_error(
+      fmt::format("storage: '{}' is unknown (expected 'sorted' or 'hash')", name));
 }
 
 py::dict stats_dict(const DetectStats& s) {
@@ -95,8 +84,7 @@ Method method_arg(std::string_view name) {
   Method m{};
   if (!parse_method(name, m))
     throw py::value_error(fmt::format(
-        "method: '{}' is unknown (expected mgcd, mgcd-single-insert, nbs, boxing or brute)",
-        name));
+        "method: '{}' is unknown (expected mgcd, mgcd-single-insert, nbs, boxing or brute)", name));
   return m;
 }
 
@@ -118,7 +106,7 @@ py::object PyDetector::detect(py::handle boxes_obj, py::handle domain_obj,
     const std::lock_guard lock(mutex_);
     const CallThreads limit(threads);
     last_input_ = reinterpret_cast<std::uintptr_t>(rows.data);
-    if (!dom.given) dom.domain = bounding_box(boxes);
+    if (!dom.given) dom.domain = Domain::bounding(boxes);
     status = detector_->detect(boxes, dom.domain, pairs_);
     if (status.ok()) {
       out.allocate(pairs_.size(), dom.domain.any_periodic());
@@ -148,7 +136,7 @@ py::object PyDetector::detect_spheres(py::handle centers_obj, py::handle radii_o
     last_input_ = reinterpret_cast<std::uintptr_t>(centers.data);
     bad = sphere_boxes(centers.data, radii.data, centers.rows, spheres_.boxes);
     if (bad == centers.rows) {
-      if (!dom.given) dom.domain = bounding_box(spheres_.boxes);
+      if (!dom.given) dom.domain = Domain::bounding(spheres_.boxes);
       status = detector_->detect(spheres_.boxes, dom.domain, pairs_);
     }
     if (bad == centers.rows && status.ok()) {
@@ -234,8 +222,9 @@ while it runs, so separate Detector objects in separate Python threads run at th
            py::arg("domain") = py::none(), py::arg("periodic") = "",
            py::arg("threads") = py::none(),
            "As mgcd.detect_spheres, on this detector's reused buffers.")
-      .def_property_readonly("method", [](const PyDetector& d) { return std::string(d.method()); },
-                             "The method's name.")
+      .def_property_readonly(
+          "method", [](const PyDetector& d) { return std::string(d.method()); },
+          "The method's name.")
       .def_property_readonly("stats", &PyDetector::stats,
                              "Statistics of the last call: n, pairs, candidates (box tests), "
                              "peak_bytes, seconds per phase, per-level sizes.")

@@ -29,9 +29,8 @@ class PyDetector {
   [[nodiscard]] py::object detect(py::handle boxes, py::handle domain, std::string_view periodic,
                                   std::optional<int> threads);
   /// Pairs of touching spheres (broad phase on their boxes, then the exact test).
-  [[nodiscard]] py::object detect_spheres(py::handle centers, py::handle radii,
-                                          py::handle domain, std::string_view periodic,
-                                          std::optional<int> threads);
+  [[nodiscard]] py::object detect_spheres(py::handle centers, py::handle radii, py::handle domain,
+                                          std::string_view periodic, std::optional<int> threads);
 
   [[nodiscard]] std::string_view method() const noexcept { return detector_->name(); }
   /// The last call's statistics (as a dict: pairs, candidates, seconds per phase, levels).

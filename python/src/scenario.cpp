@@ -12,7 +12,8 @@ namespace {
 
 PyScenario parse(const std::string& text, const std::string& source,
                  const std::filesystem::path& base_dir) {
-  return PyScenario{std::make_shared<const io::Scenario>(io::parse_scenario(text, source, base_dir))};
+  return PyScenario{
+      std::make_shared<const io::Scenario>(io::parse_scenario(text, source, base_dir))};
 }
 
 }  // namespace
@@ -48,24 +49,28 @@ Scenario.from_dict(d); a bad key, type or value is a ValueError naming the sourc
           py::arg("d"), py::arg("base_dir") = std::filesystem::path("."),
           "A scenario from a dict with the TOML's keys, e.g. {'seed': 2, 'species': [{'radius': "
           "0.05, 'count': 500}], 'run': {'total_steps': 2000}}. Integers must be int.")
-      .def_property_readonly("source", [](const PyScenario& s) { return s.scenario->source.string(); },
-                             "The file (or '<text>', '<dict>') it came from.")
-      .def_property_readonly("hash", [](const PyScenario& s) { return io::hash_hex(s.scenario->physics_hash); },
-                             "The physics hash '0x…' (summary.json scenario_hash, checkpoints).")
-      .def_property_readonly("canonical", [](const PyScenario& s) { return s.scenario->canonical; },
-                             "The normalised physics text the hash is taken of.")
+      .def_property_readonly(
+          "source", [](const PyScenario& s) { return s.scenario->source.string(); },
+          "The file (or '<text>', '<dict>') it came from.")
+      .def_property_readonly(
+          "hash", [](const PyScenario& s) { return io::hash_hex(s.scenario->physics_hash); },
+          "The physics hash '0x…' (summary.json scenario_hash, checkpoints).")
+      .def_property_readonly(
+          "canonical", [](const PyScenario& s) { return s.scenario->canonical; },
+          "The normalised physics text the hash is taken of.")
       .def_property_readonly("seed", [](const PyScenario& s) { return s.scenario->seed; })
-      .def_property_readonly("threads", [](const PyScenario& s) { return s.scenario->threads; },
-                             "The scenario's `threads` (0: not set).")
-      .def_property_readonly("dt", [](const PyScenario& s) { return s.scenario->params.dt; },
-                             "Time step (s).")
+      .def_property_readonly(
+          "threads", [](const PyScenario& s) { return s.scenario->threads; },
+          "The scenario's `threads` (0: not set).")
+      .def_property_readonly(
+          "dt", [](const PyScenario& s) { return s.scenario->params.dt; }, "Time step (s).")
       .def_property_readonly("growing_steps",
                              [](const PyScenario& s) { return s.scenario->params.growing_steps; })
       .def_property_readonly("total_steps",
                              [](const PyScenario& s) { return s.scenario->params.total_steps; })
-      .def_property_readonly("below_top",
-                             [](const PyScenario& s) { return s.scenario->measure.below_top; },
-                             "Eq. 17: the plane's depth under the bed's top (m).")
+      .def_property_readonly(
+          "below_top", [](const PyScenario& s) { return s.scenario->measure.below_top; },
+          "Eq. 17: the plane's depth under the bed's top (m).")
       .def_property_readonly("output_folder",
                              [](const PyScenario& s) { return s.scenario->output.folder; })
       .def("__repr__", [](const PyScenario& s) {

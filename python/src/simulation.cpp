@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
-#include <stdexcept>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -44,17 +44,6 @@ dem::SimulationState checked_state(const io::Scenario& sc, const std::filesystem
   return std::move(ck.state);
 }
 
-/// Sets one thread cap for a stretch of steps (none: all cores).
-class StepThreads {
- public:
-  explicit StepThreads(std::optional<int> threads) {
-    if (threads) limit_.emplace(*threads);
-  }
-
- private:
-  std::optional<par::ThreadLimit> limit_;
-};
-
 /// A run that blew up (mgcd.SimulationError).
 class SimulationBlowUp : public std::runtime_error {
  public:
@@ -73,10 +62,10 @@ const char* stage_name(dem::Stage s) { return s == dem::Stage::kGrowing ? "growi
 /// by `owner`.
 template <class T>
 py::array view(const T* data, std::size_t rows, std::size_t cols, py::handle owner) {
-  py::array a = cols == 0
-                    ? py::array_t<T>({static_cast<py::ssize_t>(rows)}, data, owner)
-                    : py::array_t<T>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)},
-                                     data, owner);
+  py::array a =
+      cols == 0 ? py::array_t<T>({static_cast<py::ssize_t>(rows)}, data, owner)
+                : py::array_t<T>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)},
+                                 data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
@@ -153,10 +142,9 @@ py::tuple profile(const dem::Simulation& sim, std::optional<double> dz_arg, doub
     throw py::value_error(fmt::format("dz: {} (expected a positive number)", dz));
   const double top = dem::bed_density(sim, below_top).bed.top;
   // At most 100,000 bins, as in summary.json: a profile finer than that is not a summary.
-  const std::size_t bins =
-      std::isfinite(top) && top > 0.0
-          ? static_cast<std::size_t>(std::min(std::ceil(top / dz), 1.0e5))
-          : 0;
+  const std::size_t bins = std::isfinite(top) && top > 0.0
+                               ? static_cast<std::size_t>(std::min(std::ceil(top / dz), 1.0e5))
+                               : 0;
   const std::vector<double> phi = dem::density_profile(sim.particles(), sim.box(), dz, bins);
   auto z = new_array<double>(bins, 0), p = new_array<double>(bins, 0);
   for (std::size_t k = 0; k < bins; ++k) {
@@ -193,7 +181,7 @@ std::string PySimulation::advance(std::optional<std::uint64_t> steps, py::handle
   while (!sim_.status().finished() && sim_.step_count() < end) {
     {
       py::gil_scoped_release nogil;
-      const StepThreads limit(threads_);
+      const CallThreads limit(threads_);
       const Clock::time_point stop = Clock::now() + kChunk;
       do {
         (void)sim_.step();
@@ -226,8 +214,7 @@ void PySimulation::report(py::handle progress, double steps_per_second) const {
   log.attr("info")(fmt::format(
       "step {} t={:.4g} s {} KE={:.4g} J contacts={} max overlap={:.3g} m, {:.0f} steps/s",
       sim_.step_count(), sim_.time(), stage_name(sim_.stage()),
-      s.kinetic_translational + s.kinetic_rotational, s.contacts, s.max_overlap,
-      steps_per_second));
+      s.kinetic_translational + s.kinetic_rotational, s.contacts, s.max_overlap, steps_per_second));
 }
 
 void PySimulation::save_checkpoint(const std::filesystem::path& path, bool overwrite) const {
@@ -290,9 +277,10 @@ or, without a callback, to the `logging` logger "mgcd" at INFO level.
           "Continues a run from its checkpoint (written by save_checkpoint or mgcd-pack), "
           "bitwise as if it had never stopped. ValueError when the checkpoint belongs to "
           "another scenario (its physics hash differs) or is corrupt.")
-      .def("step", [](PySimulation& s) { return s.advance(1, py::none(), 0); },
-           "One step. Returns the run's state: 'running', 'step limit' or 'settled'; raises "
-           "SimulationError when it blew up.")
+      .def(
+          "step", [](PySimulation& s) { return s.advance(1, py::none(), 0); },
+          "One step. Returns the run's state: 'running', 'step limit' or 'settled'; raises "
+          "SimulationError when it blew up.")
       .def("run", &PySimulation::advance, py::arg("steps"), py::arg("progress") = py::none(),
            py::arg("progress_every") = 1000,
            "Up to `steps` steps (fewer when the run ends first). Returns as step().")
@@ -307,31 +295,46 @@ or, without a callback, to the `logging` logger "mgcd" at INFO level.
            py::arg("overwrite") = false,
            "Writes the state (mgcd-pack's checkpoint format, atomically). ValueError when the "
            "file exists and not overwrite.")
-      .def_property_readonly("positions", vec3(&P::position), keep_doc(std::string("Centres (N, 3), m.") + kViewNote))
-      .def_property_readonly("velocities", vec3(&P::velocity), keep_doc(std::string("Velocities (N, 3), m/s.") + kViewNote))
-      .def_property_readonly("angular_velocities", vec3(&P::omega), keep_doc(std::string("Angular velocities (N, 3), rad/s.") + kViewNote))
-      .def_property_readonly("forces", vec3(&P::force), keep_doc(std::string("Total forces of the last evaluation, gravity included (N, 3), N.") + kViewNote))
-      .def_property_readonly("torques", vec3(&P::torque), keep_doc(std::string("Torques (N, 3), N m.") + kViewNote))
-      .def_property_readonly("radii", scalars(&P::radius), keep_doc(std::string("Current radii (N,), m (below target while growing).") + kViewNote))
-      .def_property_readonly("target_radii", scalars(&P::target_radius), keep_doc(std::string("Target radii (N,), m.") + kViewNote))
-      .def_property_readonly("ids", scalars(&P::id), keep_doc(std::string("Stable particle ids (N,), uint64.") + kViewNote))
-      .def_property_readonly("species", scalars(&P::species), keep_doc(std::string("Species labels (N,), uint32.") + kViewNote))
-      .def("contacts", [](const PySimulation& s) { return contacts_dict(s.sim()); },
-           "Touching contacts as arrays: i, j (slots as in the views; j = -1 for the floor), "
-           "shift (P, 3) int8 (j's periodic image), overlap (m), normal_force (N, > 0 "
-           "repulsive, as applied in the last step). New arrays.")
-      .def("coordination",
-           [](const PySimulation& s) {
-             const std::vector<std::uint32_t> c = s.sim().coordination();
-             auto a = new_array<std::uint32_t>(c.size(), 0);
-             std::copy(c.begin(), c.end(), a.mutable_data());
-             return a;
-           },
-           "Contacts per particle (pairs, plus 1 when touching the floor), by slot.")
+      .def_property_readonly("positions", vec3(&P::position),
+                             keep_doc(std::string("Centres (N, 3), m.") + kViewNote))
+      .def_property_readonly("velocities", vec3(&P::velocity),
+                             keep_doc(std::string("Velocities (N, 3), m/s.") + kViewNote))
+      .def_property_readonly("angular_velocities", vec3(&P::omega),
+                             keep_doc(std::string("Angular velocities (N, 3), rad/s.") + kViewNote))
+      .def_property_readonly(
+          "forces", vec3(&P::force),
+          keep_doc(std::string("Total forces of the last evaluation, gravity included (N, 3), N.") +
+                   kViewNote))
+      .def_property_readonly("torques", vec3(&P::torque),
+                             keep_doc(std::string("Torques (N, 3), N m.") + kViewNote))
+      .def_property_readonly(
+          "radii", scalars(&P::radius),
+          keep_doc(std::string("Current radii (N,), m (below target while growing).") + kViewNote))
+      .def_property_readonly("target_radii", scalars(&P::target_radius),
+                             keep_doc(std::string("Target radii (N,), m.") + kViewNote))
+      .def_property_readonly("ids", scalars(&P::id),
+                             keep_doc(std::string("Stable particle ids (N,), uint64.") + kViewNote))
+      .def_property_readonly("species", scalars(&P::species),
+                             keep_doc(std::string("Species labels (N,), uint32.") + kViewNote))
+      .def(
+          "contacts", [](const PySimulation& s) { return contacts_dict(s.sim()); },
+          "Touching contacts as arrays: i, j (slots as in the views; j = -1 for the floor), "
+          "shift (P, 3) int8 (j's periodic image), overlap (m), normal_force (N, > 0 "
+          "repulsive, as applied in the last step). New arrays.")
+      .def(
+          "coordination",
+          [](const PySimulation& s) {
+            const std::vector<std::uint32_t> c = s.sim().coordination();
+            auto a = new_array<std::uint32_t>(c.size(), 0);
+            std::copy(c.begin(), c.end(), a.mutable_data());
+            return a;
+          },
+          "Contacts per particle (pairs, plus 1 when touching the floor), by slot.")
       .def(
           "packing_density",
           [](const PySimulation& s, std::optional<double> below_top) {
-            return density_dict(s.sim(), below_top.value_or(s.scenario().scenario->measure.below_top));
+            return density_dict(s.sim(),
+                                below_top.value_or(s.scenario().scenario->measure.below_top));
           },
           py::arg("below_top") = py::none(),
           "Paper Eq. 17 as summary.json's packing_density: the volume fraction from the floor to "
@@ -347,32 +350,40 @@ or, without a callback, to the `logging` logger "mgcd" at INFO level.
           py::arg("dz") = py::none(),
           "phi(z): (z_lo, phi) arrays over bins [z_lo, z_lo + dz) from the floor to the bed's "
           "top (dz default: the largest radius), exact sphere-slab volumes.")
-      .def_property_readonly("state_hash",
-                             [](const PySimulation& s) { return io::hash_hex(dem::state_hash(s.sim().state())); },
-                             "FNV-1a hash '0x…' of the whole state (particles, pair list, "
-                             "histories): mgcd-pack's summary.json state_hash.")
-      .def_property_readonly("step_count", [](const PySimulation& s) { return s.sim().step_count(); })
-      .def_property_readonly("time", [](const PySimulation& s) { return s.sim().time(); },
-                             "Simulated time (s).")
-      .def_property_readonly("stage", [](const PySimulation& s) { return stage_name(s.sim().stage()); },
-                             "'growing' or 'settling'.")
-      .def_property_readonly("status",
-                             [](const PySimulation& s) {
-                               return std::string(dem::run_end_name(s.sim().status().end));
-                             },
-                             "'running', 'step limit', 'settled' or 'error'.")
-      .def_property_readonly("box",
-                             [](const PySimulation& s) {
-                               const dem::PackingBox& b = s.sim().box();
-                               return py::make_tuple(b.lx, b.ly, b.height);
-                             },
-                             "(lx, ly, height) in m: periodic in x and y, floor at z = 0.")
-      .def_property_readonly("last_step", [](const PySimulation& s) { return step_dict(s.sim()); },
-                             "What the last step saw: energies, contacts, overlaps.")
-      .def_property_readonly("rebuilds", [](const PySimulation& s) { return s.sim().rebuilds(); },
-                             "Neighbour-list builds so far.")
-      .def_property_readonly("warnings", [](const PySimulation& s) { return s.sim().warnings(); },
-                             "Warnings found at construction (time step).")
+      .def_property_readonly(
+          "state_hash",
+          [](const PySimulation& s) { return io::hash_hex(dem::state_hash(s.sim().state())); },
+          "FNV-1a hash '0x…' of the whole state (particles, pair list, "
+          "histories): mgcd-pack's summary.json state_hash.")
+      .def_property_readonly("step_count",
+                             [](const PySimulation& s) { return s.sim().step_count(); })
+      .def_property_readonly(
+          "time", [](const PySimulation& s) { return s.sim().time(); }, "Simulated time (s).")
+      .def_property_readonly(
+          "stage", [](const PySimulation& s) { return stage_name(s.sim().stage()); },
+          "'growing' or 'settling'.")
+      .def_property_readonly(
+          "status",
+          [](const PySimulation& s) {
+            return std::string(dem::run_end_name(s.sim().status().end));
+          },
+          "'running', 'step limit', 'settled' or 'error'.")
+      .def_property_readonly(
+          "box",
+          [](const PySimulation& s) {
+            const dem::PackingBox& b = s.sim().box();
+            return py::make_tuple(b.lx, b.ly, b.height);
+          },
+          "(lx, ly, height) in m: periodic in x and y, floor at z = 0.")
+      .def_property_readonly(
+          "last_step", [](const PySimulation& s) { return step_dict(s.sim()); },
+          "What the last step saw: energies, contacts, overlaps.")
+      .def_property_readonly(
+          "rebuilds", [](const PySimulation& s) { return s.sim().rebuilds(); },
+          "Neighbour-list builds so far.")
+      .def_property_readonly(
+          "warnings", [](const PySimulation& s) { return s.sim().warnings(); },
+          "Warnings found at construction (time step).")
       .def_property_readonly("scenario", [](const PySimulation& s) { return s.scenario(); })
       .def("__len__", [](const PySimulation& s) { return s.sim().particles().size(); });
 }

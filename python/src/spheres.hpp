@@ -18,7 +18,7 @@ namespace mgcd::python {
 /// Buffers kept by a detector between calls (no allocation when warm).
 struct SphereScratch {
   std::vector<Aabb> boxes;
-  std::vector<std::uint8_t> touching;  ///< Per broad-phase pair: 1 when the spheres touch.
+  std::vector<std::uint8_t> touching;    ///< Per broad-phase pair: 1 when the spheres touch.
   std::vector<std::size_t> block_start;  ///< Per block of pairs: where its kept pairs go.
 };
 

@@ -1,7 +1,9 @@
 #pragma once
 /// The space the boxes live in: bounds, and per axis open or periodic.
 
+#include <algorithm>
 #include <array>
+#include <span>
 
 #include "mgcd/core/geometry.hpp"
 
@@ -23,6 +25,20 @@ struct Domain {
   }
   /// A domain with every axis open: the bounds do not matter.
   [[nodiscard]] static Domain open() noexcept { return Domain{}; }
+  /// The boxes' bounding box, every axis open (all zero for no boxes): the default domain of
+  /// mgcd-detect and of the Python module.
+  [[nodiscard]] static Domain bounding(std::span<const Aabb> boxes) noexcept {
+    Domain d;
+    if (boxes.empty()) return d;
+    d.lo = boxes.front().lo;
+    d.hi = boxes.front().hi;
+    for (const Aabb& b : boxes)
+      for (int k = 0; k < 3; ++k) {
+        d.lo[k] = std::min(d.lo[k], b.lo[k]);
+        d.hi[k] = std::max(d.hi[k], b.hi[k]);
+      }
+    return d;
+  }
 };
 
 }  // namespace mgcd
