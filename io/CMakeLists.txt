@@ -40,6 +40,7 @@ add_library(mgcd_io
   src/initial_files.cpp
   src/scenario.cpp
   src/scenario_build.cpp
+  src/scenario_format.cpp
   src/scenario_reader.cpp
   src/vtk_frame.cpp
   src/vtk_series.cpp

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -86,19 +88,53 @@ class Writer {
 
 // --- reading ------------------------------------------------------------------------------
 
+// Where a checkpoint's bytes come from: a file being read, or the whole file in memory.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  /// Reads exactly n bytes; false when the source ends first.
+  virtual bool read(void* data, std::size_t n) = 0;
+};
+
+class FileSource final : public ByteSource {
+ public:
+  explicit FileSource(std::ifstream& in) : in_(in) {}
+  bool read(void* data, std::size_t n) override {
+    in_.read(static_cast<char*>(data), static_cast<std::streamsize>(n));
+    return in_.gcount() == static_cast<std::streamsize>(n);
+  }
+
+ private:
+  std::ifstream& in_;
+};
+
+class MemorySource final : public ByteSource {
+ public:
+  MemorySource(std::string_view bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
+  bool read(void* data, std::size_t n) override {
+    if (n > bytes_.size() - pos_) return false;
+    if (n > 0) std::memcpy(data, bytes_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
+
+ private:
+  std::string_view bytes_;
+  std::size_t pos_;
+};
+
 class Reader {
  public:
   /// Reads `payload` bytes from `in`; the checksum starts with the `head` bytes already read.
-  Reader(std::ifstream& in, const fs::path& path, std::uint64_t payload,
-         const unsigned char* head, std::size_t head_bytes)
-      : in_(in), path_(path), left_(payload) {
+  Reader(ByteSource& in, std::string_view source, std::uint64_t payload, const unsigned char* head,
+         std::size_t head_bytes)
+      : in_(in), source_(source), left_(payload) {
     sum_.update(head, head_bytes);
   }
   void bytes(void* data, std::size_t n) {
     if (n > left_) fail("inconsistent sizes: the arrays run past the payload");
-    in_.read(static_cast<char*>(data), static_cast<std::streamsize>(n));
-    if (in_.gcount() != static_cast<std::streamsize>(n))
-      throw Error(fmt::format("cannot read checkpoint {}: the file ended early", quoted(path_)));
+    if (!in_.read(data, n))
+      throw Error(fmt::format("cannot read checkpoint '{}': the file ended early", source_));
     sum_.update(data, n);
     left_ -= n;
   }
@@ -125,12 +161,12 @@ class Reader {
   [[nodiscard]] std::uint64_t left() const noexcept { return left_; }
   [[nodiscard]] std::uint64_t checksum() const noexcept { return sum_.digest(); }
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(fmt::format("checkpoint {}: {}", quoted(path_), what));
+    throw Error(fmt::format("checkpoint '{}': {}", source_, what));
   }
 
  private:
-  std::ifstream& in_;
-  const fs::path& path_;
+  ByteSource& in_;
+  std::string_view source_;
   std::uint64_t left_;
   Checksum sum_;
 };
@@ -260,67 +296,152 @@ void save_checkpoint(const fs::path& path, const SimulationState& s, std::uint64
   out.commit();
 }
 
+// The values a run can continue from: every number finite, sizes and masses positive. A run
+// never saves a state that failed these (it stops with an error first), so a file that fails
+// them was not written by mgcd-pack as it is: refuse it rather than resume into NaNs.
+void check_values(const Checkpoint& c, std::string_view source) {
+  const SimulationState& s = c.state;
+  auto fail = [&](const std::string& what) {
+    throw Error(fmt::format("checkpoint '{}': invalid value: {}", source, what));
+  };
+  for (const auto& [name, v] :
+       {std::pair{"lx", s.box.lx}, {"ly", s.box.ly}, {"height", s.box.height}})
+    if (!(std::isfinite(v) && v > 0.0))
+      fail(fmt::format("box {} = {} (must be finite and > 0)", name, v));
+  auto finite3 = [](const Vec3d& v) {
+    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+  };
+  auto vectors = [&](const std::vector<Vec3d>& a, const char* name) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (!finite3(a[k])) fail(fmt::format("{}[{}] is not finite", name, k));
+  };
+  auto scalars = [&](const std::vector<double>& a, const char* name, bool zero_ok) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (!(std::isfinite(a[k]) && (zero_ok ? a[k] >= 0.0 : a[k] > 0.0)))
+        fail(fmt::format("{}[{}] = {} (must be finite and {} 0)", name, k, a[k],
+                         zero_ok ? ">=" : ">"));
+  };
+  const ParticleStore& q = s.particles;
+  vectors(q.position, "position");
+  vectors(q.velocity, "velocity");
+  vectors(q.omega, "omega");
+  vectors(q.force, "force");
+  vectors(q.torque, "torque");
+  scalars(q.radius, "radius", true);
+  scalars(q.target_radius, "target_radius", false);
+  scalars(q.mass, "mass", false);
+  scalars(q.inertia, "inertia", false);
+  scalars(q.inv_mass, "inv_mass", false);
+  scalars(q.inv_inertia, "inv_inertia", false);
+  vectors(s.neighbors.history, "history");
+  vectors(s.neighbors.ref_position, "ref_position");
+  scalars(s.neighbors.ref_radius, "ref_radius", true);
+  vectors(s.wall_history, "wall_history");
+}
+
+namespace {
+
+// Checks the fixed header (`got` of its bytes were read from a file of `size` bytes); returns
+// the payload's size.
+std::uint64_t check_header(const unsigned char* head, std::size_t got, std::uint64_t size,
+                           std::string_view source) {
+  if (std::memcmp(head, kMagic.data(), std::min(got, kMagic.size())) != 0)
+    throw Error(fmt::format("'{}' is not an mgcd checkpoint (bad magic)", source));
+  if (got < kHeaderBytes)
+    throw Error(
+        fmt::format("checkpoint '{}' is truncated: {} bytes, shorter than the {}-byte "
+                    "header",
+                    source, size, kHeaderBytes));
+  std::uint32_t version, order;
+  std::uint64_t payload;
+  std::memcpy(&version, head + 8, 4);
+  std::memcpy(&order, head + 12, 4);
+  std::memcpy(&payload, head + 16, 8);
+  if (order == kByteOrderSwapped)
+    throw Error(
+        fmt::format("checkpoint '{}' was written on a machine of the other byte order; "
+                    "it cannot be read here",
+                    source));
+  if (order != kByteOrder)
+    throw Error(
+        fmt::format("checkpoint '{}' is corrupt: bad byte-order marker 0x{:08x}", source, order));
+  if (version != kCheckpointVersion)
+    throw Error(
+        fmt::format("checkpoint '{}' has format version {}; this build reads version {} "
+                    "only (unsupported version)",
+                    source, version, kCheckpointVersion));
+  // The announced size, saturated (a corrupt payload size must not wrap around).
+  const std::uint64_t expect = payload > size ? std::numeric_limits<std::uint64_t>::max()
+                                              : kHeaderBytes + payload + kTrailerBytes;
+  if (size != expect)
+    throw Error(fmt::format("checkpoint '{}' is {}: {} bytes, its header announces {}", source,
+                            size < expect ? "truncated" : "inconsistent", size,
+                            payload > size ? fmt::format("a payload of {} bytes", payload)
+                                           : fmt::format("{}", expect)));
+  return payload;
+}
+
+// Reads the payload and the trailer after the header. `stored_sum_matches()` tells, after a
+// parse error, whether the file's stored checksum matches its bytes: when it does not, a corrupt
+// byte explains the error and the message says so.
+template <class StoredSumMatches>
+Checkpoint read_checkpoint(ByteSource& in, std::string_view source, std::uint64_t payload,
+                           const unsigned char* head, StoredSumMatches&& stored_sum_matches) {
+  Checkpoint c;
+  Reader r(in, source, payload, head, kHeaderBytes);
+  std::uint64_t sum = 0;
+  try {
+    read_payload(r, c);
+    if (!in.read(&sum, sizeof sum))
+      throw Error(fmt::format("cannot read checkpoint '{}': the file ended early", source));
+  } catch (const Error&) {
+    if (!stored_sum_matches())
+      throw Error(fmt::format("checkpoint '{}' is corrupt (checksum mismatch)", source));
+    throw;
+  }
+  if (r.checksum() != sum)
+    throw Error(fmt::format("checkpoint '{}' is corrupt (checksum mismatch)", source));
+  check_values(c, source);
+  return c;
+}
+
+}  // namespace
+
 Checkpoint load_checkpoint(const fs::path& path) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
-  if (!fs::exists(status))
-    throw Error(fmt::format("checkpoint {} does not exist", quoted(path)));
+  if (!fs::exists(status)) throw Error(fmt::format("checkpoint {} does not exist", quoted(path)));
   if (fs::is_directory(status))
     throw Error(fmt::format("checkpoint {} is a directory", quoted(path)));
   const std::uint64_t size = fs::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
   if (ec || !in) throw Error(fmt::format("cannot open checkpoint {}", quoted(path)));
-
+  const std::string source = path.string();
   std::array<unsigned char, kHeaderBytes> head{};
   in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-  const auto got = static_cast<std::size_t>(in.gcount());
-  if (std::memcmp(head.data(), kMagic.data(), std::min(got, kMagic.size())) != 0)
-    throw Error(fmt::format("{} is not an mgcd checkpoint (bad magic)", quoted(path)));
-  if (got < kHeaderBytes)
-    throw Error(fmt::format("checkpoint {} is truncated: {} bytes, shorter than the {}-byte "
-                            "header", quoted(path), size, kHeaderBytes));
-  std::uint32_t version, order;
-  std::uint64_t payload;
-  std::memcpy(&version, head.data() + 8, 4);
-  std::memcpy(&order, head.data() + 12, 4);
-  std::memcpy(&payload, head.data() + 16, 8);
-  if (order == kByteOrderSwapped)
-    throw Error(fmt::format("checkpoint {} was written on a machine of the other byte order; "
-                            "it cannot be read here", quoted(path)));
-  if (order != kByteOrder)
-    throw Error(fmt::format("checkpoint {} is corrupt: bad byte-order marker 0x{:08x}",
-                            quoted(path), order));
-  if (version != kCheckpointVersion)
-    throw Error(fmt::format("checkpoint {} has format version {}; this build reads version {} "
-                            "only (unsupported version)", quoted(path), version,
-                            kCheckpointVersion));
-  const std::uint64_t expect = kHeaderBytes + payload + kTrailerBytes;
-  if (payload > size || size != expect)
-    throw Error(fmt::format("checkpoint {} is {}: {} bytes, its header announces {}",
-                            quoted(path), size < expect ? "truncated" : "inconsistent", size,
-                            expect));
-
-  Checkpoint c;
-  Reader r(in, path, payload, head.data(), head.size());
-  std::uint64_t sum = 0;
-  try {
-    read_payload(r, c);
-    in.read(reinterpret_cast<char*>(&sum), sizeof sum);
-    if (in.gcount() != sizeof sum)
-      throw Error(fmt::format("cannot read checkpoint {}: the file ended early", quoted(path)));
-  } catch (const Error&) {
-    // A corrupt byte explains any parse error: say so when the checksum disagrees.
+  const std::uint64_t payload =
+      check_header(head.data(), static_cast<std::size_t>(in.gcount()), size, source);
+  FileSource file(in);
+  return read_checkpoint(file, source, payload, head.data(), [&] {
     std::uint64_t stored = 0;
     std::ifstream tail(path, std::ios::binary);
     tail.seekg(static_cast<std::streamoff>(size - kTrailerBytes));
     tail.read(reinterpret_cast<char*>(&stored), sizeof stored);
-    if (file_checksum(path, size - kTrailerBytes) != stored)
-      throw Error(fmt::format("checkpoint {} is corrupt (checksum mismatch)", quoted(path)));
-    throw;
-  }
-  if (r.checksum() != sum)
-    throw Error(fmt::format("checkpoint {} is corrupt (checksum mismatch)", quoted(path)));
-  return c;
+    return file_checksum(path, size - kTrailerBytes) == stored;
+  });
+}
+
+Checkpoint parse_checkpoint(std::string_view bytes, std::string_view source) {
+  std::array<unsigned char, kHeaderBytes> head{};
+  const std::size_t got = std::min(bytes.size(), kHeaderBytes);
+  if (got > 0) std::memcpy(head.data(), bytes.data(), got);
+  const std::uint64_t payload = check_header(head.data(), got, bytes.size(), source);
+  MemorySource memory(bytes, kHeaderBytes);
+  return read_checkpoint(memory, source, payload, head.data(), [&] {
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + bytes.size() - kTrailerBytes, sizeof stored);
+    return checkpoint_checksum(bytes.data(), bytes.size() - kTrailerBytes) == stored;
+  });
 }
 
 }  // namespace mgcd::io

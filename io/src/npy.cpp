@@ -31,30 +31,51 @@ std::string found(const NpyHeader& h) {
 }
 
 // Checks the header against the expected dtype and column count; returns the row count after
-// checking that the file holds exactly that many rows after the header.
-std::uint64_t check_table(const fs::path& path, const NpyHeader& h, const char* descr,
-                          const char* dtype_name, std::uint64_t columns) {
+// checking that the file (of `size` bytes) holds exactly that many rows after the header. Called
+// before anything is allocated for the rows, so a header's count can never make a reader
+// allocate more than the file holds.
+std::uint64_t check_table(std::string_view source, std::uint64_t size, const NpyHeader& h,
+                          const char* descr, const char* dtype_name, std::uint64_t columns) {
   if (h.descr != descr || h.fortran_order || h.shape.size() != 2 || h.shape[1] != columns)
     throw Error(
-        fmt::format("{}: expected a {} array ('{}') of shape (N, {}) in C order "
+        fmt::format("'{}': expected a {} array ('{}') of shape (N, {}) in C order "
                     "(fortran_order False); found {}",
-                    detail::quoted(path), dtype_name, descr, columns, found(h)));
+                    source, dtype_name, descr, columns, found(h)));
   const std::uint64_t rows = h.shape[0];
   const std::uint64_t row_bytes = columns * 8;
-  if (rows > std::numeric_limits<std::size_t>::max() / row_bytes)
-    throw Error(
-        fmt::format("{}: shape {} is too large", detail::quoted(path), shape_string(h.shape)));
+  if (rows > (std::numeric_limits<std::uint64_t>::max() - h.data_offset) / row_bytes ||
+      rows > std::numeric_limits<std::size_t>::max() / row_bytes)
+    throw Error(fmt::format("'{}': shape {} is too large", source, shape_string(h.shape)));
+  const std::uint64_t want = h.data_offset + rows * row_bytes;
+  if (size < want)
+    throw Error(fmt::format("'{}': file is truncated: shape {} needs {} bytes, the file has {}",
+                            source, shape_string(h.shape), want, size));
+  if (size > want)
+    throw Error(fmt::format("'{}': {} unexpected bytes after the {} array", source, size - want,
+                            shape_string(h.shape)));
+  return rows;
+}
+
+std::uint64_t size_of(const fs::path& path) {
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw Error(fmt::format("cannot stat {}: {}", detail::quoted(path), ec.message()));
-  const std::uintmax_t want = h.data_offset + rows * row_bytes;
-  if (size < want)
-    throw Error(fmt::format("{}: file is truncated: shape {} needs {} bytes, the file has {}",
-                            detail::quoted(path), shape_string(h.shape), want, size));
-  if (size > want)
-    throw Error(fmt::format("{}: {} unexpected bytes after the {} array", detail::quoted(path),
-                            size - want, shape_string(h.shape)));
-  return rows;
+  return size;
+}
+
+// Rows [base, base + rows) of an int64 (P, 2) array into `pairs` (already sized), each index
+// checked to be a box index.
+void store_pair_rows(const std::int64_t* v, std::size_t base, std::size_t rows, PairList& pairs,
+                     std::string_view source) {
+  constexpr std::int64_t kMaxIndex = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::int64_t i = v[2 * r], j = v[2 * r + 1];
+    if (i < 0 || j < 0 || i >= kMaxIndex || j >= kMaxIndex)
+      throw Error(fmt::format("'{}': row {} ({}, {}) is not a pair of box indices", source,
+                              base + r, i, j));
+    pairs[base + r].i = static_cast<std::uint32_t>(i);
+    pairs[base + r].j = static_cast<std::uint32_t>(j);
+  }
 }
 
 NpyHeader read_header(std::ifstream& in, const fs::path& path) {
@@ -91,9 +112,17 @@ NpyHeader read_npy_header(const fs::path& path) {
 std::vector<Aabb> read_boxes_npy(const fs::path& path) {
   std::ifstream in = detail::open_for_reading(path);
   const NpyHeader h = read_header(in, path);
-  const std::uint64_t n = check_table(path, h, "<f8", "float64", 6);
+  const std::uint64_t n = check_table(path.string(), size_of(path), h, "<f8", "float64", 6);
   std::vector<Aabb> boxes(static_cast<std::size_t>(n));
   detail::read_exact(in, boxes.data(), boxes.size() * sizeof(Aabb), path, "box array");
+  return boxes;
+}
+
+std::vector<Aabb> parse_boxes_npy(std::string_view bytes, std::string_view source) {
+  const NpyHeader h = parse_npy_header(bytes, source);
+  const std::uint64_t n = check_table(source, bytes.size(), h, "<f8", "float64", 6);
+  std::vector<Aabb> boxes(static_cast<std::size_t>(n));
+  if (n > 0) std::memcpy(boxes.data(), bytes.data() + h.data_offset, boxes.size() * sizeof(Aabb));
   return boxes;
 }
 
@@ -108,24 +137,33 @@ void write_boxes_npy(const fs::path& path, std::span<const Aabb> boxes, bool ove
 PairList read_pairs_npy(const fs::path& path) {
   std::ifstream in = detail::open_for_reading(path);
   const NpyHeader h = read_header(in, path);
-  const std::uint64_t n = check_table(path, h, "<i8", "int64", 2);
+  const std::string source = path.string();
+  const std::uint64_t n = check_table(source, size_of(path), h, "<i8", "int64", 2);
   PairList pairs(static_cast<std::size_t>(n));
   std::vector<std::int64_t> chunk;
-  constexpr std::int64_t kMaxIndex = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t base = 0; base < pairs.size(); base += kChunkRows) {
     const std::size_t rows = std::min(kChunkRows, pairs.size() - base);
     chunk.resize(2 * rows);
     detail::read_exact(in, chunk.data(), chunk.size() * sizeof(std::int64_t), path, "pair array");
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::int64_t i = chunk[2 * r], j = chunk[2 * r + 1];
-      if (i < 0 || j < 0 || i >= kMaxIndex || j >= kMaxIndex)
-        throw Error(fmt::format("{}: row {} ({}, {}) is not a pair of box indices",
-                                detail::quoted(path), base + r, i, j));
-      pairs[base + r].i = static_cast<std::uint32_t>(i);
-      pairs[base + r].j = static_cast<std::uint32_t>(j);
-    }
+    store_pair_rows(chunk.data(), base, rows, pairs, source);
   }
-  detail::check_pairs_read(pairs, path.string());
+  detail::check_pairs_read(pairs, source);
+  return pairs;
+}
+
+PairList parse_pairs_npy(std::string_view bytes, std::string_view source) {
+  const NpyHeader h = parse_npy_header(bytes, source);
+  const std::uint64_t n = check_table(source, bytes.size(), h, "<i8", "int64", 2);
+  PairList pairs(static_cast<std::size_t>(n));
+  std::vector<std::int64_t> chunk;
+  for (std::size_t base = 0; base < pairs.size(); base += kChunkRows) {
+    const std::size_t rows = std::min(kChunkRows, pairs.size() - base);
+    chunk.resize(2 * rows);
+    // The array may be unaligned in `bytes`: copied, not cast.
+    std::memcpy(chunk.data(), bytes.data() + h.data_offset + 16 * base, 16 * rows);
+    store_pair_rows(chunk.data(), base, rows, pairs, source);
+  }
+  detail::check_pairs_read(pairs, source);
   return pairs;
 }
 

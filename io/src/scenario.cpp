@@ -166,6 +166,11 @@ void read_initial(const Section& s, InitialSpec& in, const fs::path& base_dir) {
   const auto file = s.string("file");
   if (!file || file->empty()) s.fail_here("file (a CSV or LAMMPS data file) is required");
   in.file = fs::path(*file).is_absolute() ? fs::path(*file) : base_dir / *file;
+  std::error_code ec;
+  const fs::file_status status = fs::status(in.file, ec);
+  if (!fs::exists(status)) s.fail("file", fmt::format("'{}' does not exist", in.file.string()));
+  if (fs::is_directory(status))
+    s.fail("file", fmt::format("'{}' is a directory", in.file.string()));
   std::string format = s.choice("format", {"auto", "csv", "lammps"}).value_or("auto");
   if (format == "auto") {
     std::string ext = in.file.extension().string();

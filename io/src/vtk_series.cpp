@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -117,35 +118,41 @@ std::vector<SeriesEntry> read_pvd(const fs::path& file) {
   if (!in) throw Error(fmt::format("cannot read '{}'", file.string()));
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw Error(fmt::format("cannot read '{}'", file.string()));
+  return parse_pvd(text, file.string());
+}
+
+std::vector<SeriesEntry> parse_pvd(std::string_view text, std::string_view source) {
   const std::size_t root = text.find("<VTKFile");
   std::string type;
   if (root == std::string::npos ||
-      !attribute(std::string_view(text).substr(root, text.find('>', root) - root), "type",
-                 type) ||
+      !attribute(text.substr(root, text.find('>', root) - root), "type", type) ||
       type != "Collection")
     throw Error(fmt::format("'{}' is not a VTK collection (.pvd): no <VTKFile type=\"Collection\">",
-                            file.string()));
+                            source));
   if (text.find("</VTKFile>") == std::string::npos)
-    throw Error(fmt::format("'{}' is truncated: no closing </VTKFile>", file.string()));
+    throw Error(fmt::format("'{}' is truncated: no closing </VTKFile>", source));
   std::vector<SeriesEntry> out;
   for (std::size_t at = text.find("<DataSet"); at != std::string::npos;
        at = text.find("<DataSet", at + 1)) {
     const std::size_t end = text.find('>', at);
     if (end == std::string::npos)
-      throw Error(fmt::format("'{}': unterminated <DataSet> element", file.string()));
-    const std::string_view elem = std::string_view(text).substr(at, end - at);
+      throw Error(fmt::format("'{}': unterminated <DataSet> element", source));
+    const std::string_view elem = text.substr(at, end - at);
     const std::size_t line = 1 + static_cast<std::size_t>(
                                      std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
     SeriesEntry e;
     std::string t;
     if (!attribute(elem, "timestep", t) || !attribute(elem, "file", e.file))
-      throw Error(fmt::format("'{}' line {}: a DataSet needs timestep and file attributes",
-                              file.string(), line));
+      throw Error(
+          fmt::format("'{}' line {}: a DataSet needs timestep and file attributes", source, line));
     char* stop = nullptr;
     e.time = std::strtod(t.c_str(), &stop);
     if (t.empty() || stop != t.c_str() + t.size())
-      throw Error(fmt::format("'{}' line {}: timestep \"{}\" is not a number", file.string(), line,
-                              t));
+      throw Error(fmt::format("'{}' line {}: timestep \"{}\" is not a number", source, line, t));
+    if (!std::isfinite(e.time))
+      throw Error(fmt::format("'{}' line {}: timestep \"{}\" is not finite", source, line, t));
+    if (e.file.empty())
+      throw Error(fmt::format("'{}' line {}: a DataSet's file is empty", source, line));
     out.push_back(std::move(e));
   }
   return out;
@@ -304,5 +311,10 @@ void VtuSeries::flush() {
 }
 
 std::size_t VtuSeries::frames_written() const noexcept { return written_.load(); }
+
+bool VtuSeries::lists_frame_at(double time) const {
+  return std::any_of(frames_.begin(), frames_.end(),
+                     [time](const SeriesEntry& e) { return e.time == time; });
+}
 
 }  // namespace mgcd::io

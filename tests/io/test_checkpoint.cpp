@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -261,6 +263,44 @@ TEST_F(CheckpointFile, InconsistentSizesWithAValidChecksumAreRefused) {
     const std::string e = load_error(file_);
     EXPECT_NE(e.find("listed pair 0"), std::string::npos) << e;
   }
+}
+
+TEST_F(CheckpointFile, InMemoryReaderMatchesTheFileReader) {
+  const mgcd::io::Checkpoint a = load_checkpoint(file_);
+  const mgcd::io::Checkpoint b = mgcd::io::parse_checkpoint(bytes_, "mem.ckpt");
+  EXPECT_EQ(b.scenario_hash, a.scenario_hash);
+  expect_same_state(b.state, a.state);
+  for (const std::size_t keep : {std::size_t{0}, std::size_t{23}, bytes_.size() / 2}) {
+    try {
+      (void)mgcd::io::parse_checkpoint(bytes_.substr(0, keep), "mem.ckpt");
+      ADD_FAILURE() << "a truncated checkpoint loaded";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("'mem.ckpt'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A state no run continues from is refused even when its checksum is right (what the fuzz
+// target tests/fuzz/fuzz_checkpoint.cpp builds: resealed mutations). Before, it loaded and
+// the resumed run went on from NaN or from a particle of zero mass.
+TEST_F(CheckpointFile, NonFiniteOrNonPositiveValuesAreRefused) {
+  const auto nan = std::numeric_limits<double>::quiet_NaN();
+  auto refused = [&](auto&& edit, const std::string& says) {
+    SimulationState s = sim_->state();
+    edit(s);
+    save_checkpoint(file_, s, 0, true);
+    const std::string e = load_error(file_);
+    EXPECT_NE(e.find("invalid value: " + says), std::string::npos) << e;
+  };
+  refused([&](SimulationState& s) { s.particles.position[3].y() = nan; }, "position[3]");
+  refused([&](SimulationState& s) { s.particles.velocity[0].x() = INFINITY; }, "velocity[0]");
+  refused([&](SimulationState& s) { s.particles.mass[1] = 0.0; }, "mass[1] = 0");
+  refused([&](SimulationState& s) { s.particles.inv_mass[2] = -1.0; }, "inv_mass[2] = -1");
+  refused([&](SimulationState& s) { s.particles.target_radius[4] = 0.0; }, "target_radius[4]");
+  refused([&](SimulationState& s) { s.particles.radius[4] = -0.01; }, "radius[4]");
+  refused([&](SimulationState& s) { s.neighbors.history[0].z() = nan; }, "history[0]");
+  refused([&](SimulationState& s) { s.wall_history[5].x() = nan; }, "wall_history[5]");
+  refused([&](SimulationState& s) { s.box.ly = nan; }, "box ly");
 }
 
 // The uninterrupted run and the run stopped at `stop`, saved, loaded and continued.

@@ -215,3 +215,32 @@ TEST(NpyHeader, FormatsShapesAsPythonDoes) {
   EXPECT_EQ(parsed.shape, (std::vector<std::uint64_t>{7, 6}));
   EXPECT_EQ(parsed.data_offset, h.size());
 }
+
+TEST(NpyInMemory, ReadsWhatTheFileReadersRead) {
+  mgcd::test::ScratchDir dir;
+  const std::string boxes =
+      npy_file("{'descr': '<f8', 'fortran_order': False, 'shape': (3, 6), }", box_bytes(3));
+  mgcd::test::write_file(dir / "b.npy", boxes);
+  const std::vector<Aabb> a = mgcd::io::read_boxes_npy(dir / "b.npy");
+  const std::vector<Aabb> b = mgcd::io::parse_boxes_npy(boxes, "b.npy");
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), 3 * sizeof(Aabb)), 0);
+  std::string pairs = npy_file("{'descr': '<i8', 'fortran_order': False, 'shape': (2, 2), }",
+                               std::string(32, '\0'));
+  const std::int64_t ij[4] = {0, 5, 2, 3};
+  std::memcpy(pairs.data() + pairs.size() - 32, ij, 32);
+  const mgcd::PairList p = mgcd::io::parse_pairs_npy(pairs, "p.npy");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[1].i, 2u);
+  EXPECT_EQ(p[1].j, 3u);
+  // A declared shape larger than the bytes present is refused before anything is allocated.
+  try {
+    (void)mgcd::io::parse_boxes_npy(
+        npy_file("{'descr': '<f8', 'fortran_order': False, 'shape': (1000000000000, 6), }", ""),
+        "big.npy");
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'big.npy': file is truncated"), std::string::npos)
+        << e.what();
+  }
+}

@@ -178,6 +178,18 @@ TEST(InitialFiles, ScenarioWithCsvFileAndMissingFile) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_HAS(e.what(), "nothere.csv");
+    // Found by fuzzing (tests/fuzz/fuzz_scenario.cpp): the message named only the missing
+    // file, not the scenario, line and key that name it.
+    EXPECT_HAS(e.what(), "gone.toml' line 2, column 8: initial.file: '");
+    EXPECT_HAS(e.what(), "nothere.csv' does not exist");
+  }
+  mgcd::test::write_file(dir / "dir.toml", "[initial]\nfile = \".\"\n");
+  try {
+    (void)mgcd::io::load_scenario(dir / "dir.toml");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_HAS(e.what(), "dir.toml' line 2, column 8: initial.file:");
+    EXPECT_HAS(e.what(), "is a directory");
   }
 }
 

@@ -548,4 +548,28 @@ TEST(Pvd, RoundTripsTimesAndNamesAndRefusesMalformedFiles) {
   EXPECT_THROW((void)mgcd::io::read_pvd(dir / "none.pvd"), mgcd::io::Error);
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_pvd.cpp): a DataSet with file="" or a timestep of "nan" or
+// "inf" was listed; a resumed run would then compare frame times with NaN.
+TEST(Pvd, EmptyFileNamesAndNonFiniteTimesAreRefused) {
+  auto error_of = [](const std::string& dataset) {
+    try {
+      (void)mgcd::io::parse_pvd(
+          "<VTKFile type=\"Collection\"><Collection>\n" + dataset + "\n</Collection></VTKFile>",
+          "s.pvd");
+    } catch (const mgcd::io::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("<DataSet timestep=\"0\" file=\"\"/>")
+                .find("'s.pvd' line 2: a DataSet's file is empty"),
+            std::string::npos);
+  EXPECT_NE(error_of("<DataSet timestep=\"nan\" file=\"a.vtu\"/>")
+                .find("line 2: timestep \"nan\" is not finite"),
+            std::string::npos);
+  EXPECT_NE(error_of("<DataSet timestep=\"-inf\" file=\"a.vtu\"/>").find("is not finite"),
+            std::string::npos);
+  EXPECT_EQ(error_of("<DataSet timestep=\"1e-5\" file=\"a.vtu\"/>"), "");
+}
+
 }  // namespace

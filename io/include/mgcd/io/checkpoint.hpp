@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 
 #include "mgcd/dem/simulation.hpp"
 
@@ -42,8 +43,12 @@ struct Checkpoint {
 /// Reads a checkpoint. Throws Error naming the file and the problem: missing or unreadable,
 /// truncated (with the sizes), bad magic (not a checkpoint), unsupported version, other byte
 /// order, checksum mismatch (corrupt), inconsistent sizes (an array's count or element size
-/// disagrees with the header, a pair names a particle out of range).
+/// disagrees with the header, a pair names a particle out of range), a value no run continues
+/// from (a non-finite number, a mass, inertia, box side or target radius that is not > 0).
+/// Nothing is allocated for an array before its size is checked against the file's size.
 [[nodiscard]] Checkpoint load_checkpoint(const std::filesystem::path& path);
+/// The same over a whole file's bytes in memory; `source` names it in messages.
+[[nodiscard]] Checkpoint parse_checkpoint(std::string_view bytes, std::string_view source);
 
 /// The checksum of the format (exposed for tests and tools): the same bytes, the same value on
 /// every platform of the same byte order.

@@ -41,12 +41,17 @@ struct NpyHeader {
 /// Reads the header of a file (and nothing more).
 [[nodiscard]] NpyHeader read_npy_header(const std::filesystem::path& path);
 
+/// Read the header, check it against the file's size (before anything is allocated for the
+/// rows), then stream the rows in.
 [[nodiscard]] std::vector<Aabb> read_boxes_npy(const std::filesystem::path& path);
+/// The same over a whole file's bytes in memory; `source` names it in messages.
+[[nodiscard]] std::vector<Aabb> parse_boxes_npy(std::string_view bytes, std::string_view source);
 void write_boxes_npy(const std::filesystem::path& path, std::span<const Aabb> boxes,
                      bool overwrite);
 
 /// Pairs read back have a zero shift. Indices must be in [0, 2^32 - 1).
 [[nodiscard]] PairList read_pairs_npy(const std::filesystem::path& path);
+[[nodiscard]] PairList parse_pairs_npy(std::string_view bytes, std::string_view source);
 /// Writes (i, j) as int64, sorted by i then j (sorting a copy when needed). Throws Error,
 /// writing nothing, when some pair has i >= j.
 void write_pairs_npy(const std::filesystem::path& path, std::span<const Pair> pairs,

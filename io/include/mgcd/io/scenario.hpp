@@ -114,6 +114,11 @@ struct Scenario {
 /// Reads and parses a scenario file; throws Error naming the file (missing, unreadable, bad).
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& path);
 
+/// The scenario as TOML with every key written out (defaults filled in, the [initial] file as an
+/// absolute path, numbers as their shortest round-trip text): parsing it gives the same scenario
+/// and the same physics_hash.
+[[nodiscard]] std::string format_scenario(const Scenario& scenario);
+
 /// The particles the run starts from, made here and only here: radii drawn per species
 /// (seeded), centres uniform in the box (x, y in [0, L), z in [R, H - R]), zero velocities; or
 /// the [initial] file's particles, in the box the file (LAMMPS) or [box] (CSV) gives. Checks the

@@ -48,6 +48,7 @@
 #include <future>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mgcd/core/detector.hpp"
@@ -98,6 +99,10 @@ class VtuSeries {
   void flush();
   /// Frames complete and listed in series.pvd (including those kept by resume). Any thread.
   [[nodiscard]] std::size_t frames_written() const noexcept;
+  /// Whether series.pvd lists a frame of simulated time `time` (s), exactly. Caller's thread,
+  /// before the first write_frame: a resumed run asks whether the old run's collection lists
+  /// the checkpoint's frame (a kill between the checkpoint and the frame's listing loses it).
+  [[nodiscard]] bool lists_frame_at(double time) const;
 
   [[nodiscard]] const std::filesystem::path& dir() const noexcept { return dir_; }
 
@@ -135,5 +140,7 @@ void write_pvd(const std::filesystem::path& file, const std::vector<SeriesEntry>
 /// collections too, as long as each DataSet element has timestep and file attributes). Throws
 /// Error naming the file when it cannot be read or parsed.
 [[nodiscard]] std::vector<SeriesEntry> read_pvd(const std::filesystem::path& file);
+/// The same over the file's text in memory; `source` names it in messages.
+[[nodiscard]] std::vector<SeriesEntry> parse_pvd(std::string_view text, std::string_view source);
 
 }  // namespace mgcd::io
