@@ -13,12 +13,13 @@
 #include <stdexcept>
 
 #include "app_main.hpp"
+#include "history.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
+#include "mgcd/io/atomic_file.hpp"
 #include "mgcd/io/checkpoint.hpp"
 #include "mgcd/io/scenario.hpp"
 #include "mgcd/io/vtk_series.hpp"
-#include "history.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "summary.hpp"
@@ -132,6 +133,10 @@ int run_pack(const PackOptions& o) {
   install_stop_handlers();
   if (out_used && !continue_here) remove_previous_run(out);
   fs::create_directories(out);
+  // Temporary files of an earlier run of this folder that was killed mid-write (never listed,
+  // never read: only clutter, as large as a checkpoint).
+  for (const fs::path& d : {out, out / "frames", out / "contacts"})
+    (void)io::remove_stale_temporaries(d);
   const auto log = make_logger(o.quiet);
   log->info("mgcd-pack {}: '{}' (scenario hash {}), {} particles, box {:.4g} x {:.4g} x {:.4g} m, "
             "{} thread{}, output '{}'",
@@ -177,9 +182,12 @@ int run_pack(const PackOptions& o) {
 
   const std::uint64_t fi = sc.output.frame_interval;
   const std::uint64_t ci = sc.output.checkpoint_interval;
-  // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder (a
-  // continued series has it already, or its frames up to there).
-  if (fi > 0 && !continue_here) frame();
+  // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder. A
+  // continued series has its frames up to the checkpoint, except when the old run was killed
+  // after saving the checkpoint of a frame step and before that frame was listed (the frame is
+  // written in the background, the checkpoint right after it is handed over): write it again.
+  if (fi > 0 && (!continue_here || (start_step % fi == 0 && !series.lists_frame_at(sim.time()))))
+    frame();
 
   ProgressMeter progress(sc.output.progress_interval, start_step);
   sim.reset_seconds();

@@ -21,6 +21,10 @@ void install_stop_handlers() {
   sa.sa_flags = SA_RESETHAND;  // one-shot: a second signal takes the default action
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file that outgrows RLIMIT_FSIZE (`ulimit -f`) would kill the run by SIGXFSZ, in the
+  // middle of a write; ignored, the write fails with EFBIG and the run stops with its error
+  // (the last checkpoint intact), as on a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 int stop_signal() noexcept { return g_signal.load(std::memory_order_relaxed); }

@@ -6,7 +6,8 @@
 
 namespace mgcd::apps {
 
-/// Installs the one-shot handlers for SIGINT and SIGTERM.
+/// Installs the one-shot handlers for SIGINT and SIGTERM, and ignores SIGXFSZ (a file-size
+/// limit then fails the write, which stops the run with its error, instead of killing it).
 void install_stop_handlers();
 /// The signal received since install_stop_handlers() (0: none). Async-signal-safe to set.
 [[nodiscard]] int stop_signal() noexcept;

@@ -2,13 +2,17 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "mgcd/io/error.hpp"
 
@@ -38,6 +42,41 @@ fs::path make_temp(const fs::path& path) {
   throw Error(fmt::format("cannot create a temporary file beside {}", quoted(path)));
 }
 }  // namespace
+
+namespace {
+// The writer's process id of a temporary file name ".NAME.tmp.PID.N" (make_temp), or 0.
+pid_t temp_owner(std::string_view name) {
+  if (name.size() < 2 || name.front() != '.') return 0;
+  const std::size_t dot = name.rfind('.');  // before N
+  if (dot == std::string_view::npos || dot < 6) return 0;
+  const std::size_t tmp = name.rfind(".tmp.", dot - 1);  // ".tmp." before PID
+  if (tmp == std::string_view::npos || tmp == 0 || tmp + 5 >= dot) return 0;
+  const std::string_view pid = name.substr(tmp + 5, dot - tmp - 5);
+  const std::string_view n = name.substr(dot + 1);
+  long v = 0;
+  unsigned long k = 0;
+  const auto a = std::from_chars(pid.data(), pid.data() + pid.size(), v);
+  const auto b = std::from_chars(n.data(), n.data() + n.size(), k);
+  if (n.empty() || a.ec != std::errc{} || a.ptr != pid.data() + pid.size() || b.ec != std::errc{} ||
+      b.ptr != n.data() + n.size() || v <= 0)
+    return 0;
+  return static_cast<pid_t>(v);
+}
+}  // namespace
+
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const pid_t owner = temp_owner(it->path().filename().string());
+    if (owner > 0 && owner != ::getpid() && ::kill(owner, 0) != 0 && errno == ESRCH &&
+        it->is_regular_file(ec))
+      stale.push_back(it->path());
+  }
+  std::size_t removed = 0;
+  for (const fs::path& p : stale) removed += fs::remove(p, ec) ? 1 : 0;
+  return removed;
+}
 
 void check_writable(const fs::path& path, bool overwrite) {
   std::error_code ec;

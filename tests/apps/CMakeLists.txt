@@ -61,4 +61,14 @@ if(TARGET mgcd-pack AND MGCD_SYSTEM_PYTHON3)
     COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_packing_slow.py
             ${MGCD_SWEEP_SCRIPT} $<TARGET_FILE:mgcd-pack>)
   set_tests_properties(apps.packing_regression PROPERTIES LABELS "apps;slow" TIMEOUT 1800)
+  # Reliability (docs/reliability.md): 20 SIGKILLs at chosen moments, each resumed, ending
+  # bitwise where the uninterrupted run ends; and a full disk (RLIMIT_FSIZE, and a tmpfs where
+  # one can be mounted) stopping the run with its error and an intact last checkpoint.
+  add_test(NAME apps.soak_kill_resume
+    COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/soak_kill_resume.py
+            $<TARGET_FILE:mgcd-pack> --kills 20)
+  add_test(NAME apps.full_disk
+    COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.py $<TARGET_FILE:mgcd-pack>)
+  set_tests_properties(apps.soak_kill_resume apps.full_disk PROPERTIES LABELS "apps;soak"
+    TIMEOUT 600)
 endif()

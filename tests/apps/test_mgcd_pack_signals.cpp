@@ -131,3 +131,36 @@ TEST_F(MgcdPackStop, SigkillLeavesTheLastCheckpointAndAValidSeries) {
 }
 
 }  // namespace
+
+namespace {
+
+// A kill after the checkpoint of a frame step was saved and before that frame was listed (the
+// frame is written in the background; the checkpoint right after it is handed over) left the
+// series without the checkpoint's frame for good: the resumed run continued from the next
+// frame step, numbering its frames one lower. Found by the kill-and-resume soak
+// (tests/apps/soak_kill_resume.py: 149 frames listed instead of 161 after 20 kills). The
+// resumed run now writes the checkpoint's frame when the series lacks it.
+TEST_F(MgcdPackStop, ResumeWritesTheCheckpointsFrameWhenAKillLostIt) {
+  const fs::path out = dir_ / "run";
+  const int status = stop_after_frames(out, 6, SIGKILL);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto ck = mgcd::io::load_checkpoint(out / "checkpoint.bin");
+  ASSERT_EQ(ck.state.step % 500, 0u);
+  // The state a kill between the checkpoint and the frame's listing leaves.
+  std::vector<mgcd::io::SeriesEntry> listed = mgcd::io::read_pvd(out / "series.pvd");
+  const double t = static_cast<double>(ck.state.step) * 1e-5;
+  std::erase_if(listed, [&](const mgcd::io::SeriesEntry& e) { return e.time >= t - 1e-12; });
+  mgcd::io::write_pvd(out / "series.pvd", listed);
+
+  expect_resume_matches(out / "checkpoint.bin", out, 2);
+  const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
+  const auto all = mgcd::io::read_pvd(out / "series.pvd");
+  ASSERT_EQ(all.size(), ref_frames.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(all[k].time, ref_frames[k].time) << k;
+    EXPECT_EQ(all[k].file, ref_frames[k].file) << k;
+  }
+  mgcd::test::expect_complete_series(out);
+}
+
+}  // namespace

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -121,4 +124,28 @@ TEST(AtomicFile, DiscardAndCommitAreFinal) {
   EXPECT_TRUE(dir.entries().empty());
   EXPECT_THROW(f.commit(), Error);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+// What a writer killed mid-write leaves (".NAME.tmp.PID.N" of a dead process) is removed; the
+// temporary files of a live writer and every other name stay. (Found by the kill-and-resume
+// soak: 20 kills left 20 such files in a run folder, each up to a checkpoint's size.)
+TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemoved) {
+  mgcd::test::ScratchDir dir;
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  const std::string dead = std::to_string(child), live = std::to_string(getpid());
+  for (const std::string& name :
+       Names{".checkpoint.bin.tmp." + dead + ".3", ".series.pvd.tmp." + dead + ".17",
+             ".history.csv.tmp." + live + ".2", "checkpoint.bin", ".checkpoint.bin.tmp." + dead,
+             ".x.tmp.abc.1", "frame.tmp." + dead + ".1"})
+    mgcd::test::write_file(dir / name, "partial");
+  EXPECT_EQ(mgcd::io::remove_stale_temporaries(dir.path()), 2u);
+  Names left = dir.entries();
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (Names{".checkpoint.bin.tmp." + dead, ".history.csv.tmp." + live + ".2",
+                         ".x.tmp.abc.1", "checkpoint.bin", "frame.tmp." + dead + ".1"}));
+  EXPECT_EQ(mgcd::io::remove_stale_temporaries(dir / "missing"), 0u);
 }

@@ -16,6 +16,11 @@ namespace mgcd::io {
 /// Throws Error when `path` exists and `overwrite` is false, naming the file.
 void check_writable(const std::filesystem::path& path, bool overwrite);
 
+/// Removes from `dir` (not its subfolders) the temporary files of AtomicFile writers that were
+/// killed mid-write: ".NAME.tmp.PID.N" whose process PID no longer runs. Those of running
+/// processes stay. Returns how many were removed; a folder that cannot be read removes none.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
 class AtomicFile {
  public:
   /// Creates the temporary file beside `path` (binary mode). Throws Error when `path` exists and
