@@ -17,6 +17,7 @@ set_property(CACHE MGCD_PARALLEL PROPERTY STRINGS tbb threads serial)
 option(MGCD_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(MGCD_BUILD_APPS "Build the command-line programs" ON)
 option(MGCD_CORE_ONLY "Build only mgcd::core (and its tests): no VTK/spdlog needed" OFF)
+option(MGCD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the `fuzz` preset)" OFF)
 
 # Flags every mgcd target gets (not exported to consumers).
 add_library(mgcd_warnings INTERFACE)
@@ -28,6 +29,18 @@ target_compile_options(mgcd_fp INTERFACE -ffp-contract=off)
 if(MGCD_SANITIZE)
   add_compile_options(-fsanitize=${MGCD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${MGCD_SANITIZE})
+endif()
+# clang (up to 18) leaves C++14's sized deallocation off unless asked; core's allocators use it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-fsized-deallocation)
+endif()
+if(MGCD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MGCD_FUZZ needs clang (libFuzzer): cmake --preset fuzz; "
+                        ".ci/install-deps --fuzz installs it")
+  endif()
+  # Coverage feedback for libFuzzer in every library; the fuzz targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 install(TARGETS mgcd_warnings mgcd_fp EXPORT mgcdTargets)
 
@@ -82,6 +95,10 @@ endif()
 if(MGCD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MGCD_FUZZ AND NOT MGCD_CORE_ONLY)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install + export so a downstream project can find_package(mgcd) and link mgcd::core.
