@@ -172,7 +172,7 @@ def main():
                 time.sleep(rng.uniform(0.0, 0.06))
                 caught = True
             else:
-                until = time.monotonic() + 0.5
+                until = time.monotonic() + 0.25
                 while time.monotonic() < until and p.poll() is None:
                     if watched(run, moment):
                         caught = True
