@@ -51,19 +51,39 @@ class SweepError(Exception):
 # ----------------------------------------------------------------------------------------------
 
 
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def load_sweep(path: Path) -> dict:
     try:
         with open(path, "rb") as f:
             sw = tomllib.load(f)
     except FileNotFoundError:
         raise SweepError(f"sweep file '{path}' not found")
-    except tomllib.TOMLDecodeError as e:
+    except IsADirectoryError:
+        raise SweepError(f"sweep file '{path}' is a directory")
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise SweepError(f"'{path}': not valid TOML: {e}")
     allowed = {"base", "folder", "plot", "defaults", "points", "settle_check", "phi_at",
                "description"}
     for k in sw:
         if k not in allowed:
             raise SweepError(f"'{path}': unknown key '{k}' (known: {', '.join(sorted(allowed))})")
+
+    def need(key, ok, what):
+        if key in sw and not ok(sw[key]):
+            raise SweepError(f"'{path}': '{key}' must be {what}, not {sw[key]!r}")
+
+    need("base", lambda v: isinstance(v, str) and v != "", "a file name (a string)")
+    need("folder", lambda v: isinstance(v, str) and v != "", "a folder name (a string)")
+    need("plot", lambda v: isinstance(v, str), "a string")
+    need("description", lambda v: isinstance(v, str), "a string")
+    need("defaults", lambda v: isinstance(v, dict), "a table of scenario keys")
+    need("points", lambda v: isinstance(v, list), "an array of tables ([[points]])")
+    for key in ("settle_check", "phi_at"):
+        need(key, lambda v: isinstance(v, list) and all(_is_number(x) for x in v),
+             "an array of numbers")
     if "base" not in sw:
         raise SweepError(f"'{path}': key 'base' (the base scenario file) is required")
     base = (path.parent / sw["base"]).resolve()
@@ -77,6 +97,8 @@ def load_sweep(path: Path) -> dict:
         raise SweepError(f"'{path}': no [[points]]")
     names = set()
     for i, p in enumerate(points):
+        if not isinstance(p, dict):
+            raise SweepError(f"'{path}': points[{i}] must be a table ([[points]]), not {p!r}")
         name = p.get("name")
         if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
             raise SweepError(f"'{path}': points[{i}] needs a name usable as a folder name")
@@ -86,6 +108,8 @@ def load_sweep(path: Path) -> dict:
         for k in p:
             if k not in ("name", "set"):
                 raise SweepError(f"'{path}': point '{name}': unknown key '{k}' (name, set)")
+        if not isinstance(p.get("set", {}), dict):
+            raise SweepError(f"'{path}': point '{name}': 'set' must be a table of scenario keys")
     folder = Path(sw.get("folder", f"runs/sweeps/{path.stem}"))
     return {
         "file": path,
@@ -122,8 +146,11 @@ def set_key(doc: dict, dotted: str, value, where: str) -> None:
 
 
 def point_scenario(sweep: dict, point: dict) -> dict:
-    with open(sweep["base"], "rb") as f:
-        doc = tomllib.load(f)
+    try:
+        with open(sweep["base"], "rb") as f:
+            doc = tomllib.load(f)
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise SweepError(f"'{sweep['file']}': base scenario '{sweep['base']}' is not valid TOML: {e}")
     where = f"'{sweep['file']}': point '{point['name']}'"
     for k, v in sweep["defaults"].items():
         set_key(doc, k, v, f"'{sweep['file']}': [defaults]")
@@ -131,13 +158,34 @@ def point_scenario(sweep: dict, point: dict) -> dict:
         set_key(doc, k, v, where)
     # Paths in the scenario are relative to the base's folder; the point file lives elsewhere.
     init = doc.get("initial")
-    if isinstance(init, dict) and "file" in init:
+    if isinstance(init, dict) and isinstance(init.get("file"), str):
         init["file"] = str((sweep["base"].parent / init["file"]).resolve())
-    doc.setdefault("output", {}).pop("folder", None)
+    output = doc.setdefault("output", {})
+    if not isinstance(output, dict):
+        raise SweepError(f"{where}: 'output' must be a table ([output]), not {output!r}")
+    output.pop("folder", None)
     return doc
 
 
 # A small TOML writer: enough for scenarios (tables, arrays of tables, scalars, arrays).
+def toml_string(v: str) -> str:
+    """A TOML basic string: quotes, backslashes and control characters (DEL included) escaped."""
+    out = []
+    for c in v:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif ord(c) < 0x20 or ord(c) == 0x7F:
+            out.append(f"\\u{ord(c):04X}")
+        else:
+            out.append(c)
+    return '"' + "".join(out) + '"'
+
+
+def toml_key(k: str) -> str:
+    """A key as written: bare when TOML allows it, else quoted."""
+    return k if k and all(c.isascii() and (c.isalnum() or c in "_-") for c in k) else toml_string(k)
+
+
 def toml_value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -148,7 +196,7 @@ def toml_value(v) -> str:
             raise SweepError(f"scenario value {v} cannot be written")
         return repr(v)
     if isinstance(v, str):
-        return json.dumps(v)
+        return toml_string(v)
     if isinstance(v, list):
         return "[" + ", ".join(toml_value(x) for x in v) + "]"
     raise SweepError(f"cannot write scenario value {v!r}")
@@ -158,13 +206,13 @@ def toml_text(doc: dict, header: str) -> str:
     out = [header]
 
     def scalars(d: dict) -> list[str]:
-        return [f"{k} = {toml_value(v)}" for k, v in d.items()
+        return [f"{toml_key(k)} = {toml_value(v)}" for k, v in d.items()
                 if not isinstance(v, dict) and not (isinstance(v, list) and v and
                                                     all(isinstance(x, dict) for x in v))]
 
     def tables(d: dict, prefix: str) -> None:
         for k, v in d.items():
-            name = f"{prefix}{k}"
+            name = f"{prefix}{toml_key(k)}"
             if isinstance(v, dict):
                 out.append(f"\n[{name}]")
                 out.extend(scalars(v))
@@ -173,10 +221,20 @@ def toml_text(doc: dict, header: str) -> str:
                 for item in v:
                     out.append(f"\n[[{name}]]")
                     out.extend(scalars(item))
+                    tables(item, name + ".")  # its sub-tables, if any (else they were lost)
 
     out.extend(scalars(doc))
     tables(doc, "")
     return "\n".join(out) + "\n"
+
+
+def point_text(sweep: dict, point: dict, header: str) -> str:
+    """The point's scenario as TOML text; an error names the sweep file and the point."""
+    doc = point_scenario(sweep, point)
+    try:
+        return toml_text(doc, header)
+    except SweepError as e:
+        raise SweepError(f"'{sweep['file']}': point '{point['name']}': {e}")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -212,7 +270,7 @@ def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path]]:
               f"mgcd-sweep; the run is in the folder of the same name")
     jobs = []
     for p in sweep["points"]:
-        text = toml_text(point_scenario(sweep, p), header)
+        text = point_text(sweep, p, header)
         scen = folder / f"{p['name']}.toml"
         run_dir = folder / p["name"]
         if p["name"] in redo and run_dir.exists():

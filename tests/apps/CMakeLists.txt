@@ -57,6 +57,12 @@ if(TARGET mgcd-pack AND MGCD_SYSTEM_PYTHON3)
     COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_mgcd_sweep.py
             ${MGCD_SWEEP_SCRIPT} $<TARGET_FILE:mgcd-pack>)
   set_tests_properties(apps.mgcd_sweep PROPERTIES LABELS "apps" TIMEOUT 600)
+  # The sweep-file reader on 2,000 random and mutated sweep files (the Python counterpart of
+  # tests/fuzz): a clear error naming the file or a scenario that round-trips, never a traceback.
+  add_test(NAME apps.sweep_files_fuzz
+    COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_files_fuzz.py
+            ${MGCD_SWEEP_SCRIPT} --cases 2000)
+  set_tests_properties(apps.sweep_files_fuzz PROPERTIES LABELS "apps" TIMEOUT 300)
   add_test(NAME apps.packing_regression
     COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_packing_slow.py
             ${MGCD_SWEEP_SCRIPT} $<TARGET_FILE:mgcd-pack>)

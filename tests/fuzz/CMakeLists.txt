@@ -11,9 +11,15 @@ set(MGCD_FUZZ_TARGETS scenario boxes_csv pairs_csv npy initial_csv lammps_data c
   detect)
 set(MGCD_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The detector's files are mgcd::formats (core only); the DEM's run files are mgcd::io.
+set(MGCD_FUZZ_FORMATS_TARGETS boxes_csv pairs_csv npy detect)
 foreach(t IN LISTS MGCD_FUZZ_TARGETS)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE mgcd::io mgcd_warnings)
+  if(t IN_LIST MGCD_FUZZ_FORMATS_TARGETS)
+    target_link_libraries(fuzz_${t} PRIVATE mgcd::formats mgcd_warnings)
+  else()
+    target_link_libraries(fuzz_${t} PRIVATE mgcd::io mgcd_warnings)
+  endif()
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${t} PRIVATE MGCD_FUZZ_DATA_DIR="${MGCD_FUZZ_DIR}/data")
   # Replays the seeds and the regression inputs (each once, no mutation): a fixed bug stays

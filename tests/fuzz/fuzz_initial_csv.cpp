@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "fuzz_util.hpp"
+#include "fuzz_dem_util.hpp"
 #include "mgcd/io/initial_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

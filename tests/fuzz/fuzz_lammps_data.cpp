@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <unordered_set>
 
-#include "fuzz_util.hpp"
+#include "fuzz_dem_util.hpp"
 #include "mgcd/io/initial_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fuzz_util.hpp"
+#include "fuzz_dem_util.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/scenario.hpp"
 

@@ -10,8 +10,6 @@
 #include <string>
 #include <string_view>
 
-#include "mgcd/core/geometry.hpp"
-#include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/error.hpp"
 
 namespace mgcd::fuzz {
@@ -45,26 +43,6 @@ inline void check_refusal(const io::Error& e, std::string_view or_names = {}) {
 /// Bitwise equal, or both NaN (a NaN's payload does not survive text).
 inline bool same_double(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) || std::signbit(a) == std::signbit(b) && a == b;
-}
-
-inline bool finite3(const dem::Vec3d& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
-
-/// Steps `sim` up to `steps` times: it ends in a finite state, or stops with an error (the
-/// engine's refusal: a NaN, a runaway speed or overlap, a detector error). Never a silent NaN.
-inline void check_steps_stay_finite(dem::Simulation& sim, int steps) {
-  for (int k = 0; k < steps && !sim.status().finished(); ++k) (void)sim.step();
-  if (sim.status().end == dem::RunEnd::kError) {
-    MGCD_FUZZ_CHECK(!sim.status().message.empty(), "an error without a message");
-    return;
-  }
-  const dem::ParticleStore& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    MGCD_FUZZ_CHECK(finite3(p.position[i]) && finite3(p.velocity[i]) && finite3(p.omega[i]) &&
-                        std::isfinite(p.radius[i]),
-                    "particle " + std::to_string(i) + " is not finite at step " +
-                        std::to_string(sim.step_count()) + " and the run did not stop");
 }
 
 }  // namespace mgcd::fuzz
