@@ -22,17 +22,18 @@ namespace mgcd::detail {
 [[nodiscard]] Status describe_bad_box(std::span<const Aabb> boxes, const Domain& d,
                                       std::size_t bad);
 
-// Is a box valid? Comparisons only (NaN fails them all); the periodic checks only where an
-// axis is periodic.
+// Is a box valid? Comparisons only (NaN fails them all, and so do infinities and coordinates
+// beyond kMaxCoordinate); the periodic checks only where an axis is periodic.
 class BoxCheck {
  public:
   explicit BoxCheck(const Domain& d) : d_(d), any_periodic_(d.any_periodic()) {
     for (int k = 0; k < 3; ++k) half_[k] = 0.5 * d.period(k);
   }
   [[nodiscard]] bool operator()(const Aabb& b) const {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
+    constexpr double kMax = kMaxCoordinate;
     bool ok = true;
-    for (int k = 0; k < 3; ++k) ok &= (b.lo[k] > -kInf) & (b.hi[k] < kInf) & (b.lo[k] <= b.hi[k]);
+    for (int k = 0; k < 3; ++k)
+      ok &= (b.lo[k] >= -kMax) & (b.hi[k] <= kMax) & (b.lo[k] <= b.hi[k]);
     if (ok && any_periodic_) {
       for (int k = 0; k < 3; ++k) {
         if (!d_.periodic[k]) continue;

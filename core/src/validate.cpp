@@ -21,6 +21,8 @@ const char* box_problem(const Aabb& b, const Domain& d, int& axis) {
   for (int k = 0; k < 3; ++k) {
     axis = k;
     if (!std::isfinite(b.lo[k]) || !std::isfinite(b.hi[k])) return "non-finite coordinate";
+    if (std::fabs(b.lo[k]) > kMaxCoordinate || std::fabs(b.hi[k]) > kMaxCoordinate)
+      return "coordinate beyond +-2^500 (about 3.3e150)";
     if (b.lo[k] > b.hi[k]) return "lo > hi";
     if (d.periodic[k]) {
       const double L = d.period(k);
@@ -39,10 +41,11 @@ namespace detail {
 Status validate_domain(std::span<const Aabb> boxes, const Domain& d) {
   for (int k = 0; k < 3; ++k) {
     if (!d.periodic[k]) continue;
-    if (!std::isfinite(d.lo[k]) || !std::isfinite(d.hi[k]) || !(d.hi[k] > d.lo[k]))
+    if (!(std::fabs(d.lo[k]) <= kMaxCoordinate && std::fabs(d.hi[k]) <= kMaxCoordinate) ||
+        !(d.hi[k] > d.lo[k]))
       return Status::Error(StatusCode::kInvalidDomain,
-                           fmt::format("periodic axis {} needs finite bounds with lo < hi (got "
-                                       "[{}, {}])",
+                           fmt::format("periodic axis {} needs finite bounds within +-2^500 with "
+                                       "lo < hi (got [{}, {}])",
                                        kAxis[k], d.lo[k], d.hi[k]));
   }
   if (boxes.size() >= std::numeric_limits<std::uint32_t>::max())

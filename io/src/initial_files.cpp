@@ -164,7 +164,7 @@ std::string section_name(const Words& x) {
 class LammpsReader {
  public:
   LammpsReader(std::string_view text, std::string_view source)
-      : lines_(text, source), source_(source) {}
+      : lines_(text, source), source_(source), bytes_(text.size()) {}
 
   LammpsData read() {
     if (!lines_.next(w_)) throw_at(source_, 1, "empty file (expected a LAMMPS data file)");
@@ -187,6 +187,7 @@ class LammpsReader {
  private:
   void header() {
     bool have_atoms = false;
+    std::size_t atoms_count_line = 0;
     bool have_bounds[3] = {false, false, false};
     for (more_ = lines_.next(w_); more_; more_ = lines_.next(w_)) {
       if (w_.w.empty()) continue;
@@ -194,6 +195,7 @@ class LammpsReader {
       const auto& v = w_.w;
       if (v.size() == 2 && v[1] == "atoms") {
         atoms_ = to_uint(v[0], source_, w_.line, "atom count");
+        atoms_count_line = w_.line;
         have_atoms = true;
       } else if (v.size() == 3 && v[1] == "atom" && v[2] == "types") {
         types_ = to_uint(v[0], source_, w_.line, "atom type count");
@@ -227,6 +229,13 @@ class LammpsReader {
                  fmt::format("the header has no '{0}lo {0}hi' line", static_cast<char>('x' + a)));
     if (atoms_ == 0) throw_at(source_, w_.line, "the file has 0 atoms");
     if (atoms_ > 0xFFFFFFFEull) throw_at(source_, w_.line, "more than 2^32 - 2 atoms");
+    // Every Atoms row takes at least 14 bytes ("1 1 1 1 1 1 1\n"): a count the file cannot hold
+    // is refused before anything is reserved for it.
+    if (atoms_ > (bytes_ + 1) / 14)
+      throw_at(source_, atoms_count_line,
+               fmt::format("the header says {} atoms, but the file's {} bytes hold at most {} "
+                           "Atoms rows",
+                           atoms_, bytes_, (bytes_ + 1) / 14));
     if (hi_[2] <= 0.0) throw_at(source_, w_.line, "zhi must be > 0 (the bottom wall is at z = 0)");
   }
 
@@ -353,6 +362,7 @@ class LammpsReader {
 
   Lines lines_;
   std::string_view source_;
+  std::size_t bytes_;  // the file's size: bounds what a header count may announce
   Words w_;
   bool more_ = false;
   std::uint64_t atoms_ = 0, types_ = 0;

@@ -49,6 +49,36 @@ TEST(Validate, Infinity) {
   expect_error(v, Domain::open(), StatusCode::kInvalidBox, 3, "non-finite");
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_checkpoint.cpp: a resealed checkpoint with positions near
+// the largest double): finite coordinates whose box side or span overflows to infinity made
+// the grid's cell arithmetic NaN (UBSan: NaN converted to an integer in make_geometry), or its
+// cell-doubling loop endless. Coordinates beyond 2^500 are now an error.
+TEST(Validate, CoordinatesBeyondTheLimitAreAnError) {
+  auto v = good(60);
+  v[7].lo[0] = -1.0e308;
+  v[7].hi[0] = 1.0e308;  // a finite box whose side is infinite
+  expect_error(v, Domain::open(), StatusCode::kInvalidBox, 7, "box 7: coordinate beyond");
+  auto w = good(60);
+  w[20].lo[1] = 1.0e300;  // far apart: the boxes' span overflows
+  w[20].hi[1] = 1.0e300;
+  w[21].lo[1] = -1.0e300;
+  w[21].hi[1] = -1.0e300;
+  expect_error(w, Domain::open(), StatusCode::kInvalidBox, 20, "on axis y");
+  auto u = good(60);
+  u[0].hi[2] = kMaxCoordinate;  // the limit itself is allowed
+  PairList want;
+  ASSERT_TRUE(make_detector(Method::kBruteForce)->detect(u, Domain::open(), want).ok());
+  for (Method m : kAll) {
+    PairList out;
+    const Status st = make_detector(m)->detect(u, Domain::open(), out);
+    if (m == Method::kMultilevelBoxing && st.code == StatusCode::kResourceLimit) continue;
+    EXPECT_TRUE(st.ok()) << method_name(m) << ": " << st.message;
+    EXPECT_EQ(out, want) << method_name(m);
+  }
+  Domain d{{-1.0e300, 0, 0}, {1.0e300, 10, 10}, {true, false, false}};
+  expect_error(good(5), d, StatusCode::kInvalidDomain, 0, "within +-2^500");
+}
+
 TEST(Validate, LoGreaterThanHi) {
   auto v = good(50);
   v[49].lo[2] = 2.0;

@@ -113,6 +113,14 @@ TEST(InitialFiles, LammpsErrorsNameFileAndLine) {
   EXPECT_HAS(lammps_error("title\n"), "no 'N atoms' line");
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_lammps_data.cpp): a header count the file cannot hold made
+// the reader reserve for it (1844674407 atoms: 44 GB) before reading a row.
+TEST(InitialFiles, LammpsAtomCountBeyondTheFileIsRefusedBeforeAllocating) {
+  EXPECT_HAS(lammps_error(replace(kLammps, "3 atoms", "1844674407 atoms")),
+             "'data.M' line 3: the header says 1844674407 atoms, but the file's");
+  EXPECT_HAS(lammps_error(replace(kLammps, "3 atoms", "4294967294 atoms")), "hold at most");
+}
+
 TEST(InitialFiles, Csv) {
   const auto s = mgcd::io::parse_initial_csv("x,y,z,r,vx,vy,vz\n0.1,0.2,0.3,0.05,1,2,3\n0.5,0.5,0.5,0.01,0,0,0\n", "init.csv");
   ASSERT_EQ(s.position.size(), 2u);
