@@ -26,18 +26,6 @@ constexpr std::uint64_t kMaxGenerated = 200'000'000ull;
 
 double ball_volume(double r) { return (4.0 / 3.0) * std::numbers::pi * r * r * r; }
 
-const char* distribution_name(RadiusDistribution d) {
-  switch (d) {
-    case RadiusDistribution::kFixed:
-      return "fixed";
-    case RadiusDistribution::kUniform:
-      return "uniform";
-    case RadiusDistribution::kLognormal:
-      return "lognormal";
-  }
-  return "?";
-}
-
 double draw_radius(const SpeciesSpec& sp, workloads::Rng& rng) {
   switch (sp.distribution) {
     case RadiusDistribution::kFixed:
@@ -179,7 +167,7 @@ std::string canonical_text(const Scenario& sc, std::uint64_t initial_bytes_hash,
   for (std::size_t k = 0; k < sc.species.size(); ++k) {
     const SpeciesSpec& sp = sc.species[k];
     const std::string p = fmt::format("species[{}].", k);
-    line(s, p + "distribution", distribution_name(sp.distribution));
+    line(s, p + "distribution", detail::distribution_name(sp.distribution));
     line(s, p + "radius", sp.radius);
     line(s, p + "radius_min", sp.radius_min);
     line(s, p + "radius_max", sp.radius_max);
@@ -233,6 +221,18 @@ std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) noexcept {
 std::string hash_hex(std::uint64_t hash) { return fmt::format("0x{:016x}", hash); }
 
 namespace detail {
+
+const char* distribution_name(RadiusDistribution d) {
+  switch (d) {
+    case RadiusDistribution::kFixed:
+      return "fixed";
+    case RadiusDistribution::kUniform:
+      return "uniform";
+    case RadiusDistribution::kLognormal:
+      return "lognormal";
+  }
+  return "?";
+}
 
 void finish_scenario(Scenario& sc) {
   std::uint64_t bytes_hash = 0;

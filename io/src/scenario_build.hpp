@@ -11,4 +11,7 @@ namespace mgcd::io::detail {
 /// or the initial file.
 void finish_scenario(Scenario& sc);
 
+/// "fixed", "uniform" or "lognormal": the key's value in a scenario file.
+[[nodiscard]] const char* distribution_name(RadiusDistribution d);
+
 }  // namespace mgcd::io::detail

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "csv_rows.hpp"
+#include "scenario_build.hpp"
 #include "mgcd/io/scenario.hpp"
 
 namespace mgcd::io {
@@ -41,18 +42,6 @@ std::string toml_string(std::string_view v) {
   return s + "\"";
 }
 
-const char* distribution_name(RadiusDistribution d) {
-  switch (d) {
-    case RadiusDistribution::kFixed:
-      return "fixed";
-    case RadiusDistribution::kUniform:
-      return "uniform";
-    case RadiusDistribution::kLognormal:
-      return "lognormal";
-  }
-  return "fixed";
-}
-
 void key(std::string& out, std::string_view name, std::string_view value) {
   out += fmt::format("{} = {}\n", name, value);
 }
@@ -81,7 +70,7 @@ void box_table(std::string& out, const Scenario& sc) {
 void species_table(std::string& out, const SpeciesSpec& sp) {
   out += "\n[[species]]\n";
   key(out, "name", toml_string(sp.name));
-  key(out, "distribution", toml_string(distribution_name(sp.distribution)));
+  key(out, "distribution", toml_string(detail::distribution_name(sp.distribution)));
   switch (sp.distribution) {
     case RadiusDistribution::kFixed:
       key(out, "radius", sp.radius);

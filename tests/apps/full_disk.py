@@ -43,8 +43,7 @@ history_interval = 10
 
 
 def fail(msg):
-    print(f"full_disk: FAILED: {msg}", file=sys.stderr)
-    sys.exit(1)
+    soak.fail(msg, "full_disk")
 
 
 def check_stopped(name, r, run, ref_summary, pack, scenario, work):

@@ -56,8 +56,8 @@ TOTAL_STEPS = 80000
 MOMENTS = ["checkpoint", "frame", "pvd", "time"]
 
 
-def fail(msg):
-    print(f"soak: FAILED: {msg}", file=sys.stderr)
+def fail(msg, who="soak"):
+    print(f"{who}: FAILED: {msg}", file=sys.stderr)
     sys.exit(1)
 
 

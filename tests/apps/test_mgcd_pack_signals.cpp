@@ -56,6 +56,18 @@ class MgcdPackStop : public ::testing::Test {
     EXPECT_EQ(s["scenario_hash"], reference_["scenario_hash"]);
   }
 
+  // The series in `out` lists the reference's frames (times and files), each complete.
+  void expect_series_matches_reference(const fs::path& out) const {
+    const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
+    const auto all = mgcd::io::read_pvd(out / "series.pvd");
+    ASSERT_EQ(all.size(), ref_frames.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      EXPECT_EQ(all[k].time, ref_frames[k].time) << k;
+      EXPECT_EQ(all[k].file, ref_frames[k].file) << k;
+    }
+    mgcd::test::expect_complete_series(out);
+  }
+
   ScratchDir dir_;
   nlohmann::json reference_;
   std::string err_;
@@ -91,14 +103,7 @@ TEST_F(MgcdPackStop, SigtermCheckpointsThenResumeMatchesAtOneThread) {
   expect_resume_matches(out / "checkpoint.bin", out, 1);
   EXPECT_EQ(mgcd::test::read_file(out / "history.csv"),
             mgcd::test::read_file(dir_ / "ref" / "history.csv"));
-  const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
-  const auto all = mgcd::io::read_pvd(out / "series.pvd");
-  ASSERT_EQ(all.size(), ref_frames.size());
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    EXPECT_EQ(all[k].time, ref_frames[k].time) << k;
-    EXPECT_EQ(all[k].file, ref_frames[k].file) << k;
-  }
-  mgcd::test::expect_complete_series(out);
+  expect_series_matches_reference(out);
 }
 
 TEST_F(MgcdPackStop, SigintExits130) {
@@ -153,14 +158,7 @@ TEST_F(MgcdPackStop, ResumeWritesTheCheckpointsFrameWhenAKillLostIt) {
   mgcd::io::write_pvd(out / "series.pvd", listed);
 
   expect_resume_matches(out / "checkpoint.bin", out, 2);
-  const auto ref_frames = mgcd::io::read_pvd(dir_ / "ref" / "series.pvd");
-  const auto all = mgcd::io::read_pvd(out / "series.pvd");
-  ASSERT_EQ(all.size(), ref_frames.size());
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    EXPECT_EQ(all[k].time, ref_frames[k].time) << k;
-    EXPECT_EQ(all[k].file, ref_frames[k].file) << k;
-  }
-  mgcd::test::expect_complete_series(out);
+  expect_series_matches_reference(out);
 }
 
 }  // namespace
