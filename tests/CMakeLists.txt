@@ -1,8 +1,10 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# One executable per folder of the library, tests mirror core/, dem/, io/, apps/.
+# One executable per folder of the library, tests mirror core/, dem/, io/, apps/; repo/ checks
+# the repository itself (function sizes, references).
 add_subdirectory(core)
+add_subdirectory(repo)
 if(NOT MGCD_CORE_ONLY)
   foreach(dir dem io apps)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -13,12 +13,12 @@
 #include <stdexcept>
 
 #include "app_main.hpp"
+#include "history.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/checkpoint.hpp"
 #include "mgcd/io/scenario.hpp"
 #include "mgcd/io/vtk_series.hpp"
-#include "history.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "summary.hpp"
@@ -82,181 +82,243 @@ int resolve_threads(const PackOptions& o, const io::Scenario& sc) {
   return t > 0 ? t : sc.threads;  // 0: all cores
 }
 
+// --- before anything is written -------------------------------------------------------------
+
+std::optional<io::Checkpoint> load_resume_checkpoint(const PackOptions& o, const io::Scenario& sc) {
+  if (o.resume.empty()) return std::nullopt;
+  io::Checkpoint c = io::load_checkpoint(o.resume);
+  io::check_resume_hash(c.scenario_hash, sc, o.resume);
+  return c;
+}
+
+// The output folder, and what may be done with it.
+struct RunFolder {
+  fs::path out;
+  bool used = false;           ///< It exists and is not empty.
+  bool continue_here = false;  ///< --resume from its own checkpoint: continue its series.
+};
+
+RunFolder check_run_folder(const PackOptions& o, const io::Scenario& sc, bool resuming) {
+  RunFolder f;
+  f.out = o.out.empty() ? fs::path(sc.output.folder) : fs::path(o.out);
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(f.out, ec));
+  if (exists && !fs::is_directory(f.out))
+    throw AppError(fmt::format("output folder '{}' exists and is not a folder", f.out.string()));
+  f.used = exists && !fs::is_empty(f.out);
+  const fs::path resume_dir = fs::path(o.resume).parent_path();
+  f.continue_here =
+      resuming && exists && same_folder(resume_dir.empty() ? fs::path(".") : resume_dir, f.out);
+  if (f.used && !f.continue_here && !o.force)
+    throw AppError(fmt::format(
+        "output folder '{}' is not empty; pass --force to replace the run there, or choose "
+        "another --out",
+        f.out.string()));
+  return f;
+}
+
+dem::Simulation make_simulation(const PackOptions& o, const io::Scenario& sc,
+                                std::optional<io::Checkpoint>& checkpoint) {
+  try {
+    if (checkpoint) return dem::Simulation(sc.params, std::move(checkpoint->state));
+    return dem::Simulation(sc.params, io::make_initial_state(sc));
+  } catch (const std::invalid_argument& e) {
+    throw AppError(fmt::format("'{}': {}", o.scenario, e.what()));
+  }
+}
+
+// --- the run: its outputs, their schedule, the finish -----------------------------------------
+
+class PackRun {
+ public:
+  /// Sets up the run folder and its outputs (from here on a signal stops the run cleanly) and
+  /// writes what a run starts with: levels.json when the spheres have their full size, the
+  /// first frame.
+  PackRun(const PackOptions& o, const io::Scenario& sc, const RunFolder& folder,
+          dem::Simulation& sim, bool resumed)
+      : o_(o),
+        sc_(sc),
+        out_(folder.out),
+        sim_(sim),
+        start_step_(sim.step_count()),
+        log_(open_folder(folder)),
+        series_(out_, sim.box(), io::SeriesOptions{sc.output.contacts, folder.continue_here}),
+        history_(out_ / kHistoryName, folder.continue_here, start_step_),
+        progress_(sc.output.progress_interval, start_step_) {
+    const int threads = par::max_threads();
+    log_->info(
+        "mgcd-pack {}: '{}' (scenario hash {}), {} particles, box {:.4g} x {:.4g} x {:.4g} m, "
+        "{} thread{}, output '{}'",
+        MGCD_VERSION, o.scenario, io::hash_hex(sc.physics_hash), sim.particles().size(),
+        sim.box().lx, sim.box().ly, sim.box().height, threads, threads == 1 ? "" : "s",
+        out_.string());
+    if (resumed) log_->info("resuming from '{}' at step {}", o.resume, start_step_);
+    rec_.threads = threads;
+    rec_.warnings = sim.warnings();
+    if (resumed) rec_.resumed_from = start_step_;
+    for (const std::string& w : sim.warnings()) log_->warn("{}", w);
+    if (resumed && fs::exists(out_ / kLevelsName))
+      levels_pending_ = false;
+    else if (full_size() && sim.detect_stats().n > 0)
+      write_levels();
+    // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder (a
+    // continued series has it already, or its frames up to there).
+    if (sc.output.frame_interval > 0 && !folder.continue_here) frame();
+  }
+
+  /// Steps until the run ends or a signal stops it, with the outputs due after each step.
+  void loop() {
+    sim_.reset_seconds();
+    t0_ = Clock::now();
+    while (!sim_.status().finished() && (stop_ = stop_signal()) == 0) {
+      (void)sim_.step();
+      if (sim_.status().end == dem::RunEnd::kError) break;
+      const Clock::time_point a = Clock::now();
+      outputs_due();
+      output_seconds_ += seconds(a, Clock::now());
+      if (progress_.due()) log_->info("{}", progress_.line(sim_));
+    }
+  }
+
+  /// The last outputs (frame, checkpoint, summary.json) and the closing message; the exit code.
+  int finish() {
+    const Clock::time_point a = Clock::now();
+    const int code = final_outputs();
+    if (levels_pending_ && sim_.rebuilds() > 0 && sim_.detect_stats().n > 0) write_levels();
+    output_seconds_ += seconds(a, Clock::now());
+    rec_.exit_code = code;
+    rec_.wall_seconds = seconds(t0_, Clock::now());
+    rec_.output_seconds = output_seconds_;
+    rec_.frames = series_.frames_written();
+    write_summary(out_ / kSummaryName, summary_json(sim_, sc_, rec_));
+    report(code);
+    return code;
+  }
+
+ private:
+  // Clears an earlier run's files (with --force), creates the folder, makes the logger.
+  std::shared_ptr<spdlog::logger> open_folder(const RunFolder& folder) const {
+    install_stop_handlers();
+    if (folder.used && !folder.continue_here) remove_previous_run(out_);
+    fs::create_directories(out_);
+    return make_logger(o_.quiet);
+  }
+
+  // The level plan of the spheres at their full size: the constructor's build when nothing
+  // grows, else the first rebuild after the growing stage (earlier builds see radii near 0).
+  [[nodiscard]] bool full_size() const { return sim_.stage() != dem::Stage::kGrowing; }
+  void write_levels() {
+    io::write_levels_json(out_ / kLevelsName, sim_.detect_stats(), /*overwrite=*/true);
+    levels_pending_ = false;
+  }
+  void save() {
+    const fs::path file = out_ / kCheckpointName;
+    io::save_checkpoint(file, sim_.state(), sc_.physics_hash, /*overwrite=*/true);
+    rec_.checkpoint_step = sim_.step_count();
+    rec_.checkpoint_file = file.string();
+  }
+  void frame() {
+    series_.write_frame(sim_);
+    last_frame_step_ = sim_.step_count();
+  }
+
+  // The schedule after a step: levels.json once, a history row every history_interval steps,
+  // a frame every frame_interval, a checkpoint every checkpoint_interval (the last step's
+  // frame and checkpoint are the finish's).
+  void outputs_due() {
+    const std::uint64_t k = sim_.step_count();
+    const bool finished = sim_.status().finished();
+    const io::OutputSpec& out = sc_.output;
+    if (levels_pending_ && sim_.last_step().rebuilt && full_size()) write_levels();
+    if (out.history_interval > 0 && (finished || k % out.history_interval == 0))
+      history_.record(sim_, sc_);
+    if (!finished && out.frame_interval > 0 && k % out.frame_interval == 0) frame();
+    if (!finished && out.checkpoint_interval > 0 && k % out.checkpoint_interval == 0) save();
+  }
+
+  // By how the run ended: a blow-up keeps the last good checkpoint and lists the frames so
+  // far; a signal writes a checkpoint; a finished run its last frame and checkpoint.
+  int final_outputs() {
+    const dem::RunStatus& status = sim_.status();
+    rec_.steps_run = sim_.step_count() - start_step_;
+    rec_.stages = sim_.seconds();
+    int code = 0;
+    if (status.end == dem::RunEnd::kError) {
+      rec_.end_message = status.message;
+      code = kExitBlowUp;
+    } else if (!status.finished()) {
+      save();
+      rec_.end_message =
+          fmt::format("stopped by {} at step {}", signal_name(stop_), sim_.step_count());
+      code = kExitInterrupted + stop_;
+    } else {
+      if (last_frame_step_ != sim_.step_count()) frame();
+      save();
+      rec_.end_message = status.message;
+    }
+    series_.flush();
+    rec_.end = status.finished() ? std::string(dem::run_end_name(status.end)) : "interrupted";
+    return code;
+  }
+
+  void report(int code) const {
+    const fs::path checkpoint_file = out_ / kCheckpointName;
+    if (code == kExitBlowUp) {
+      log_->flush();
+      report_error("mgcd-pack",
+                   fmt::format("the simulation blew up: {}. The outputs up to then are in '{}'{}",
+                               sim_.status().message, out_.string(),
+                               rec_.checkpoint_step ? fmt::format(" (last checkpoint: step {})",
+                                                                  *rec_.checkpoint_step)
+                                                    : std::string(" (no checkpoint was written)")));
+    } else if (code != 0) {
+      log_->warn("{}: checkpoint at step {} in '{}'; continue with: mgcd-pack {} --resume {}",
+                 rec_.end_message, sim_.step_count(), checkpoint_file.string(), o_.scenario,
+                 checkpoint_file.string());
+    } else {
+      const double pss = rec_.wall_seconds > 0.0
+                             ? static_cast<double>(sim_.particles().size()) *
+                                   static_cast<double>(rec_.steps_run) / rec_.wall_seconds
+                             : 0.0;
+      log_->info(
+          "done: {} after {} steps ({} s simulated) in {}, {:.3g} particle-steps/s; {} frames; "
+          "summary '{}'",
+          rec_.end_message, sim_.step_count(), sim_.time(), format_duration(rec_.wall_seconds), pss,
+          rec_.frames, (out_ / kSummaryName).string());
+    }
+  }
+
+  const PackOptions& o_;
+  const io::Scenario& sc_;
+  const fs::path out_;
+  dem::Simulation& sim_;
+  const std::uint64_t start_step_;
+  const std::shared_ptr<spdlog::logger> log_;
+  RunRecord rec_;
+  io::VtuSeries series_;
+  History history_;
+  ProgressMeter progress_;
+  bool levels_pending_ = true;
+  std::uint64_t last_frame_step_ = ~std::uint64_t{0};
+  Clock::time_point t0_;
+  double output_seconds_ = 0.0;
+  int stop_ = 0;
+};
+
 }  // namespace
 
 int run_pack(const PackOptions& o) {
   const io::Scenario sc = io::load_scenario(o.scenario);
   const int threads_wanted = resolve_threads(o, sc);
   if (o.tune_threads) return tune_threads(sc, TuneRequest{threads_wanted, o.resume, o.tune_steps});
-
   const par::ThreadLimit limit(threads_wanted);
-  const int threads = par::max_threads();
-
-  // --- everything checked before anything is written ---
-  std::optional<io::Checkpoint> checkpoint;
-  if (!o.resume.empty()) {
-    checkpoint = io::load_checkpoint(o.resume);
-    io::check_resume_hash(checkpoint->scenario_hash, sc, o.resume);
-  }
-  const fs::path out = o.out.empty() ? fs::path(sc.output.folder) : fs::path(o.out);
-  std::error_code ec;
-  const bool out_exists = fs::exists(fs::symlink_status(out, ec));
-  if (out_exists && !fs::is_directory(out))
-    throw AppError(fmt::format("output folder '{}' exists and is not a folder", out.string()));
-  const bool out_used = out_exists && !fs::is_empty(out);
-  // A run resumed from the checkpoint in its own folder continues that folder's series.
-  const bool continue_here =
-      checkpoint && out_exists && same_folder(fs::path(o.resume).parent_path().empty()
-                                                  ? fs::path(".")
-                                                  : fs::path(o.resume).parent_path(),
-                                              out);
-  if (out_used && !continue_here && !o.force)
-    throw AppError(fmt::format(
-        "output folder '{}' is not empty; pass --force to replace the run there, or choose "
-        "another --out",
-        out.string()));
-
-  std::optional<dem::Simulation> sim_holder;
-  try {
-    if (checkpoint)
-      sim_holder.emplace(sc.params, std::move(checkpoint->state));
-    else
-      sim_holder.emplace(sc.params, io::make_initial_state(sc));
-  } catch (const std::invalid_argument& e) {
-    throw AppError(fmt::format("'{}': {}", o.scenario, e.what()));
-  }
-  dem::Simulation& sim = *sim_holder;
-  const std::uint64_t start_step = sim.step_count();
-
-  // --- the run folder --- (from here on a signal stops the run cleanly)
-  install_stop_handlers();
-  if (out_used && !continue_here) remove_previous_run(out);
-  fs::create_directories(out);
-  const auto log = make_logger(o.quiet);
-  log->info("mgcd-pack {}: '{}' (scenario hash {}), {} particles, box {:.4g} x {:.4g} x {:.4g} m, "
-            "{} thread{}, output '{}'",
-            MGCD_VERSION, o.scenario, io::hash_hex(sc.physics_hash), sim.particles().size(),
-            sim.box().lx, sim.box().ly, sim.box().height, threads, threads == 1 ? "" : "s",
-            out.string());
-  if (checkpoint) log->info("resuming from '{}' at step {}", o.resume, start_step);
-  RunRecord rec;
-  rec.threads = threads;
-  rec.warnings = sim.warnings();
-  if (checkpoint) rec.resumed_from = start_step;
-  for (const std::string& w : sim.warnings()) log->warn("{}", w);
-
-  io::VtuSeries series(out, sim.box(), io::SeriesOptions{sc.output.contacts, continue_here});
-  const fs::path checkpoint_file = out / kCheckpointName;
-  const fs::path levels_file = out / kLevelsName;
-  bool levels_pending = true;
-  auto write_levels = [&] {
-    io::write_levels_json(levels_file, sim.detect_stats(), /*overwrite=*/true);
-    levels_pending = false;
-  };
-  // The level plan of the spheres at their full size: the constructor's build when nothing
-  // grows, else the first rebuild after the growing stage (earlier builds see radii near 0).
-  const auto full_size = [&] { return sim.stage() != dem::Stage::kGrowing; };
-  if (checkpoint && fs::exists(levels_file))
-    levels_pending = false;
-  else if (full_size() && sim.detect_stats().n > 0)
-    write_levels();
-
-  auto save = [&] {
-    io::save_checkpoint(checkpoint_file, sim.state(), sc.physics_hash, /*overwrite=*/true);
-    rec.checkpoint_step = sim.step_count();
-    rec.checkpoint_file = checkpoint_file.string();
-  };
-  std::uint64_t last_frame_step = ~std::uint64_t{0};
-  auto frame = [&] {
-    series.write_frame(sim);
-    last_frame_step = sim.step_count();
-  };
-
-  History history(out / kHistoryName, continue_here, start_step);
-  const std::uint64_t hi = sc.output.history_interval;
-
-  const std::uint64_t fi = sc.output.frame_interval;
-  const std::uint64_t ci = sc.output.checkpoint_interval;
-  // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder (a
-  // continued series has it already, or its frames up to there).
-  if (fi > 0 && !continue_here) frame();
-
-  ProgressMeter progress(sc.output.progress_interval, start_step);
-  sim.reset_seconds();
-  const Clock::time_point t0 = Clock::now();
-  double output_seconds = 0.0;
-  int stop = 0;
-  while (!sim.status().finished() && (stop = stop_signal()) == 0) {
-    (void)sim.step();
-    if (sim.status().end == dem::RunEnd::kError) break;
-    const std::uint64_t k = sim.step_count();
-    const bool finished = sim.status().finished();
-    const Clock::time_point a = Clock::now();
-    if (levels_pending && sim.last_step().rebuilt && full_size()) write_levels();
-    if (hi > 0 && (finished || k % hi == 0)) history.record(sim, sc);
-    if (!finished && fi > 0 && k % fi == 0) frame();
-    if (!finished && ci > 0 && k % ci == 0) save();
-    output_seconds += seconds(a, Clock::now());
-    if (progress.due()) log->info("{}", progress.line(sim));
-  }
-  const Clock::time_point a = Clock::now();
-  const dem::RunStatus status = sim.status();
-  rec.steps_run = sim.step_count() - start_step;
-  rec.stages = sim.seconds();
-
-  int code = 0;
-  if (status.end == dem::RunEnd::kError) {
-    // Keep the last good checkpoint; list the frames written so far.
-    series.flush();
-    rec.end = std::string(dem::run_end_name(status.end));
-    rec.end_message = status.message;
-    code = kExitBlowUp;
-  } else if (!status.finished()) {
-    save();
-    series.flush();
-    rec.end = "interrupted";
-    rec.end_message = fmt::format("stopped by {} at step {}", signal_name(stop), sim.step_count());
-    code = kExitInterrupted + stop;
-  } else {
-    if (last_frame_step != sim.step_count()) frame();
-    save();
-    series.flush();
-    rec.end = std::string(dem::run_end_name(status.end));
-    rec.end_message = status.message;
-  }
-  if (levels_pending && sim.rebuilds() > 0 && sim.detect_stats().n > 0) write_levels();
-  output_seconds += seconds(a, Clock::now());
-  rec.exit_code = code;
-  rec.wall_seconds = seconds(t0, Clock::now());
-  rec.output_seconds = output_seconds;
-  rec.frames = series.frames_written();
-  write_summary(out / kSummaryName, summary_json(sim, sc, rec));
-
-  const double pss = rec.wall_seconds > 0.0
-                         ? static_cast<double>(sim.particles().size()) *
-                               static_cast<double>(rec.steps_run) / rec.wall_seconds
-                         : 0.0;
-  if (code == kExitBlowUp) {
-    log->flush();
-    report_error("mgcd-pack",
-                 fmt::format("the simulation blew up: {}. The outputs up to then are in '{}'{}",
-                             status.message, out.string(),
-                             rec.checkpoint_step
-                                 ? fmt::format(" (last checkpoint: step {})", *rec.checkpoint_step)
-                                 : std::string(" (no checkpoint was written)")));
-    return code;
-  }
-  if (code != 0) {
-    log->warn("{}: checkpoint at step {} in '{}'; continue with: mgcd-pack {} --resume {}",
-              rec.end_message, sim.step_count(), checkpoint_file.string(), o.scenario,
-              checkpoint_file.string());
-    return code;
-  }
-  log->info("done: {} after {} steps ({} s simulated) in {}, {:.3g} particle-steps/s; {} frames; "
-            "summary '{}'",
-            rec.end_message, sim.step_count(), sim.time(), format_duration(rec.wall_seconds), pss,
-            rec.frames, (out / kSummaryName).string());
-  return 0;
+  // Everything that can be wrong with the input is checked before anything is written.
+  std::optional<io::Checkpoint> checkpoint = load_resume_checkpoint(o, sc);
+  const RunFolder folder = check_run_folder(o, sc, checkpoint.has_value());
+  dem::Simulation sim = make_simulation(o, sc, checkpoint);
+  PackRun run(o, sc, folder, sim, checkpoint.has_value());
+  run.loop();
+  return run.finish();
 }
 
 }  // namespace mgcd::apps

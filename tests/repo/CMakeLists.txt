@@ -1,0 +1,12 @@
+# Checks of the repository itself (label "repo", fast): no function of the library or the
+# programs longer than ~120 lines, and every file, option and section a document or comment
+# names exists.
+find_program(MGCD_REPO_PYTHON3 NAMES python3)
+if(NOT MGCD_REPO_PYTHON3)
+  message(STATUS "tests/repo: no python3, the repository checks are skipped")
+  return()
+endif()
+add_test(NAME repo.function_size
+  COMMAND ${MGCD_REPO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR}
+          --max-lines 120)
+set_tests_properties(repo.function_size PROPERTIES LABELS "repo")
