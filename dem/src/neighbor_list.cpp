@@ -26,6 +26,14 @@ Aabb skin_box(const Vec3d& x, double r, double half_skin) {
   return Aabb{{x.x() - h, x.y() - h, x.z() - h}, {x.x() + h, x.y() + h, x.z() + h}};
 }
 
+Domain packing_domain(const PackingBox& box) {
+  Domain domain;
+  domain.lo = {0.0, 0.0, 0.0};
+  domain.hi = {box.lx, box.ly, box.height};
+  domain.periodic = {true, true, false};
+  return domain;
+}
+
 double wrap(double x, double l) {
   if (x >= 0.0 && x < l) return x;
   double w = x - l * std::floor(x / l);
@@ -130,12 +138,8 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
       new_ref_radius_[i] = listed;
     }
   });
-  Domain domain;
-  domain.lo = {0.0, 0.0, 0.0};
-  domain.hi = {box.lx, box.ly, box.height};
-  domain.periodic = {true, true, false};
   label.emplace("detect: multigrid");
-  if (Status st = detector_->detect(boxes_, domain, candidates_); !st.ok())
+  if (Status st = detector_->detect(boxes_, packing_domain(box), candidates_); !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
   // Keep the candidates whose listed spheres overlap (within R_i + m_i + R_j + m_j + skin),
@@ -214,6 +218,19 @@ void NeighborList::rebuild_incidence(const NeighborState& state, std::size_t n) 
 }
 
 void NeighborList::set_j_incidence(bool on) { j_incidence_ = on; }
+
+void NeighborList::restore(const NeighborState& state, std::size_t n, const PackingBox& box,
+                           double skin) {
+  build_incidence(state.pairs, n);
+  if (state.builds == 0 || state.ref_position.size() != n || state.ref_radius.size() != n) return;
+  boxes_.resize(n);
+  par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      boxes_[i] = skin_box(state.ref_position[i], state.ref_radius[i], 0.5 * skin);
+  });
+  // The same boxes as the build's, so the same levels; the pairs found are not needed.
+  (void)detector_->detect(boxes_, packing_domain(box), candidates_);
+}
 
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
   build_i_starts(pairs, n);

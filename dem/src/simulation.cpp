@@ -113,7 +113,7 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
   neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
   law_ = ContactLaw::from(params_);
   warnings_ = time_step_warnings(state_.particles, params_);
-  neighbors_.rebuild_incidence(state_.neighbors, state_.particles.size());
+  neighbors_.restore(state_.neighbors, state_.particles.size(), state_.box, params_.skin);
   prepare_derived();
 }
 

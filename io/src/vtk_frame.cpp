@@ -21,7 +21,6 @@
 
 #include "mgcd/io/atomic_file.hpp"
 #include "mgcd/io/error.hpp"
-#include "mgcd/io/vtk_series.hpp"
 
 namespace mgcd::io::detail {
 namespace fs = std::filesystem;
@@ -120,7 +119,7 @@ void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f) {
                  [](std::uint64_t v) { return static_cast<std::int64_t>(v); });
   f.type = p.species;
   f.coordination = sim.coordination();
-  f.grid_level = grid_levels(sim);
+  sim.native_levels(f.grid_level);
   if (f.vertex_offsets.size() != f.position.size() + 1)
     fill_cells(f.vertex_offsets, f.vertex_connectivity, f.position.size(), 1);
   f.with_contacts = with_contacts;

@@ -151,26 +151,7 @@ std::vector<SeriesEntry> read_pvd(const fs::path& file) {
   return out;
 }
 
-// --- grid levels, level sizes ---------------------------------------------------------------
-
-std::vector<std::uint8_t> grid_levels(const dem::Simulation& sim) {
-  const std::vector<LevelStats>& levels = sim.detect_stats().levels;
-  const std::vector<double>& ref = sim.state().neighbors.ref_radius;
-  const std::size_t n = sim.particles().size();
-  std::vector<std::uint8_t> out(n, 0);
-  if (levels.empty() || ref.size() != n) return out;
-  const double skin = sim.params().skin;
-  // Levels come coarsest first with decreasing cell sizes; a box is native to the finest level
-  // whose cell holds it (core: cell_size = largest native side, plus a rounding margin).
-  const std::size_t last = std::min<std::size_t>(levels.size(), 256) - 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double side = 2.0 * ref[i] + skin;
-    std::size_t m = last;
-    while (m > 0 && levels[m].cell_size < side) --m;
-    out[i] = static_cast<std::uint8_t>(m);
-  }
-  return out;
-}
+// --- level sizes ---------------------------------------------------------------
 
 void write_levels_json(const fs::path& file, const DetectStats& stats, bool overwrite) {
   using json = nlohmann::ordered_json;

@@ -87,7 +87,7 @@ Expected expect_of(const Simulation& sim) {
   for (auto v : p.id) e.id.push_back(static_cast<std::int64_t>(v));
   e.type = p.species;
   e.coordination = sim.coordination();
-  e.level = mgcd::io::grid_levels(sim);
+  sim.native_levels(e.level);
   return e;
 }
 
@@ -481,10 +481,11 @@ TEST(VtuSeries, ResumeKeepsTheEarlierFramesAndSupersedesTheRest) {
   EXPECT_EQ(fresh.frames_written(), 0u);
 }
 
-TEST_F(SeriesTest, GridLevelIsTheFinestLevelWhoseCellHoldsTheBox) {
+TEST_F(SeriesTest, GridLevelIsTheDetectorsNativeLevel) {
   const auto& levels = sim_->detect_stats().levels;
   ASSERT_EQ(levels.size(), 2u) << "a bimodal bed has the paper's two levels";
-  const std::vector<std::uint8_t> got = mgcd::io::grid_levels(*sim_);
+  std::vector<std::uint8_t> got;
+  sim_->native_levels(got);
   // Each level's native count, as the detector reported it.
   std::vector<std::size_t> natives(levels.size(), 0);
   for (auto l : got) ++natives.at(l);
@@ -492,6 +493,27 @@ TEST_F(SeriesTest, GridLevelIsTheFinestLevelWhoseCellHoldsTheBox) {
   // The big spheres (species 0) are on the coarse level, the small ones on the fine one.
   const auto& p = sim_->particles();
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(got[i], p.species[i] == 0 ? 0 : 1) << i;
+}
+
+TEST_F(SeriesTest, GridLevelIsRightInTheFirstFrameAfterAResume) {
+  std::vector<std::uint8_t> before, after;
+  sim_->native_levels(before);
+  // A run resumed from this state has not built its list yet: the levels are the last build's.
+  mgcd::dem::SimulationOptions options;
+  options.detector.plan.cost_model = false;
+  const Simulation resumed(sim_->params(), sim_->state(), options);
+  resumed.native_levels(after);
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(resumed.detect_stats().levels.size(), 2u);
+  const fs::path dir = dir_ / "resumed";
+  {
+    VtuSeries series(dir, resumed.box());
+    series.write_frame(resumed);
+    series.flush();
+  }
+  const Expected e = expect_of(resumed);
+  EXPECT_EQ(e.level, before);
+  expect_frame(dir / "frames/frame_000000.vtu", e);
 }
 
 TEST_F(SeriesTest, LevelsJsonListsEveryLevel) {

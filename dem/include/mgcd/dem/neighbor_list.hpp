@@ -91,6 +91,13 @@ class NeighborList {
   void rebuild_incidence(const NeighborState& state, std::size_t n);
   /// Whether builds make the j-pairs of the incidence too (off by default).
   void set_j_incidence(bool on);
+  /// After a checkpoint is loaded: the incidence, and the detector run again on the last
+  /// build's boxes (from ref_position and ref_radius), so that detect_stats() and
+  /// native_levels() describe the list from the first step on. The list itself is not touched.
+  void restore(const NeighborState& state, std::size_t n, const PackingBox& box, double skin);
+  /// The multigrid level each particle's box was native to at the last build (slot order): an
+  /// index into detect_stats().levels, 0 = coarsest (Detector::native_levels).
+  void native_levels(std::vector<std::uint8_t>& out) const { detector_->native_levels(out); }
 
   [[nodiscard]] const Incidence& incidence() const noexcept { return incidence_; }
   /// Statistics of the last detector call (levels, cell sizes, seconds).

@@ -188,6 +188,9 @@ class Simulation {
   [[nodiscard]] const DetectStats& detect_stats() const noexcept {
     return neighbors_.detect_stats();
   }
+  /// The multigrid level of each particle (slot order) at the last neighbour build, also right
+  /// after a resume: an index into detect_stats().levels, 0 = coarsest.
+  void native_levels(std::vector<std::uint8_t>& out) const { neighbors_.native_levels(out); }
 
   /// Touching contacts (pairs and wall) with the normal force applied in the last step
   /// (recomputed from the current state when there is none: after rebuild_neighbors() or

@@ -14,11 +14,10 @@
 /// arrays: id (Int64, the stable particle id), radius (Float64, current radius, m), type (UInt32,
 /// species), velocity (3 x Float64, m/s), omega (3 x Float64, rad/s), force (3 x Float64, N, of
 /// the last force evaluation, gravity included), coordination (UInt32: touching contacts, pairs
-/// plus 1 for the bottom wall), grid_level (UInt8: the multigrid level the particle's box is
-/// native to at the last neighbour build, as an index into DetectStats::levels, 0 = coarsest:
-/// the finest level whose cell_size is >= the box side 2 R_ref + skin, R_ref the radius at that
-/// build; 0 while the detector has reported no level, as in a run resumed from a checkpoint
-/// until its first neighbour build). Field data: TimeValue (Float64, s) and step (Int64).
+/// plus 1 for the bottom wall), grid_level (UInt8: the multigrid level the particle's box was
+/// native to at the last neighbour build, as the detector assigned it: an index into
+/// DetectStats::levels and levels.json, 0 = coarsest; Simulation::native_levels). Field data:
+/// TimeValue (Float64, s) and step (Int64).
 ///
 /// A contact frame holds one VTK_LINE per touching contact: from the centre of i to the centre
 /// of j's periodic image seen from i (x_j + shift L, as ContactRecord::shift says), or, for a
@@ -119,10 +118,6 @@ class VtuSeries {
   std::atomic<std::size_t> written_{0};
   std::exception_ptr error_;
 };
-
-/// The grid level of each particle (slot order) at the simulation's last neighbour build, by
-/// the rule of the grid_level array above.
-[[nodiscard]] std::vector<std::uint8_t> grid_levels(const dem::Simulation& sim);
 
 /// Level sizes of the multigrid, once per run, as JSON (AtomicFile): {"method", "n", "levels":
 /// [{"cell_size", "cell_edge": [x, y, z], "native", "target", "native_cells", "target_cells",
