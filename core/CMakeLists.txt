@@ -1,6 +1,7 @@
 # mgcd::core — contact detection: geometry, domains, grid levels, cells, detectors, pair lists.
 # Knows no particles and no files.
 add_library(mgcd_core
+  src/assert.cpp
   src/brute_force.cpp
   src/detector.cpp
   src/level_plan.cpp
@@ -37,6 +38,11 @@ elseif(MGCD_PARALLEL STREQUAL "serial")
   target_compile_definitions(mgcd_core PUBLIC MGCD_PARALLEL_TBB=0 MGCD_PARALLEL_THREADS=0)
 else()
   message(FATAL_ERROR "MGCD_PARALLEL must be tbb, threads or serial (got '${MGCD_PARALLEL}')")
+endif()
+# The two levels of internal checks (core/include/mgcd/core/assert.hpp), for every library
+# above core too.
+if(MGCD_ASSERTS)
+  target_compile_definitions(mgcd_core PUBLIC MGCD_ASSERTS=1)
 endif()
 if(MGCD_VALIDATE)
   target_compile_definitions(mgcd_core PUBLIC MGCD_VALIDATE=1)

@@ -80,6 +80,7 @@ Status BruteForce::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
   ls.pairs = out.size();
   stats_.levels.push_back(ls);
   stats_.peak_bytes = impl_->sink.bytes() + out.capacity() * sizeof(Pair);
+  detail::validate_output(boxes, domain, out);
   return Status::Ok();
 }
 

@@ -197,6 +197,7 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
                       detail::capacity_bytes(im.columns);
   for (const LevelWork& w : im.work) bytes += w.bytes();
   stats_.peak_bytes = bytes;
+  detail::validate_output(boxes, domain, out);
   return Status::Ok();
 }
 

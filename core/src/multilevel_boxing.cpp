@@ -232,6 +232,7 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
   }
   stats_.seconds.total = timer.total();
   stats_.peak_bytes = im.bytes() + out.capacity() * sizeof(Pair);
+  detail::validate_output(boxes, domain, out);
   return Status::Ok();
 }
 

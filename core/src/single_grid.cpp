@@ -66,6 +66,7 @@ Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
   stats_.seconds.total = timer.total();
   stats_.peak_bytes = im.levels.bytes() + im.grid.bytes() + im.hash.bytes() + im.sink.bytes() +
                       out.capacity() * sizeof(Pair);
+  detail::validate_output(boxes, domain, out);
   return Status::Ok();
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "grid/overlap.hpp"
 #include "input_check.hpp"
 #include "mgcd/core/parallel.hpp"
 
@@ -86,6 +87,29 @@ Status validate_input(std::span<const Aabb> boxes, const Domain& d) {
       [](std::size_t a, std::size_t b) { return a < b ? a : b; });
   if (bad == kNone) return Status::Ok();
   return detail::describe_bad_box(boxes, d, bad);
+}
+
+std::string check_output(std::span<const Aabb> boxes, const Domain& domain, const PairList& pairs) {
+  const std::size_t n = boxes.size();
+  double period[3];
+  for (int k = 0; k < 3; ++k) period[k] = domain.periodic[k] ? domain.period(k) : 0.0;
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    const Pair& p = pairs[q];
+    if (!(p.i < p.j && p.j < n))
+      return fmt::format("pair {} is ({}, {}) among {} boxes: needs i < j < n", q, p.i, p.j, n);
+    if (q > 0 && !(pair_key(pairs[q - 1]) < pair_key(p)))
+      return fmt::format("pairs {} ({}, {}) and {} ({}, {}) are not in increasing (i, j) order",
+                         q - 1, pairs[q - 1].i, pairs[q - 1].j, q, p.i, p.j);
+    const int shift[3] = {p.shift[0], p.shift[1], p.shift[2]};
+    for (int k = 0; k < 3; ++k)
+      if (!domain.periodic[k] && shift[k] != 0)
+        return fmt::format("pair {} ({}, {}) has shift {} on the open axis {}", q, p.i, p.j,
+                           shift[k], kAxis[k]);
+    if (!detail::overlap_shifted(boxes[p.i], boxes[p.j], shift, period))
+      return fmt::format("pair {} ({}, {}) with shift ({}, {}, {}): the boxes do not overlap", q,
+                         p.i, p.j, shift[0], shift[1], shift[2]);
+  }
+  return {};
 }
 
 }  // namespace mgcd

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
@@ -42,6 +43,8 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::ve
 void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& wall_history,
                        const PackingBox& box, ReorderScratch& s) {
   const std::size_t n = p.size();
+  MGCD_ASSERT(nb.history.size() == nb.pairs.size(), "one tangential history per listed pair");
+  MGCD_ASSERT(wall_history.size() == n, "one wall history per particle");
   if (n < 2) return;
   struct Range {
     double lo = std::numeric_limits<double>::infinity();
@@ -117,6 +120,14 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
              s.radix);
   permute(nb.pairs, s.pair_order, s.pairs);
   permute(nb.history, s.pair_order, s.history);
+  if constexpr (asserts_enabled()) {
+    for (std::size_t q = 0; q < np; ++q) {
+      MGCD_ASSERT(nb.pairs[q].i < nb.pairs[q].j && nb.pairs[q].j < n,
+                  "a renumbered pair needs i < j < n");
+      MGCD_ASSERT(q == 0 || pair_key(nb.pairs[q - 1]) < pair_key(nb.pairs[q]),
+                  "renumbered pairs sorted by (i, j)");
+    }
+  }
 }
 
 }  // namespace mgcd::dem::detail

@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "mgcd/core/assert.hpp"
 #include "mgcd/io/atomic_file.hpp"
 #include "mgcd/io/error.hpp"
 #include "xxh64.hpp"
@@ -214,6 +215,8 @@ void save_checkpoint(const fs::path& path, const SimulationState& s, std::uint64
                      bool overwrite) {
   const ParticleStore& q = s.particles;
   const NeighborState& nb = s.neighbors;
+  MGCD_ASSERT(nb.history.size() == nb.pairs.size(), "one tangential history per listed pair");
+  MGCD_ASSERT(s.wall_history.size() == q.size(), "one wall history per particle");
   const std::uint64_t payload =
       8 + 8 + 3 * 8 + 8 + 8 + array_bytes(q.position) + array_bytes(q.velocity) +
       array_bytes(q.omega) + array_bytes(q.force) + array_bytes(q.torque) +

@@ -19,6 +19,7 @@
 #include <string>
 #include <utility>
 
+#include "mgcd/core/assert.hpp"
 #include "mgcd/io/atomic_file.hpp"
 #include "mgcd/io/error.hpp"
 
@@ -79,7 +80,8 @@ void set_cells(vtkUnstructuredGrid* g, const std::vector<std::int64_t>& offsets,
   g->SetCells(cell_type, ca);
 }
 
-// Appended raw binary, LZ4, UInt64 headers (DESIGN.md io). The writer writes AtomicFile's
+// Appended raw binary, LZ4, UInt64 headers: cheap to write and to read (tests/io's
+// mgcd_vtk_frame_cost times a frame), and ParaView opens it. The writer writes AtomicFile's
 // temporary file itself (VTK 9.1 has no public stream hook, and rendering into its output
 // string instead is 5-10x slower), which is then renamed into place like every file of mgcd.
 void write_grid(const fs::path& file, vtkUnstructuredGrid* g) {
@@ -120,6 +122,7 @@ void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f) {
   f.type = p.species;
   f.coordination = sim.coordination();
   sim.native_levels(f.grid_level);
+  MGCD_ASSERT(f.grid_level.size() == f.position.size(), "one grid level per particle");
   if (f.vertex_offsets.size() != f.position.size() + 1)
     fill_cells(f.vertex_offsets, f.vertex_connectivity, f.position.size(), 1);
   f.with_contacts = with_contacts;

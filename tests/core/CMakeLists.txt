@@ -4,6 +4,7 @@ add_executable(mgcd_core_tests
   test_pair_sink.cpp
   test_detectors.cpp
   test_huge_alloc.cpp
+  test_internal_checks.cpp
   test_level_plan.cpp
   test_validate.cpp
 )

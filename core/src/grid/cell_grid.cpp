@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 
+#include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -161,6 +162,12 @@ void CellGrid::build(const GridGeometry& g, std::span<const Aabb> boxes, const s
   });
   const std::uint32_t cells = par::exclusive_scan(block_heads_);
   cell_count_ = cells;
+  if constexpr (asserts_enabled()) {
+    for (std::size_t s = 0; s < count; ++s) {
+      MGCD_ASSERT(slots[s].id < boxes.size(), "a slot's id names one of the boxes");
+      MGCD_ASSERT(s == 0 || kout[s - 1] <= kout[s], "slots sorted by cell key");
+    }
+  }
   if (!with_cells) {
     cell_key.clear();
     cell_start.clear();

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "input_check.hpp"
+#include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -278,7 +279,10 @@ void LevelAssignment::native_levels(std::vector<std::uint8_t>& out) const {
     if (info_[m].count > 0) ++next;
   }
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) out[i] = rank[level_[i]];
+    for (std::size_t i = b; i < e; ++i) {
+      MGCD_ASSERT(level_[i] < info_.size(), "a box's level is one of the plan's");
+      out[i] = rank[level_[i]];
+    }
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -88,6 +89,13 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
   radix_sort_top_first(
       out, tmp_, bits_for(n_boxes), [](const Pair& p) { return std::uint64_t{p.i}; }, radix_);
   sort_runs_by_j(out, run_bounds_);
+  if constexpr (asserts_enabled()) {
+    for (std::size_t q = 0; q < out.size(); ++q) {
+      MGCD_ASSERT(out[q].i < out[q].j && out[q].j < n_boxes, "a merged pair needs i < j < n");
+      MGCD_ASSERT(q == 0 || pair_key(out[q - 1]) < pair_key(out[q]),
+                  "merged pairs sorted by (i, j), each once");
+    }
+  }
   return candidates;
 }
 
