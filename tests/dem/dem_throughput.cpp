@@ -12,7 +12,7 @@
 //   N: SimulationOptions::reorder_every; --margin-quantile Q, --margin-ratio R:
 //   SimulationOptions::margins (Q = 0: uniform skin); all change the results)
 //
-// --data reads the LAMMPS data files of ../shared/peers/gen_init.py (atom_style sphere:
+// --data reads the LAMMPS data files of tests/dem/peers/make_states.py (atom_style sphere:
 // id type diameter density x y z; Velocities: id vx vy vz wx wy wz). The project's readers
 // belong in io; this minimal one only serves the benchmark. The model defaults to the peers'
 // settings (linear dashpot e = 0.3, mu = 0.5, dt = 1e-5, no growing stage); --grow N runs the

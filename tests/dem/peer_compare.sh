@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Side-by-side throughput of mgcd's DEM and the peers (LAMMPS, LIGGGHTS from Debian) on the same
-# initial states and model settings (../shared/peers: linear dashpot e = 0.3, mu = 0.5,
-# k_n = k_t = 1e7, dt = 1e-5), interleaved run by run so that all see the same machine load.
+# states and model (tests/dem/peers: linear springs k_n = k_t = 1e7 N/m, restitution 0.3,
+# mu = 0.5, dt = 1e-5 s), interleaved run by run so that all see the same machine load: the
+# rows of docs/performance.md "DEM against LIGGGHTS and LAMMPS".
 #
-#   tests/dem/peer_compare.sh PEERS_DIR BENCH [case=M|B] [windows="early mid late"] [reps=1]
+#   tests/dem/peer_compare.sh DIR BENCH [case=M|B] [windows="early mid late"] [reps=1]
 #
-# PEERS_DIR: a writable copy of shared/peers with data.<case> (gen_init.py) and, for the mid and
-# late windows, data.<case>_mid / data.<case>_late (run_all.sh settle + dump2data stages).
-# BENCH: the mgcd_dem_throughput executable. Prints CSV: window,code,variant,procs,N,steps,
-# loop_s,Mps_per_s. particle-steps/s = N * steps / loop time (the peers' "Loop time").
+# DIR: the folder tests/dem/peers/make_windows.sh filled (data.<case>, data.<case>_mid,
+# data.<case>_late, the inputs and model files). BENCH: the mgcd_dem_throughput executable.
+# Prints CSV: window,code,variant,procs,N,steps,loop_s,Mps_per_s, where particle-steps/s =
+# N * steps / loop time (the peers' "Loop time"). LIGGGHTS takes ~2.5 min per B window.
 set -euo pipefail
 peers=$(cd "$1" && pwd); bench=$(readlink -f "$2"); case=${3:-M}; windows=${4:-early mid late}
 reps=${5:-1}
