@@ -1,4 +1,4 @@
-// Warm calls allocate nothing: every scratch buffer of a detector is reused (DESIGN.md, core).
+// Warm calls allocate nothing: every scratch buffer of a detector is reused.
 // Counts global operator new calls (plain and aligned), so this test is an executable of its own.
 #include <gtest/gtest.h>
 

@@ -10,3 +10,15 @@ add_test(NAME repo.function_size
   COMMAND ${MGCD_REPO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/function_size.py ${PROJECT_SOURCE_DIR}
           --max-lines 120)
 set_tests_properties(repo.function_size PROPERTIES LABELS "repo")
+
+# The programs whose --help lists the options a document or comment may name.
+set(MGCD_REPO_PROGRAMS ${PROJECT_SOURCE_DIR}/apps/mgcd-sweep/mgcd-sweep.py)
+foreach(app mgcd-pack mgcd-detect mgcd-boxes mgcd-bench mgcd-bench-kernels)
+  if(TARGET ${app})
+    list(APPEND MGCD_REPO_PROGRAMS $<TARGET_FILE:${app}>)
+  endif()
+endforeach()
+add_test(NAME repo.references
+  COMMAND ${MGCD_REPO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/references.py ${PROJECT_SOURCE_DIR}
+          --help-of ${MGCD_REPO_PROGRAMS})
+set_tests_properties(repo.references PROPERTIES LABELS "repo")

@@ -12,27 +12,16 @@ namespace mgcd::detail {
 
 namespace {
 
-// Per-item costs in seconds, measured on the development machine (one core, warm buffers,
-// N = 1e6, the branch-free scans): binning one object on a level, one stencil window (cursor
-// step + key checks), one box test (a query's test reads a coarse slot far from the last one:
-// a cache miss more often than not), one query of a coarser level, the reach of a query into a
-// coarse level with a dense cell table (its 2 x 2 columns' range loads; without the table, a
-// cursor window per column), and a fixed cost per level (parallel launches, geometry). Only
-// their ratios matter. kDenseReach: a query's 2 x 2 dense-table columns cost less than the
-// span^2 cursor windows the estimate charged before (which made a power law n(s) ~ s^-3 of size
-// ratio 5, N = 1e6, stay on one level: two levels measured 1.4-1.7x faster there, in three
-// interleaved runs); the other ratios' plans are the same up to 1000 but at 100 (cells 32 / 10
-// instead of 24 / 6, within the run-to-run scatter). The estimate knows only the queries; the
+// Per-item costs in seconds (one core, warm buffers, N = 1e6, the branch-free scans): binning
+// one object on a level, one stencil window (cursor step + key checks), one native's box test,
+// one query's box test (it reads a coarse slot far from the last one: often a cache miss), one
+// query of a coarser level, the reach of a query into a coarse level with a dense cell table
+// (its 2 x 2 columns' range loads) or without one (kQueryColumn: a cursor window per column, a
+// seek into the coarse keys), and a fixed cost per level (parallel launches, geometry). Only
+// their ratios matter. How they were measured and which plans they change:
+// docs/performance.md "The cost model's calibration". The estimate knows only the queries; the
 // detector scans a coarse level from its natives instead where that is cheaper
 // (level_scans.cpp), which only makes a plan faster than estimated.
-// Recalibrated at 65db437 (paired runs of one command, single insert unless said): a native's box
-// test 3 -> 4 ns (at 3 the model kept Fig. 3's mix at rho_b = 0.01, N_s = 1e6, on one level of
-// cell 10, 13.5 candidates per object: two levels measured 0.55x the time; power law ratio 100
-// now takes cells 24 / 6, 0.83x; a clustered power law 0.48x; boxing's bimodal mixes 0.57-0.71x)
-// and kQueryColumn, a query's cursor window on a coarse level without a dense table, 35 ns
-// instead of kWindow's 7 (the query lands at random in the coarse keys: a seek, not a step; at 7
-// the model split a uniform size distribution on [1, 100] in two levels, measured 2x slower).
-// Plans unchanged by it: monosize, bimodal 1e3-1e6, power law ratios 2-50 and 200-1000.
 constexpr double kBin = 22e-9;
 constexpr double kWindow = 7e-9;
 constexpr double kTest = 4e-9;

@@ -1,5 +1,6 @@
 #pragma once
-/// The contact law of the paper's Sec. IV.A (Eqs. 11-16), made precise by DESIGN.md. Pure
+/// The contact law of the paper's Sec. IV.A (Eqs. 11-16), made precise in docs/architecture.md
+/// ("Physics: Eq. 14's sign", "Physics: the missing mu"). Pure
 /// inline functions of one contact, shared by the sphere-sphere and the sphere-wall paths and
 /// by the closed-form tests. Thread-safe: no state besides the history the caller hands in.
 ///
@@ -95,7 +96,7 @@ using detail::V3;
 /// `growth` (m/s) is dR_i/dt + dR_j/dt, nonzero only in the growing stage: the damping acts on
 /// the rate of the overlap itself (Eq. 14: sgn(dxi_n/dt)), dxi_n/dt = growth - v_n, so two
 /// spheres growing into each other at rest are loading, not neutral. With constant radii this
-/// is DESIGN.md's v_n = (v_i - v_j) . n exactly.
+/// v_n = (v_i - v_j) . n exactly.
 [[gnu::always_inline]] inline bool spring(const ContactLaw& c, const V3& n, double overlap,
                                           const V3& vc, double eta, double mu, double growth,
                                           V3& h, double& fn, V3& ft, double& cap,
@@ -111,7 +112,7 @@ using detail::V3;
     fn = spring - eta * vsep;
   }
   if (mu == 0.0) {
-    // Frictionless (the paper's reproduction, DESIGN.md): the cap is 0, so is the spring.
+    // Frictionless (the paper's reproduction): the cap is 0, so is the spring.
     h = V3{0.0, 0.0, 0.0};
     ft = h;
     cap = 0.0;

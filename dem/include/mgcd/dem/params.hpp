@@ -9,7 +9,8 @@ namespace mgcd::dem {
 
 /// Normal damping law.
 enum class DampingModel : std::uint8_t {
-  /// The paper's Eq. 14, with the sign that dissipates (DESIGN.md): total normal force
+  /// The paper's Eq. 14, with the sign that dissipates (docs/architecture.md "Physics: Eq. 14's
+  /// sign"): total normal force
   /// (1 + gamma_n) k_n xi_n while approaching, (1 - gamma_n) k_n xi_n while separating. Never
   /// attractive. Head-on restitution e = sqrt((1 - gamma_n) / (1 + gamma_n)), independent of
   /// mass and stiffness.
@@ -29,8 +30,9 @@ struct DemParams {
   DampingModel damping = DampingModel::kHysteretic;
   double gamma_n = 0.7;       ///< Hysteretic damping constant (1), in [0, 1). kHysteretic only.
   double restitution = 0.3;   ///< Head-on restitution e (1), in (0, 1]. kLinearDashpot only.
-  /// Coulomb friction particle-particle (1), >= 0. The paper's Table I lost its value; DESIGN.md:
-  /// only mu_pp ~ 0 reaches the paper's 0.636 in this protocol, so that is the default.
+  /// Coulomb friction particle-particle (1), >= 0. The paper's Table I lost its value; only
+  /// mu_pp ~ 0 reaches the paper's 0.636 in this protocol, so that is the default
+  /// (docs/architecture.md "Physics: the missing mu").
   double mu_pp = 0.0;
   double mu_wall = 0.5;  ///< Coulomb friction particle-bottom wall (1), >= 0.
 

@@ -4,7 +4,8 @@
 /// is the stable name of a particle for output and restart.
 ///
 /// Masses and inertias are those of the TARGET radius throughout, also while the radius grows
-/// (a vanishing mass under a fixed stiffness would be unstable; DESIGN.md).
+/// (a vanishing mass under a fixed stiffness would be unstable: docs/architecture.md "Physics: the
+/// growing stage").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross()

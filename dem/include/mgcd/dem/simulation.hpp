@@ -2,7 +2,7 @@
 /// A DEM run: the paper's packing protocol (growing stage, then settling under gravity) on the
 /// particles of an InitialState, stepped through a fixed pipeline of named stages.
 ///
-/// One step (velocity Verlet; DESIGN.md "Data flow of one DEM step"):
+/// One step (velocity Verlet; docs/architecture.md "One DEM step"):
 ///   integrate  first half kick v += dt/2 F/m, w += dt/2 T/I, drift x += dt v; radius ramp;
 ///              the neighbour list's validity test on the fly
 ///   detect     if two particles' displacements (+ growth) since the build sum to more than
@@ -235,7 +235,8 @@ class Simulation {
 };
 
 /// FNV-1a over the bytes of positions, velocities, angular velocities, radii, forces and torques:
-/// equal hashes mean bitwise-equal particle states (determinism tests, --validate-hash).
+/// equal hashes mean bitwise-equal particle states (the determinism tests; mgcd_dem_throughput and
+/// mgcd-pack --tune-threads print the state's).
 [[nodiscard]] std::uint64_t state_hash(const ParticleStore& p) noexcept;
 /// As state_hash, plus the pair list, the tangential histories and the wall histories.
 [[nodiscard]] std::uint64_t state_hash(const SimulationState& s) noexcept;

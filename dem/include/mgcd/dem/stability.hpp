@@ -1,5 +1,5 @@
 #pragma once
-/// The time-step check of DESIGN.md: the contact duration t_c = pi sqrt(m_eff / k_n) of the
+/// The time-step check (docs/architecture.md "Physics: the time step"): the contact duration t_c = pi sqrt(m_eff / k_n) of the
 /// lightest pair should span at least 10 steps (20-50 is usual). The paper's dt = 1e-5 s gives
 /// only ~4.5 steps for two 5 mm steel spheres, so the binary case triggers the warning.
 

@@ -4,7 +4,7 @@
 ///
 /// CSV: header exactly `x,y,z,r,vx,vy,vz` (or `x,y,z,r`: velocities zero), one particle per row
 ///   in SI units (m, m/s); ids are the row numbers 0..n-1, species 0. The file has no box.
-/// LAMMPS data file (atom_style sphere, as /work/shared/peers/gen_init.py and dump2data.py
+/// LAMMPS data file (atom_style sphere, as tests/dem/peers/make_states.py, LAMMPS and LIGGGHTS
 ///   write): header counts and `xlo xhi`, `ylo yhi`, `zlo zhi`; an `Atoms` section of
 ///   `id type diameter density x y z [ix iy iz]`, an optional `Velocities` section of
 ///   `id vx vy vz wx wy wz`. The box becomes lx = xhi - xlo, ly = yhi - ylo, height = zhi;
