@@ -4,6 +4,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
+
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/bed_density.hpp"
 #include "mgcd/io/atomic_file.hpp"
@@ -16,6 +18,14 @@ using nlohmann::json;
 
 // JSON has no NaN or infinity: a blown-up run reports null there.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// The process's peak resident set so far (getrusage: kilobytes on Linux), in bytes; null when
+// the system does not say.
+json peak_rss_bytes() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0 || u.ru_maxrss <= 0) return json(nullptr);
+  return json(static_cast<std::uint64_t>(u.ru_maxrss) * 1024u);
+}
 
 }  // namespace
 
@@ -46,6 +56,7 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
 
   const double steps = static_cast<double>(run.steps_run);
   const double n = static_cast<double>(p.size());
+  const json rss = peak_rss_bytes();
   const double stage_total = run.stages.total();
   json doc = {
       {"version", MGCD_VERSION},
@@ -67,6 +78,9 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
       {"steps_per_second", run.wall_seconds > 0.0 ? json(steps / run.wall_seconds) : json(nullptr)},
       {"particle_steps_per_second",
        run.wall_seconds > 0.0 ? json(n * steps / run.wall_seconds) : json(nullptr)},
+      {"peak_rss_bytes", rss},
+      {"peak_rss_bytes_per_particle",
+       n > 0.0 && !rss.is_null() ? json(rss.get<double>() / n) : json(nullptr)},
       {"stage_seconds",
        {{"detect", run.stages.detect},
         {"forces", run.stages.forces},

@@ -5,7 +5,8 @@
 // Keys: version, scenario, scenario_hash, state_hash, end ("step limit" | "settled" | "error" |
 // "interrupted"), end_message, exit_code, particles, steps, total_steps, growing_steps,
 // simulated_time, resumed_from_step (null for a fresh run), threads, wall_seconds,
-// steps_per_second, particle_steps_per_second (both over this process's steps), stage_seconds
+// steps_per_second, particle_steps_per_second (both over this process's steps), peak_rss_bytes
+// and peak_rss_bytes_per_particle (the process's peak resident memory, getrusage), stage_seconds
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
 // below_top, highest_top, airborne} (Eq. 17 under the bed's top: dem/bed_density.hpp), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
 // highest particle top), kinetic_energy (= _translational + _rotational), contacts, wall_contacts, max_overlap,

@@ -44,6 +44,12 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
   EXPECT_TRUE(s["resumed_from_step"].is_null());
   EXPECT_NEAR(s["simulated_time"].get<double>(), 0.06, 1e-12);
   EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
+  // The process's peak memory: at least the particles' own arrays, far below a gigabyte here.
+  ASSERT_TRUE(s["peak_rss_bytes"].is_number()) << s["peak_rss_bytes"];
+  EXPECT_GT(s["peak_rss_bytes"].get<double>(), 300.0 * 100.0);
+  EXPECT_LT(s["peak_rss_bytes"].get<double>(), 1e9);
+  EXPECT_NEAR(s["peak_rss_bytes_per_particle"].get<double>(),
+              s["peak_rss_bytes"].get<double>() / 300.0, 1e-6);
   EXPECT_DOUBLE_EQ(s["kinetic_energy"].get<double>(),
                    s["kinetic_energy_translational"].get<double>() +
                        s["kinetic_energy_rotational"].get<double>());
