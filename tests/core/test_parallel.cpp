@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <chrono>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -83,36 +84,48 @@ TEST(Parallel, ThreadLimitCapsParallelism) {
 namespace mgcd {
 namespace {
 
-// for_pieces: every piece once per call, piece k on the same thread in every call (the
-// owner-computes contract), pieces beyond the thread count wrap around, a nested call runs on
-// the calling thread, and an exception reaches the caller after every piece has run.
-TEST(ParallelPieces, EveryPieceOnceOnTheSameThreadEveryCall) {
+// for_pieces: every piece once per call, pieces beyond the thread count wrap around, a thread
+// done with its own pieces takes the unstarted ones of a thread that is late, a nested call
+// runs on the calling thread, and an exception reaches the caller after every piece has run.
+TEST(ParallelPieces, EveryPieceOncePerCall) {
   for (int threads : {1, 2, 4}) {
     par::ThreadLimit limit(threads);
     const std::size_t pieces = 7;
-    std::vector<std::thread::id> first(pieces);
     for (int call = 0; call < 200; ++call) {
       std::vector<std::atomic<int>> hits(pieces);
-      std::vector<std::thread::id> who(pieces);
       par::for_pieces(pieces, [&](std::size_t k) {
         hits[k].fetch_add(1);
-        who[k] = std::this_thread::get_id();
         volatile double s = 0;  // some work, so that the helpers are really needed
         for (int i = 0; i < 2000; ++i) s = s + std::sqrt(static_cast<double>(i + k));
       });
-      for (std::size_t k = 0; k < pieces; ++k) {
+      for (std::size_t k = 0; k < pieces; ++k)
         ASSERT_EQ(hits[k].load(), 1) << "piece " << k << " call " << call;
-        if (call == 0)
-          first[k] = who[k];
-        else
-          ASSERT_EQ(who[k], first[k]) << "piece " << k << " moved thread, call " << call;
-      }
-      // Piece k and piece k + T share a thread; piece 0 is the caller's.
-      ASSERT_EQ(who[0], std::this_thread::get_id());
-      const int t = par::max_threads();
-      for (std::size_t k = 0; k + static_cast<std::size_t>(t) < pieces; ++k)
-        ASSERT_EQ(who[k], who[k + static_cast<std::size_t>(t)]);
     }
+  }
+}
+
+// A helper held inside its first piece: the caller runs its own pieces and then the held
+// helper's unstarted one (piece 3 releases piece 1, so only a taken piece 3 ends the call).
+TEST(ParallelPieces, AThreadOutOfItsPiecesTakesThoseALateThreadHasNotStarted) {
+  par::ThreadLimit limit(2);
+  if (par::max_threads() < 2) GTEST_SKIP() << "one thread";
+  for (int call = 0; call < 20; ++call) {
+    std::atomic<bool> released{false};
+    std::atomic<bool> timed_out{false};
+    std::vector<std::thread::id> who(4);
+    par::for_pieces(4, [&](std::size_t k) {
+      who[k] = std::this_thread::get_id();
+      if (k == 1) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+        while (!released.load() && std::chrono::steady_clock::now() < until)
+          std::this_thread::yield();
+        if (!released.load()) timed_out.store(true);
+      }
+      if (k == 3) released.store(true);
+    });
+    ASSERT_FALSE(timed_out.load()) << "piece 3 was never run while piece 1 waited, call " << call;
+    // Piece 1 was taken by whichever thread came first; piece 3 by the other one.
+    EXPECT_NE(who[1], who[3]) << "call " << call;
   }
 }
 

@@ -125,11 +125,12 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t grain, F&& f) 
   detail::for_impl(begin, end, grain, f);
 }
 
-/// Calls f(k) for every k in [0, count), at the same time where threads allow, piece k always on
+/// Calls f(k) for every k in [0, count), at the same time where threads allow, piece k on
 /// thread k mod T of a team of T = max_threads() threads (the caller is thread 0; a static
 /// assignment, for owner-computes stages: a piece's data stays in one core's cache across stages
-/// and steps; detail/team.hpp). For work whose result does not depend on which thread runs
-/// which piece.
+/// and steps), except that a thread out of its own pieces takes those a late thread has not
+/// started (detail/team.hpp). For work whose result does not depend on which thread runs which
+/// piece.
 template <class F>
 void for_pieces(std::size_t count, F&& f) {
   if (count == 0) return;
