@@ -3,6 +3,7 @@
 find_package(Eigen3 CONFIG REQUIRED)
 add_library(mgcd_dem
   src/bed_density.cpp
+  src/cut_choice.cpp
   src/forces.cpp
   src/initial_state.cpp
   src/integrator.cpp

@@ -11,6 +11,7 @@
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
+#include "cut_choice.hpp"
 #include "reorder.hpp"
 
 namespace mgcd::dem {
@@ -71,7 +72,8 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()),
-      pieces_(std::make_unique<detail::PieceScratch>()) {
+      pieces_(std::make_unique<detail::PieceScratch>()),
+      cut_(std::make_unique<detail::CutChooser>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
   neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
@@ -107,7 +109,8 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
       pair_forces_(std::make_unique<detail::PairForces>()),
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()),
-      pieces_(std::make_unique<detail::PieceScratch>()) {
+      pieces_(std::make_unique<detail::PieceScratch>()),
+      cut_(std::make_unique<detail::CutChooser>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = check_state(state_, params.skin); !e.empty()) throw std::invalid_argument(e);
   neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
@@ -172,7 +175,9 @@ std::size_t auto_pieces(std::size_t n) {
 void Simulation::prepare_pieces() {
   detail::PieceScratch& ps = *pieces_;
   const std::size_t n = state_.particles.size();
-  const std::size_t want = options_.pieces > 0 ? options_.pieces : auto_pieces(n);
+  // Automatic: as many pieces as threads, unless the step is too small to split, or the last
+  // probe found one piece faster on this machine (cut_choice.hpp).
+  const std::size_t want = options_.pieces > 0 ? options_.pieces : cut_->pieces(auto_pieces(n));
   const std::vector<std::uint32_t>& i_start = neighbors_.incidence().i_start;
   if (ps.valid && ps.pieces == want) {
     // Every so many steps the cut follows the measured times of its pieces.
@@ -282,7 +287,8 @@ RunStatus Simulation::step() {
       on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first)
                 : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors),
       params_.skin, options_.rebuild_test);
-  seconds_.integrate += seconds_since(t);
+  const double integrate_seconds = seconds_since(t);
+  seconds_.integrate += integrate_seconds;
 
   label.emplace("detect");
   if (last_.rebuilt) {
@@ -296,6 +302,8 @@ RunStatus Simulation::step() {
   label.emplace("forces");
   const detail::KickTally kt = evaluate_forces(/*growing=*/k < grow, /*kick=*/true);
   label.reset();
+  if (options_.pieces == 0 && options_.force_stage == ForceStage::kPieces)
+    cut_->record(pieces_->layout.pieces(), integrate_seconds + seconds_since(t), last_.rebuilt);
   ++seconds_.steps;
   ++state_.step;
 

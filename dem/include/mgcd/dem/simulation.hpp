@@ -46,6 +46,7 @@ struct WallContacts;
 struct KickTally;
 struct ReorderScratch;
 struct PieceScratch;
+class CutChooser;
 }  // namespace detail
 
 enum class Stage : std::uint8_t {
@@ -130,8 +131,10 @@ struct SimulationOptions {
   /// (each particle adds its pairs in increasing partner order).
   ForceStage force_stage = ForceStage::kPieces;
   /// Pieces of the forces stage (kPieces): 0 picks them from the thread count and the size of
-  /// the step (one piece on the calling thread when the step is too small to split); any other
-  /// value forces that many. The cut never changes the state (tests check it does not).
+  /// the step (one piece on the calling thread when the step is too small to split, or when a
+  /// probe every few thousand steps measures one piece faster than one per thread on this
+  /// machine); any other value forces that many. The cut never changes the state (tests check
+  /// it does not).
   std::uint32_t pieces = 0;
 };
 
@@ -227,6 +230,7 @@ class Simulation {
   std::unique_ptr<detail::WallContacts> wall_;
   std::unique_ptr<detail::ReorderScratch> reorder_;
   std::unique_ptr<detail::PieceScratch> pieces_;
+  std::unique_ptr<detail::CutChooser> cut_;  ///< One piece or all threads' (automatic pieces).
   bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;
