@@ -110,3 +110,43 @@ TEST(ForcePieces, NoMorePiecesThanLeaves) {
 
 }  // namespace
 }  // namespace mgcd::dem
+
+namespace mgcd::dem {
+namespace {
+
+// The automatic cut (no pieces given) switches between one piece and one per thread as its
+// probes find either faster (dem/src/cut_choice.hpp): the state stays the gather's bitwise,
+// through the switches, for any thread count.
+TEST(ForcePieces, TheAutomaticCutSwitchesMidRunAndChangesNothing) {
+  Scene s = growing_friction_scene();
+  s.initial = make_growing_state(binary_radii(500, 0.04, 2000, 0.02), 5, binary_species(500, 2000));
+  workloads::Rng rng(13);
+  for (std::size_t i = 0; i < s.initial.position.size(); ++i)
+    s.initial.velocity.emplace_back(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5),
+                                    rng.uniform(-0.5, 0.5));
+  s.steps = 3200;
+  const Outcome ref = run(s, ForceStage::kGather, 0, 1);
+  for (int threads : {2, 4}) {
+    par::ThreadLimit limit(threads);
+    if (par::max_threads() < 2) GTEST_SKIP() << "one thread";
+    Simulation sim(s.params, s.initial);
+    std::vector<std::size_t> seen;
+    for (std::uint64_t k = 0; k < s.steps; ++k) {
+      (void)sim.step();
+      ASSERT_FALSE(sim.status().end == RunEnd::kError) << sim.status().message;
+      if (seen.empty() || seen.back() != sim.force_pieces()) seen.push_back(sim.force_pieces());
+    }
+    // The first probe runs one piece, then one per thread (2,500 spheres: at most 2 pieces),
+    // and the probe every 2,048 steps starts on one piece again.
+    ASSERT_GE(seen.size(), 3u) << threads << " threads";
+    EXPECT_EQ(seen[0], 1u);
+    EXPECT_EQ(seen[1], 2u);
+    expect_same(ref,
+                {state_hash(sim.state()), sim.contacts(), sim.last_step(), sim.force_pieces(),
+                 sim.rebuilds()},
+                "automatic cut, " + std::to_string(threads) + " threads");
+  }
+}
+
+}  // namespace
+}  // namespace mgcd::dem
