@@ -95,7 +95,9 @@ void print_projections(const io::Scenario& sc, const Start& start, std::uint64_t
     return dem::profile_steps(sim, window, pieces);
   };
   const dem::StepProfile one = profile(1, 1);
-  const dem::StepProfile measured = profile(p_max, 0);
+  // The split step's own profile: one piece per thread (the automatic cut may run one piece
+  // where that was measured faster; the table above timed that choice).
+  const dem::StepProfile measured = profile(p_max, static_cast<std::uint32_t>(p_max));
   std::vector<dem::Projection> projections;
   for (int q : kProjectTo)
     projections.push_back(dem::project(one, profile(p_max, static_cast<std::uint32_t>(q)), q));

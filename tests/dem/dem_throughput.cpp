@@ -323,7 +323,7 @@ int main(int argc, char** argv) {
       after = run.state();
     }
     if (!profile.empty()) {
-      // One thread, one piece; the last --threads count with its own cut; then that thread
+      // One thread, one piece; the last --threads count with one piece per thread; then that thread
       // count with the window cut into P pieces for each projection (same state every time).
       auto window = [&](int t, std::uint32_t pieces) {
         mgcd::par::ThreadLimit limit(t);
@@ -331,7 +331,8 @@ int main(int argc, char** argv) {
         return profile_steps(run, w.steps, pieces);
       };
       const StepProfile one = window(1, 1);
-      const StepProfile measured = window(threads.back(), 0);
+      const StepProfile measured =
+          window(threads.back(), static_cast<std::uint32_t>(threads.back()));
       std::vector<Projection> projections;
       for (int q : profile)
         projections.push_back(project(one, window(threads.back(), static_cast<std::uint32_t>(q)), q));
