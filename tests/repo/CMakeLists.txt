@@ -11,13 +11,22 @@ add_test(NAME repo.function_size
           --max-lines 120)
 set_tests_properties(repo.function_size PROPERTIES LABELS "repo")
 
-# The programs whose --help lists the options a document or comment may name.
+# The programs whose --help lists the options a document or comment may name. A build without
+# them (the core-only sanitizer presets) cannot tell a missing option from an unbuilt program:
+# the check runs where they are all built (release, debug, serial).
 set(MGCD_REPO_PROGRAMS ${PROJECT_SOURCE_DIR}/apps/mgcd-sweep/mgcd-sweep.py)
+set(MGCD_REPO_ALL_PROGRAMS TRUE)
 foreach(app mgcd-pack mgcd-detect mgcd-boxes mgcd-bench mgcd-bench-kernels)
   if(TARGET ${app})
     list(APPEND MGCD_REPO_PROGRAMS $<TARGET_FILE:${app}>)
+  else()
+    set(MGCD_REPO_ALL_PROGRAMS FALSE)
   endif()
 endforeach()
+if(NOT MGCD_REPO_ALL_PROGRAMS)
+  message(STATUS "tests/repo: not every program is built here, repo.references is left out")
+  return()
+endif()
 add_test(NAME repo.references
   COMMAND ${MGCD_REPO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/references.py ${PROJECT_SOURCE_DIR}
           --help-of ${MGCD_REPO_PROGRAMS})
