@@ -9,6 +9,7 @@ add_library(mgcd_dem
   src/integrator.cpp
   src/measures.cpp
   src/neighbor_list.cpp
+  src/owned_tally.cpp
   src/pair_forces.cpp
   src/piece_forces.cpp
   src/pieces.cpp

@@ -11,6 +11,9 @@ if(NOT MGCD_CORE_ONLY)
       add_subdirectory(${dir})
     endif()
   endforeach()
+  if(MGCD_MPI)
+    add_subdirectory(dist)
+  endif()
 endif()
 
 # The Python module's pytest suites live beside it (python/tests/); registered here, where

@@ -43,6 +43,20 @@ double wrap(double x, double l) {
 
 }  // namespace
 
+double speed_margin(double speed, double radius, double v_ref, double skin,
+                    const SpeedMargins& margins, const PackingBox& box) noexcept {
+  if (!(v_ref >= 0.0) || !(speed > v_ref)) return 0.0;
+  // Listed radii R + m + skin/2 stay below a quarter of the shorter periodic side, so that two
+  // listed spheres reach less than half a side (one image per pair, as check_state demands of
+  // the radii alone).
+  const double half_skin = 0.5 * skin;
+  const double l_cap = 0.24 * std::min(box.lx, box.ly) - half_skin;
+  const double max_margin = (margins.max_ratio - 1.0) * half_skin;
+  // v_ref = 0 (most at rest): the moving ones get the largest margin.
+  const double want = v_ref > 0.0 ? half_skin * (speed / v_ref - 1.0) : max_margin;
+  return std::max(0.0, std::min({want, max_margin, l_cap - radius}));
+}
+
 NeighborList::NeighborList(const DetectorOptions& options, MultigridBinning binning)
     : detector_(std::make_unique<Multigrid>(options, binning)) {}
 NeighborList::~NeighborList() = default;
@@ -112,26 +126,16 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   new_ref_position_.resize(n);
   new_ref_radius_.resize(n);
   std::optional<par::ProfileLabel> label(std::in_place, "detect: boxes");
-  const double v_ref = reference_speed(p, margins);
+  const double v_ref = v_ref_override_ ? *v_ref_override_ : reference_speed(p, margins);
   const bool with_margins = v_ref >= 0.0;
-  // Listed radii R + m + skin/2 stay below a quarter of the shorter periodic side, so that two
-  // listed spheres reach less than half a side (one image per pair, as check_state demands of
-  // the radii alone).
-  const double l_cap = 0.24 * std::min(box.lx, box.ly) - half_skin;
-  const double max_margin = (margins.max_ratio - 1.0) * half_skin;
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       Vec3d& x = p.position[i];
       x.x() = wrap(x.x(), box.lx);
       x.y() = wrap(x.y(), box.ly);
-      double m = 0.0;
-      if (with_margins) {
-        const double speed = p.velocity[i].norm();
-        if (speed > v_ref) {  // v_ref = 0 (most at rest): the moving ones get the largest margin
-          const double want = v_ref > 0.0 ? half_skin * (speed / v_ref - 1.0) : max_margin;
-          m = std::max(0.0, std::min({want, max_margin, l_cap - p.radius[i]}));
-        }
-      }
+      const double m = with_margins ? speed_margin(p.velocity[i].norm(), p.radius[i], v_ref, skin,
+                                                   margins, box)
+                                    : 0.0;
       const double listed = p.radius[i] + m;
       boxes_[i] = skin_box(x, listed, half_skin);
       new_ref_position_[i] = x;

@@ -6,28 +6,13 @@
 
 #include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
+#include "mgcd/dem/morton.hpp"
 
 namespace mgcd::dem::detail {
 
 namespace {
 
 constexpr std::size_t kGrain = 4096;
-constexpr int kBits = 10;  // per axis: 2^10 cells along each side of the box
-
-// Spreads the low 10 bits of v so that two zeros separate consecutive bits.
-std::uint64_t spread3(std::uint64_t v) {
-  v &= 0x3FF;
-  v = (v | (v << 16)) & 0x30000FF;
-  v = (v | (v << 8)) & 0x300F00F;
-  v = (v | (v << 4)) & 0x30C30C3;
-  v = (v | (v << 2)) & 0x9249249;
-  return v;
-}
-
-std::uint64_t cell(double u, double lo, double extent) {
-  const double c = std::floor((u - lo) / extent * static_cast<double>(1 << kBits));
-  return static_cast<std::uint64_t>(std::clamp(c, 0.0, static_cast<double>((1 << kBits) - 1)));
-}
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
@@ -64,20 +49,16 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
         a.hi = std::max(a.hi, b.hi);
         return a;
       });
-  const double z_extent = std::max(z.hi - z.lo, 1e-12);
+  const double z_extent = morton_z_extent(z.lo, z.hi);
   s.key.resize(n);
   s.order.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      const Vec3d& x = p.position[i];
-      const double wx = x.x() - box.lx * std::floor(x.x() / box.lx);
-      const double wy = x.y() - box.ly * std::floor(x.y() / box.ly);
-      s.key[i] = spread3(cell(wx, 0.0, box.lx)) | (spread3(cell(wy, 0.0, box.ly)) << 1) |
-                 (spread3(cell(x.z(), z.lo, z_extent)) << 2);
+      s.key[i] = morton_key(p.position[i], box, z.lo, z_extent);
       s.order[i] = static_cast<std::uint32_t>(i);
     }
   });
-  radix_sort(s.order, s.order_tmp, 3 * kBits, [&](std::uint32_t i) { return s.key[i]; },
+  radix_sort(s.order, s.order_tmp, 3 * kMortonBits, [&](std::uint32_t i) { return s.key[i]; },
              s.radix);
   s.inverse.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {

@@ -12,6 +12,7 @@
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
 #include "cut_choice.hpp"
+#include "owned_tally.hpp"
 #include "reorder.hpp"
 
 namespace mgcd::dem {
@@ -46,6 +47,26 @@ std::string check_state(const SimulationState& s, double skin) {
   if (!(std::min(s.box.lx, s.box.ly) > 4.0 * (r_max + 0.5 * skin)))
     return "SimulationState: box sides must exceed 4 (R_max + skin/2) (minimum-image pairs)";
   return {};
+}
+
+std::string overlap_message(std::uint64_t step, std::uint64_t slot, std::uint64_t id,
+                            double ratio, double limit) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "overlap runaway at step " << step << ": particle slot " << slot << " (id " << id
+    << ") overlaps by " << ratio << " of the smaller target radius (max_overlap_ratio = "
+    << limit << "); reduce dt or check the initial state";
+  return s.str();
+}
+
+std::string speed_message(std::uint64_t step, std::uint64_t slot, std::uint64_t id, double speed,
+                          double spin_speed, double limit) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "speed runaway at step " << step << ": particle slot " << slot << " (id " << id
+    << ") has |v| = " << speed << " m/s, |w| R = " << spin_speed << " m/s (max_speed = " << limit
+    << ", or not a number); reduce dt or check the initial state";
+  return s.str();
 }
 
 }  // namespace
@@ -131,6 +152,17 @@ Stage Simulation::stage() const noexcept {
 std::string Simulation::build_list() {
   const std::uint32_t every = options_.reorder_every;
   const bool renumber = every > 0 && state_.neighbors.builds % every == 0;
+  if (partition_ != nullptr) {
+    // Migration, renumbering and ghosts are the partition's; slots always move.
+    std::string e =
+        partition_->rebuild(state_, neighbors_, params_.skin, options_.margins, renumber);
+    if (!e.empty()) return e;
+    detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+                          options_.force_stage == ForceStage::kGather, *pair_forces_);
+    pieces_->valid = false;
+    wall_->prepare(state_.wall_history);
+    return {};
+  }
   if (renumber) {
     par::ProfileLabel label("detect: renumber");
     detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
@@ -251,15 +283,12 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   last_.listed_pairs = state_.neighbors.pairs.size();
   last_.max_overlap = all.max_overlap;
   last_.max_overlap_ratio = all.max_overlap_ratio;
-  if (all.max_overlap_ratio > params_.max_overlap_ratio) {
-    std::ostringstream s;
-    s.precision(6);
+  // (With a partition the guard runs on every rank's figures: partitioned_figures.)
+  if (partition_ == nullptr && all.max_overlap_ratio > params_.max_overlap_ratio) {
     const std::uint32_t k = all.worst;
-    s << "overlap runaway at step " << state_.step << ": particle slot " << k << " (id "
-      << state_.particles.id[k] << ") overlaps by " << all.max_overlap_ratio
-      << " of the smaller target radius (max_overlap_ratio = " << params_.max_overlap_ratio
-      << "); reduce dt or check the initial state";
-    status_ = RunStatus{RunEnd::kError, s.str()};
+    status_ = RunStatus{RunEnd::kError,
+                        overlap_message(state_.step, k, state_.particles.id[k],
+                                        all.max_overlap_ratio, params_.max_overlap_ratio)};
   }
   return g.kick;
 }
@@ -287,6 +316,15 @@ RunStatus Simulation::step() {
       on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first)
                 : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors),
       params_.skin, options_.rebuild_test);
+  if (partition_ != nullptr) {
+    // The ghosts drifted on partial forces: their owners' data replaces it, and the rebuild
+    // test is every rank's (the local one above saw ghosts too).
+    partition_->refresh_ghosts(p);
+    const std::array<double, 2> d =
+        partition_->top_two(detail::owned_top_two(p, state_.neighbors, partition_->owned()));
+    last_.rebuilt = detail::list_expired(detail::TopTwo{d[0], d[1]}, params_.skin,
+                                         options_.rebuild_test);
+  }
   const double integrate_seconds = seconds_since(t);
   seconds_.integrate += integrate_seconds;
 
@@ -310,23 +348,21 @@ RunStatus Simulation::step() {
   last_.kinetic_translational = kt.translational_energy();
   last_.kinetic_rotational = kt.rotational_energy();
   last_.max_speed = std::sqrt(kt.max_speed2);
-  if (kt.first_bad < p.size()) {
+  if (partition_ != nullptr) {
+    partitioned_figures();
+  } else if (kt.first_bad < p.size()) {
     const std::size_t b = kt.first_bad;
-    std::ostringstream s;
-    s.precision(6);
-    s << "speed runaway at step " << k << ": particle slot " << b << " (id " << p.id[b]
-      << ") has |v| = " << p.velocity[b].norm()
-      << " m/s, |w| R = " << p.omega[b].norm() * p.target_radius[b]
-      << " m/s (max_speed = " << params_.max_speed
-      << ", or not a number); reduce dt or check the initial state";
-    status_ = RunStatus{RunEnd::kError, s.str()};
+    status_ = RunStatus{RunEnd::kError,
+                        speed_message(k, b, p.id[b], p.velocity[b].norm(),
+                                      p.omega[b].norm() * p.target_radius[b], params_.max_speed)};
   }
   if (status_.finished()) return status_;
 
-  if (k >= grow && params_.settled_ke_per_particle > 0.0 && p.size() > 0 &&
+  const std::uint64_t n_all = partition_ != nullptr ? particles_all_ : p.size();
+  if (k >= grow && params_.settled_ke_per_particle > 0.0 && n_all > 0 &&
       state_.step - grow >= params_.settle_min_steps) {
     const double ke =
-        (last_.kinetic_translational + last_.kinetic_rotational) / static_cast<double>(p.size());
+        (last_.kinetic_translational + last_.kinetic_rotational) / static_cast<double>(n_all);
     if (ke < params_.settled_ke_per_particle) {
       std::ostringstream s;
       s.precision(6);
@@ -340,6 +376,31 @@ RunStatus Simulation::step() {
     status_ = RunStatus{RunEnd::kStepLimit,
                         "reached total_steps = " + std::to_string(params_.total_steps)};
   return status_;
+}
+
+void Simulation::partitioned_figures() {
+  const ParticleStore& p = state_.particles;
+  const RankTally t = partition_->reduce(
+      detail::owned_tally(p, state_.box, state_.neighbors, partition_->owned(),
+                          partition_->global_slot(), params_.max_speed * params_.max_speed));
+  particles_all_ = t.particles;
+  last_.contacts = t.contacts;
+  last_.wall_contacts = t.wall_contacts;
+  last_.listed_pairs = t.listed_pairs;
+  last_.max_overlap = t.max_overlap;
+  last_.max_overlap_ratio = t.max_overlap_ratio;
+  last_.kinetic_translational = t.translational_energy();
+  last_.kinetic_rotational = t.rotational_energy();
+  last_.max_speed = std::sqrt(t.max_speed2);
+  const std::uint64_t k = state_.step - 1;
+  // The one-process messages, particles named by global slot (the same on every rank).
+  if (t.max_overlap_ratio > params_.max_overlap_ratio)
+    status_ = RunStatus{RunEnd::kError, overlap_message(k, t.worst_slot, t.worst_id,
+                                                        t.max_overlap_ratio,
+                                                        params_.max_overlap_ratio)};
+  if (t.bad_slot != ~std::uint64_t{0})
+    status_ = RunStatus{RunEnd::kError, speed_message(k, t.bad_slot, t.bad_id, t.bad_speed,
+                                                      t.bad_spin_speed, params_.max_speed)};
 }
 
 RunStatus Simulation::run(std::uint64_t n) {

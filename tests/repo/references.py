@@ -23,7 +23,7 @@ import re
 import subprocess
 import sys
 
-TOP = ("core/", "dem/", "io/", "apps/", "tests/", "docs/", "python/", "cmake/", ".ci/")
+TOP = ("core/", "dem/", "dist/", "io/", "apps/", "tests/", "docs/", "python/", "cmake/", ".ci/")
 TEXT_ENDINGS = (".md", ".cpp", ".hpp", ".h", ".py", ".sh", ".toml", ".cmake", ".txt", ".in",
                 ".json")
 OUTSIDE = [re.compile(r"\bDESIGN\.md\b"), re.compile(r"\.\./shared\b"), re.compile(r"/work/")]
@@ -31,6 +31,7 @@ OUTSIDE = [re.compile(r"\bDESIGN\.md\b"), re.compile(r"\.\./shared\b"), re.compi
 # installed where the check runs (their --help is then not available).
 EXTERNAL = {
     "--allow-run-as-root": "mpirun (Open MPI), tests/dem/peer_compare.sh",
+    "--oversubscribe": "mpirun (Open MPI), tests/dist/CMakeLists.txt",
 }
 SKIP_DIRS = {".git", "build", "runs", "results", "__pycache__", "node_modules"}
 

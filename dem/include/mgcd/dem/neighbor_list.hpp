@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,12 @@ struct SpeedMargins {
   double quantile = 0.9;
   double max_ratio = 8.0;
 };
+
+/// The speed margin m_k a build gives a particle of this speed and radius (v_ref < 0: none),
+/// as NeighborList::rebuild computes it (one definition: a distributed run sizes its ghost
+/// shell with it).
+[[nodiscard]] double speed_margin(double speed, double radius, double v_ref, double skin,
+                                  const SpeedMargins& margins, const PackingBox& box) noexcept;
 
 /// The list's part of a run's state: plain vectors, what a checkpoint must store.
 struct NeighborState {
@@ -91,6 +98,10 @@ class NeighborList {
   void rebuild_incidence(const NeighborState& state, std::size_t n);
   /// Whether builds make the j-pairs of the incidence too (off by default).
   void set_j_incidence(bool on);
+  /// The margins' reference speed of the next builds, instead of the quantile of this list's
+  /// own particles (a distributed run passes the quantile of all ranks' particles); a negative
+  /// value: no margins; nullopt (the default): the list's own quantile.
+  void set_reference_speed(std::optional<double> v_ref) noexcept { v_ref_override_ = v_ref; }
   /// After a checkpoint is loaded: the incidence, and the detector run again on the last
   /// build's boxes (from ref_position and ref_radius), so that detect_stats() and
   /// native_levels() describe the list from the first step on. The list itself is not touched.
@@ -122,6 +133,7 @@ class NeighborList {
   std::vector<std::uint32_t> j_cursor_;  ///< Counting sort by j: a row of n + 1 per piece.
   Incidence incidence_;
   bool j_incidence_ = false;
+  std::optional<double> v_ref_override_;
 };
 
 }  // namespace mgcd::dem

@@ -36,6 +36,7 @@
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/params.hpp"
+#include "mgcd/dem/partition.hpp"
 #include "mgcd/dem/particle_store.hpp"
 
 namespace mgcd::dem {
@@ -209,6 +210,11 @@ class Simulation {
   [[nodiscard]] std::size_t force_pieces() const noexcept;
   /// Sets SimulationOptions::pieces from the next step on (the state does not depend on it).
   void set_pieces(std::uint32_t pieces) noexcept { options_.pieces = pieces; }
+  /// Runs this Simulation as one rank's part of a distributed run (partition.hpp), from the
+  /// next step on; nullptr: alone. The partition must outlive the Simulation or be unset. The
+  /// state must then be the rank's local state (owned and ghost particles in global slot
+  /// order), and last_step() reports the figures of all ranks.
+  void set_partition(Partition* partition) noexcept { partition_ = partition; }
 
  private:
   /// Per-pair and per-particle derived data of the current list (after a resume).
@@ -217,6 +223,8 @@ class Simulation {
   /// the build invalidated.
   [[nodiscard]] std::string build_list();
   detail::KickTally evaluate_forces(bool growing, bool kick);
+  /// With a partition: the step's figures of all ranks into last_, and the guards on them.
+  void partitioned_figures();
   /// The forces stage's pieces for this step: rebuilt after a neighbour build or when the
   /// thread count changed.
   void prepare_pieces();
@@ -236,6 +244,8 @@ class Simulation {
   StageSeconds seconds_;
   RunStatus status_;
   std::vector<std::string> warnings_;
+  Partition* partition_ = nullptr;
+  std::uint64_t particles_all_ = 0;  ///< With a partition: every rank's owned particles.
 };
 
 /// FNV-1a over the bytes of positions, velocities, angular velocities, radii, forces and torques:

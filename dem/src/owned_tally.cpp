@@ -1,0 +1,136 @@
+#include "owned_tally.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "mgcd/dem/detail/v3.hpp"
+
+namespace mgcd::dem::detail {
+
+namespace {
+
+constexpr double kScale = 0x1p64, kLimit = 0x1p62;
+
+// As ContactTally::add, naming the particle by global slot.
+void add_contact(RankTally& t, double overlap, double r_min, std::uint64_t slot,
+                 std::uint64_t id) {
+  if (overlap > t.max_overlap) t.max_overlap = overlap;
+  if (overlap >= t.max_overlap_ratio * r_min * (1.0 - 0x1p-40)) {
+    const double ratio = overlap / r_min;
+    if (ratio > t.max_overlap_ratio || (ratio == t.max_overlap_ratio && slot < t.worst_slot)) {
+      t.max_overlap_ratio = ratio;
+      t.worst_slot = slot;
+      t.worst_id = id;
+    }
+  }
+}
+
+}  // namespace
+
+RankTally owned_tally(const ParticleStore& p, const PackingBox& box, const NeighborState& nb,
+                      const std::vector<std::uint8_t>& owned,
+                      const std::vector<std::uint64_t>& global_slot, double limit2) {
+  RankTally t;
+  const double* x = raw(p.position);
+  for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
+    const Pair pr = nb.pairs[q];
+    if (!owned[pr.i]) continue;
+    ++t.listed_pairs;
+    V3 d = load(x, pr.i) - load(x, pr.j);
+    d.x -= static_cast<double>(pr.shift[0]) * box.lx;
+    d.y -= static_cast<double>(pr.shift[1]) * box.ly;
+    const double d2 = dot(d, d), sum = p.radius[pr.i] + p.radius[pr.j];
+    if (!(d2 < sum * sum)) continue;
+    ++t.contacts;
+    const double ti = p.target_radius[pr.i], tj = p.target_radius[pr.j];
+    add_contact(t, sum - std::sqrt(d2), tj < ti ? tj : ti, global_slot[pr.i], p.id[pr.i]);
+  }
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!owned[k]) continue;
+    ++t.particles;
+    const double z = p.position[k].z(), r = p.radius[k];
+    if (z < r) {
+      ++t.wall_contacts;
+      add_contact(t, r - z, p.target_radius[k], global_slot[k], p.id[k]);
+    }
+    const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
+    const double v2 = dot(v, v), w2 = dot(w, w);
+    const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
+    if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
+      t.kinetic_translational += static_cast<RankTally::Int128>(et * kScale);
+      t.kinetic_rotational += static_cast<RankTally::Int128>(er * kScale);
+    } else {
+      ++t.energy_bad;
+    }
+    if (v2 > t.max_speed2) t.max_speed2 = v2;
+    const double rt = p.target_radius[k];
+    if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && global_slot[k] < t.bad_slot) {
+      t.bad_slot = global_slot[k];
+      t.bad_id = p.id[k];
+      t.bad_speed = p.velocity[k].norm();
+      t.bad_spin_speed = p.omega[k].norm() * rt;
+    }
+  }
+  return t;
+}
+
+std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState& nb,
+                                    const std::vector<std::uint8_t>& owned) {
+  // kick_drift's distances: |u|^2 ranked for the particles that did not grow, |u| + growth for
+  // the others, then the two square roots joined in (integrator.cpp).
+  TopTwo squared, linear;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!owned[k]) continue;
+    const double growth = p.radius[k] - nb.ref_radius[k];
+    const V3 u = load(p.position[k]) - load(nb.ref_position[k]);
+    const double u2 = dot(u, u);
+    if (growth == 0.0)
+      squared.add(u2);
+    else
+      linear.add(std::sqrt(u2) + growth);
+  }
+  TopTwo d = linear;
+  d.add(std::sqrt(squared.first));
+  d.add(std::sqrt(squared.second));
+  return {d.first, d.second};
+}
+
+}  // namespace mgcd::dem::detail
+
+namespace mgcd::dem {
+
+RankTally RankTally::join(RankTally a, const RankTally& b) noexcept {
+  a.particles += b.particles;
+  a.listed_pairs += b.listed_pairs;
+  a.contacts += b.contacts;
+  a.wall_contacts += b.wall_contacts;
+  a.max_overlap = std::max(a.max_overlap, b.max_overlap);
+  if (b.max_overlap_ratio > a.max_overlap_ratio ||
+      (b.max_overlap_ratio == a.max_overlap_ratio && b.worst_slot < a.worst_slot)) {
+    a.max_overlap_ratio = b.max_overlap_ratio;
+    a.worst_slot = b.worst_slot;
+    a.worst_id = b.worst_id;
+  }
+  a.kinetic_translational += b.kinetic_translational;
+  a.kinetic_rotational += b.kinetic_rotational;
+  a.energy_bad += b.energy_bad;
+  a.max_speed2 = std::max(a.max_speed2, b.max_speed2);
+  if (b.bad_slot < a.bad_slot) {
+    a.bad_slot = b.bad_slot;
+    a.bad_id = b.bad_id;
+    a.bad_speed = b.bad_speed;
+    a.bad_spin_speed = b.bad_spin_speed;
+  }
+  return a;
+}
+
+double RankTally::translational_energy() const noexcept {
+  return energy_bad > 0 ? std::nan("") : static_cast<double>(kinetic_translational) * 0x1p-64;
+}
+double RankTally::rotational_energy() const noexcept {
+  return energy_bad > 0 ? std::nan("") : static_cast<double>(kinetic_rotational) * 0x1p-64;
+}
+
+}  // namespace mgcd::dem

@@ -1,0 +1,73 @@
+#pragma once
+/// The spatial decomposition of a packing box over ranks: a P x Q x R grid of bricks.
+///
+/// Rank of brick (a, b, c): a + P (b + Q c). Bricks split x and y evenly over the periodic
+/// sides [0, lx) and [0, ly) and z evenly over [0, height); the bottom layer of bricks also
+/// holds the centres below 0 and the top layer those above the height (the box is open at the
+/// top). A particle belongs to the brick of its centre (x, y taken periodically), and is a ghost
+/// on every other rank whose brick lies within the shell width w of its centre (Euclidean
+/// distance, x and y as minimum images): with w = 2 max(R + m) + skin (the largest listed
+/// reach) a rank then holds every listed partner of every particle it owns. A big sphere's
+/// ghost reaches every rank within w, however many bricks that spans.
+///
+/// Pure functions of their arguments: every rank computes the same owner and ghost ranks.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mgcd/dem/initial_state.hpp"
+#include "mgcd/dem/particle_store.hpp"
+
+namespace mgcd::dist {
+
+using dem::PackingBox;
+using dem::Vec3d;
+
+/// Bricks per axis.
+using GridDims = std::array<int, 3>;
+
+/// "PxQxR" (positive integers, e.g. "4x2x1") -> dims; "auto" -> {0, 0, 0} (choose with
+/// auto_dims). Anything else: `error` names the text and what is wrong, dims {0, 0, 0}.
+[[nodiscard]] GridDims parse_decomposition(std::string_view text, std::string& error);
+
+/// The grid `auto` picks for `ranks`: columns (R = 1; gravity packs the bed at the bottom, so
+/// z cuts would leave the upper ranks empty once it settles), P x Q = ranks with the least cut
+/// area between columns (a periodic side cut P > 1 times has P cuts), ties to the larger P.
+[[nodiscard]] GridDims auto_dims(const PackingBox& box, int ranks);
+
+class BrickGrid {
+ public:
+  /// dims: each >= 1. Throws std::invalid_argument otherwise.
+  BrickGrid(const PackingBox& box, GridDims dims);
+
+  [[nodiscard]] const GridDims& dims() const noexcept { return dims_; }
+  [[nodiscard]] int ranks() const noexcept { return dims_[0] * dims_[1] * dims_[2]; }
+  [[nodiscard]] int rank_of(const std::array<int, 3>& brick) const noexcept {
+    return brick[0] + dims_[0] * (brick[1] + dims_[1] * brick[2]);
+  }
+  [[nodiscard]] std::array<int, 3> brick_of_rank(int rank) const noexcept;
+  /// The brick of a centre (x, y wrapped periodically).
+  [[nodiscard]] std::array<int, 3> brick_of(const Vec3d& x) const noexcept;
+  [[nodiscard]] int owner(const Vec3d& x) const noexcept { return rank_of(brick_of(x)); }
+  /// The ranks other than the owner that hold x as a ghost under shell width w, ascending.
+  /// Walks only the bricks within w along each axis.
+  void ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) const;
+  /// The brute-force twin of ghost_ranks: every rank's brick tested.
+  void ghost_ranks_brute(const Vec3d& x, double w, std::vector<int>& out) const;
+  /// Distance from x to rank's brick (x, y as minimum images; 0 inside).
+  [[nodiscard]] double distance(const Vec3d& x, int rank) const noexcept;
+
+ private:
+  /// Distance along axis a from coordinate u to brick index c of that axis.
+  [[nodiscard]] double axis_distance(int a, double u, int c) const noexcept;
+  [[nodiscard]] double wrapped(int a, double u) const noexcept;
+
+  PackingBox box_;
+  GridDims dims_;
+  std::array<double, 3> side_{};  ///< Brick side per axis.
+};
+
+}  // namespace mgcd::dist

@@ -1,0 +1,79 @@
+#pragma once
+/// The process group of a distributed run (one MPI communicator) and the few collective
+/// operations the decomposition needs. This header does not include mpi.h: only
+/// dist/src/comm.cpp does, so nothing else in the project sees MPI.
+///
+/// Every collective must be called by every rank of the group in the same order (MPI's rule);
+/// the results are the same on every rank and do not depend on the rank count where the
+/// functions say so (exact maxima, integer sums, gathers in rank order).
+///
+/// Errors: MPI's own errors abort the job (MPI_ERRORS_ARE_FATAL, the default), so a failed
+/// collective never hangs the other ranks; a buffer MPI cannot count (2^31 bytes or more to one
+/// rank) throws std::length_error naming the size before anything is sent.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+namespace mgcd::dist {
+
+/// Initializes MPI for the lifetime of the object (threads: only the creating thread calls
+/// MPI; oneTBB's threads inside each rank never do). Without mpirun the program is one rank
+/// (MPI's singleton start). Create one, first thing in main.
+class Runtime {
+ public:
+  Runtime(int& argc, char**& argv);
+  ~Runtime();
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+};
+
+/// Bytes, as sent between ranks.
+using Bytes = std::vector<std::byte>;
+
+class Comm {
+ public:
+  /// Every rank of the job (MPI_COMM_WORLD). Needs a live Runtime.
+  [[nodiscard]] static Comm world();
+
+  [[nodiscard]] int rank() const noexcept { return rank_; }
+  [[nodiscard]] int size() const noexcept { return size_; }
+
+  [[nodiscard]] double max(double v) const;
+  [[nodiscard]] double min(double v) const;
+  [[nodiscard]] std::uint64_t sum(std::uint64_t v) const;
+  /// Element-wise sums, in place (the same length on every rank).
+  void sum(std::span<std::uint64_t> values) const;
+  void barrier() const;
+
+  /// Every rank's bytes, concatenated in rank order; counts[r]: rank r's share.
+  [[nodiscard]] Bytes allgather(std::span<const std::byte> mine,
+                                std::vector<std::size_t>* counts = nullptr) const;
+  /// As allgather, for trivially copyable values.
+  template <class T>
+  [[nodiscard]] std::vector<T> allgather_values(std::span<const T> mine) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const Bytes all = allgather(std::as_bytes(mine));
+    std::vector<T> out(all.size() / sizeof(T));
+    if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
+    return out;
+  }
+  /// Sends to[r] to rank r (to.size() == size()); returns what every rank sent to this one,
+  /// concatenated in rank order; counts[r]: the bytes from rank r.
+  [[nodiscard]] Bytes exchange(const std::vector<Bytes>& to,
+                               std::vector<std::size_t>* counts = nullptr) const;
+
+  /// Ends every rank of the job with `code` (an error one rank found: the others must not wait
+  /// for it in a collective).
+  [[noreturn]] void abort(int code) const;
+
+ private:
+  Comm(int rank, int size) : rank_(rank), size_(size) {}
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace mgcd::dist

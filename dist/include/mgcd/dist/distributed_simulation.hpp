@@ -1,0 +1,63 @@
+#pragma once
+/// A DEM run over the ranks of a Comm: each rank steps a dem::Simulation over its owned
+/// particles and ghosts (dem/include/mgcd/dem/partition.hpp), with its own threads. The state
+/// after any number of steps is the one-process state bit for bit (docs/distributed.md
+/// "Determinism"); gather() makes the whole state, in one-process slot order, on every rank.
+///
+/// Every member function is collective (every rank calls it, in the same order), except the
+/// accessors of the local part.
+
+#include <memory>
+
+#include "mgcd/dem/simulation.hpp"
+#include "mgcd/dist/brick_grid.hpp"
+#include "mgcd/dist/comm.hpp"
+
+namespace mgcd::dist {
+
+class RankPartition;
+
+/// What a rank sent and held, summed since the start (or the last reset).
+struct CommStats {
+  std::uint64_t steps = 0;
+  std::uint64_t ghost_bytes = 0;      ///< Bytes of the per-step ghost updates this rank sent.
+  std::uint64_t migrate_bytes = 0;    ///< Bytes of migrations and ghost gathers it sent.
+  std::uint64_t ghost_steps = 0;      ///< Sum over steps of the ghosts this rank held.
+  std::uint64_t owned_steps = 0;      ///< Sum over steps of the particles it owned.
+};
+
+class DistributedSimulation {
+ public:
+  /// Starts from `whole` (read on rank 0 only: a started one-process Simulation's state, or a
+  /// checkpoint's): the particles go to their owners and every rank rebuilds its part of the
+  /// last build's list. dims {0, 0, 0}: auto_dims. Throws std::invalid_argument (on every
+  /// rank) when the grid does not match the rank count or the state is not one this engine
+  /// can split (ids not unique).
+  DistributedSimulation(const Comm& comm, const dem::DemParams& params,
+                        const dem::SimulationState& whole, GridDims dims,
+                        const dem::SimulationOptions& options = {});
+  ~DistributedSimulation();
+  DistributedSimulation(const DistributedSimulation&) = delete;
+  DistributedSimulation& operator=(const DistributedSimulation&) = delete;
+
+  dem::RunStatus step();
+  dem::RunStatus run(std::uint64_t n);
+  dem::RunStatus run_to_end();
+
+  /// The whole state (particles in one-process slot order, the pair list over global slots,
+  /// histories, wall histories), on every rank.
+  [[nodiscard]] dem::SimulationState gather() const;
+
+  [[nodiscard]] const dem::Simulation& local() const noexcept { return *sim_; }
+  [[nodiscard]] const BrickGrid& grid() const noexcept { return grid_; }
+  [[nodiscard]] const CommStats& comm_stats() const noexcept;
+  [[nodiscard]] std::uint64_t step_count() const noexcept { return sim_->step_count(); }
+
+ private:
+  Comm comm_;
+  BrickGrid grid_;
+  std::unique_ptr<RankPartition> partition_;
+  std::unique_ptr<dem::Simulation> sim_;
+};
+
+}  // namespace mgcd::dist

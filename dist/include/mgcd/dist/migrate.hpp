@@ -1,0 +1,58 @@
+#pragma once
+/// Moving particles between ranks at a neighbour build, and refreshing the ghosts every step.
+///
+/// At a build: migrate() sends every owned particle to the owner of its centre (with its wall
+/// history and filed pair histories); gather_ghosts() sends every owned particle to each rank
+/// whose brick lies within the shell width of it (BrickGrid::ghost_ranks) and returns the
+/// ghosts, sorted by global slot, with the plan that later steps reuse: between builds the
+/// ghost set stays the same and update_ghosts() sends only what the pair forces read
+/// (position, velocity, angular velocity, radius), bit for bit.
+
+#include <cstdint>
+#include <vector>
+
+#include "mgcd/dist/brick_grid.hpp"
+#include "mgcd/dist/bundle.hpp"
+#include "mgcd/dist/comm.hpp"
+
+namespace mgcd::dist {
+
+/// Every particle of `mine` goes to grid.owner() of its centre; returns this rank's particles,
+/// sorted by global slot. bytes_sent (optional) adds the bytes this rank sent to others.
+[[nodiscard]] Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
+                             std::uint64_t* bytes_sent = nullptr);
+
+/// The ghost traffic of one build: which owned particles go to which rank, and where the
+/// received ones sit among the ghosts.
+struct HaloPlan {
+  std::vector<std::vector<std::uint32_t>> send;  ///< Per rank: indices into the owned bundle.
+  /// Ghost g (sorted order) is the place_of[g]-th record received (in rank order).
+  std::vector<std::uint32_t> received_at;
+  [[nodiscard]] std::uint64_t ghosts_sent() const noexcept;
+};
+
+/// The ghosts of this rank under shell width w (sorted by global slot), and the plan.
+[[nodiscard]] Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
+                                   double w, HaloPlan& plan, std::uint64_t* bytes_sent = nullptr);
+
+/// The fields update_ghosts() moves, per particle: position, velocity, omega (3 doubles each)
+/// and radius.
+inline constexpr std::size_t kHaloBytes = 10 * sizeof(double);
+
+/// Sends the owned particles' position, velocity, omega and radius along `plan` and writes
+/// them into the ghosts: owned[i] is owned particle i's place in `local`, ghost[g] ghost g's.
+/// Returns the bytes this rank sent.
+std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
+                            const std::vector<std::uint32_t>& owned,
+                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local);
+
+/// The owned and ghost particles merged in increasing global slot: the local bundle, with
+/// owned_at[i] / ghost_at[g] the places of owned particle i and ghost g, and is_owned per place.
+struct LocalView {
+  Bundle local;
+  std::vector<std::uint32_t> owned_at, ghost_at;
+  std::vector<std::uint8_t> is_owned;
+};
+[[nodiscard]] LocalView merge_local(const Bundle& owned, const Bundle& ghosts);
+
+}  // namespace mgcd::dist

@@ -1,0 +1,159 @@
+#include "mgcd/dist/brick_grid.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace mgcd::dist {
+
+GridDims parse_decomposition(std::string_view text, std::string& error) {
+  error.clear();
+  if (text == "auto") return {0, 0, 0};
+  GridDims d{0, 0, 0};
+  std::size_t at = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t end = a < 2 ? text.find('x', at) : text.size();
+    if (end == std::string_view::npos) break;
+    const std::string_view part = text.substr(at, end - at);
+    int v = 0;
+    const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (ec != std::errc{} || p != part.data() + part.size() || v < 1) {
+      d = {0, 0, 0};
+      break;
+    }
+    d[static_cast<std::size_t>(a)] = v;
+    at = end + 1;
+  }
+  if (d[2] == 0) {
+    error = "decomposition '" + std::string(text) +
+            "': expected PxQxR with positive integers (e.g. 2x2x1) or auto";
+    return {0, 0, 0};
+  }
+  return d;
+}
+
+GridDims auto_dims(const PackingBox& box, int ranks) {
+  GridDims best{ranks, 1, 1};
+  double best_area = std::numeric_limits<double>::infinity();
+  for (int p = ranks; p >= 1; --p) {
+    if (ranks % p != 0) continue;
+    const int q = ranks / p;
+    // Cut area per unit height: a side cut P > 1 times (periodic) has P cuts of length ly.
+    const double area = (p > 1 ? p * box.ly : 0.0) + (q > 1 ? q * box.lx : 0.0);
+    if (area < best_area) {
+      best_area = area;
+      best = {p, q, 1};
+    }
+  }
+  return best;
+}
+
+BrickGrid::BrickGrid(const PackingBox& box, GridDims dims) : box_(box), dims_(dims) {
+  for (int d : dims)
+    if (d < 1) throw std::invalid_argument("BrickGrid: every axis needs at least one brick");
+  side_ = {box.lx / dims[0], box.ly / dims[1], box.height / dims[2]};
+}
+
+std::array<int, 3> BrickGrid::brick_of_rank(int rank) const noexcept {
+  return {rank % dims_[0], (rank / dims_[0]) % dims_[1], rank / (dims_[0] * dims_[1])};
+}
+
+double BrickGrid::wrapped(int a, double u) const noexcept {
+  if (a == 2) return u;
+  const double l = a == 0 ? box_.lx : box_.ly;
+  if (u >= 0.0 && u < l) return u;
+  double w = u - l * std::floor(u / l);
+  if (w >= l) w = 0.0;
+  return w;
+}
+
+std::array<int, 3> BrickGrid::brick_of(const Vec3d& x) const noexcept {
+  std::array<int, 3> b{};
+  for (int a = 0; a < 3; ++a) {
+    const double c = std::floor(wrapped(a, x[a]) / side_[static_cast<std::size_t>(a)]);
+    const int hi = dims_[static_cast<std::size_t>(a)] - 1;
+    // (a NaN centre goes to brick 0: the stability guard reports it)
+    b[static_cast<std::size_t>(a)] = !(c > 0.0) ? 0 : c >= hi ? hi : static_cast<int>(c);
+  }
+  return b;
+}
+
+double BrickGrid::axis_distance(int a, double u, int c) const noexcept {
+  const std::size_t k = static_cast<std::size_t>(a);
+  const int n = dims_[k];
+  // The bottom and top layers reach to -inf and +inf in z.
+  double lo = c * side_[k], hi = (c + 1) * side_[k];
+  if (a == 2) {
+    if (c == 0) lo = -std::numeric_limits<double>::infinity();
+    if (c == n - 1) hi = std::numeric_limits<double>::infinity();
+    return u < lo ? lo - u : u > hi ? u - hi : 0.0;
+  }
+  if (n == 1) return 0.0;
+  const double l = a == 0 ? box_.lx : box_.ly;
+  const double w = wrapped(a, u);
+  if (w >= lo && w < hi) return 0.0;
+  // Up to lo (through the seam when w > lo) and down to hi (likewise when w < hi).
+  const double up = w < lo ? lo - w : lo + l - w;
+  const double down = w >= hi ? w - hi : w + l - hi;
+  return std::min(up, down);
+}
+
+double BrickGrid::distance(const Vec3d& x, int rank) const noexcept {
+  const std::array<int, 3> b = brick_of_rank(rank);
+  double d2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = axis_distance(a, x[a], b[static_cast<std::size_t>(a)]);
+    d2 += d * d;
+  }
+  return std::sqrt(d2);
+}
+
+void BrickGrid::ghost_ranks_brute(const Vec3d& x, double w, std::vector<int>& out) const {
+  out.clear();
+  const int own = owner(x);
+  for (int r = 0; r < ranks(); ++r)
+    if (r != own && distance(x, r) <= w) out.push_back(r);
+}
+
+void BrickGrid::ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) const {
+  out.clear();
+  const std::array<int, 3> own = brick_of(x);
+  // Per axis, the brick indices within w: a run around the own brick (wrapping on x and y),
+  // each with its axis distance; then the Euclidean test on the product.
+  std::array<std::vector<std::pair<int, double>>, 3> near;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    const int n = dims_[k];
+    auto& v = near[k];
+    v.emplace_back(own[k], axis_distance(a, x[a], own[k]));
+    // Bricks reachable: at most ceil(w / side) + 1 steps each way, and no brick twice.
+    const double steps = std::ceil(w / side_[k]) + 1.0;
+    const int reach = steps >= n ? n : static_cast<int>(steps);
+    for (int s = 1; s <= reach; ++s) {
+      for (int dir : {-1, 1}) {
+        int c = own[k] + dir * s;
+        if (a == 2) {
+          if (c < 0 || c >= n) continue;
+        } else {
+          c = ((c % n) + n) % n;
+        }
+        const bool seen = std::any_of(v.begin(), v.end(), [&](const auto& e) { return e.first == c; });
+        if (seen) continue;
+        const double d = axis_distance(a, x[a], c);
+        if (d <= w) v.emplace_back(c, d);
+      }
+    }
+  }
+  for (const auto& [cz, dz] : near[2])
+    for (const auto& [cy, dy] : near[1])
+      for (const auto& [cx, dx] : near[0]) {
+        const std::array<int, 3> b{cx, cy, cz};
+        if (b == own) continue;
+        if (std::sqrt(dx * dx + dy * dy + dz * dz) <= w) out.push_back(rank_of(b));
+      }
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace mgcd::dist

@@ -1,0 +1,114 @@
+// The only file of the project that includes mpi.h.
+#include "mgcd/dist/comm.hpp"
+
+#include <mpi.h>
+
+#include <climits>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace mgcd::dist {
+
+namespace {
+
+int count_of(std::size_t bytes, const char* what) {
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw std::length_error(std::string("mgcd::dist: ") + what + " of " + std::to_string(bytes) +
+                            " bytes is more than one MPI message can count (2^31 - 1)");
+  return static_cast<int>(bytes);
+}
+
+// Displacements from counts; the total must be countable too.
+std::vector<int> displacements(const std::vector<int>& counts, const char* what) {
+  std::vector<int> d(counts.size(), 0);
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    d[r] = count_of(at, what);
+    at += static_cast<std::size_t>(counts[r]);
+  }
+  (void)count_of(at, what);
+  return d;
+}
+
+}  // namespace
+
+Runtime::Runtime(int& argc, char**& argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+Runtime::~Runtime() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+Comm Comm::world() {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return Comm(rank, size);
+}
+
+double Comm::max(double v) const {
+  double out = v;
+  MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+double Comm::min(double v) const {
+  double out = v;
+  MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  return out;
+}
+
+std::uint64_t Comm::sum(std::uint64_t v) const {
+  std::uint64_t out = v;
+  MPI_Allreduce(&v, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+  return out;
+}
+
+void Comm::sum(std::span<std::uint64_t> values) const {
+  if (values.empty()) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), count_of(values.size(), "a sum"), MPI_UINT64_T,
+                MPI_SUM, MPI_COMM_WORLD);
+}
+
+void Comm::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
+
+Bytes Comm::allgather(std::span<const std::byte> mine, std::vector<std::size_t>* counts) const {
+  int n = count_of(mine.size(), "a gather");
+  std::vector<int> c(static_cast<std::size_t>(size_), 0);
+  MPI_Allgather(&n, 1, MPI_INT, c.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  const std::vector<int> d = displacements(c, "a gather");
+  Bytes out(static_cast<std::size_t>(d.back()) + static_cast<std::size_t>(c.back()));
+  MPI_Allgatherv(mine.data(), n, MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE,
+                 MPI_COMM_WORLD);
+  if (counts != nullptr) counts->assign(c.begin(), c.end());
+  return out;
+}
+
+Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* counts) const {
+  if (to.size() != static_cast<std::size_t>(size_))
+    throw std::invalid_argument("mgcd::dist: exchange needs one buffer per rank");
+  std::vector<int> sc(to.size()), rc(to.size(), 0);
+  for (std::size_t r = 0; r < to.size(); ++r) sc[r] = count_of(to[r].size(), "a message");
+  MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
+  Bytes send(static_cast<std::size_t>(sd.back()) + static_cast<std::size_t>(sc.back()));
+  for (std::size_t r = 0; r < to.size(); ++r)
+    if (!to[r].empty()) std::memcpy(send.data() + sd[r], to[r].data(), to[r].size());
+  Bytes out(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
+  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(),
+                MPI_BYTE, MPI_COMM_WORLD);
+  if (counts != nullptr) counts->assign(rc.begin(), rc.end());
+  return out;
+}
+
+void Comm::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();  // (MPI_Abort does not return)
+}
+
+}  // namespace mgcd::dist

@@ -1,0 +1,48 @@
+#include "mgcd/dist/global_decisions.hpp"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <vector>
+
+namespace mgcd::dist {
+
+TopTwo global_top_two(const Comm& comm, TopTwo mine) {
+  const std::array<double, 2> v{mine.first, mine.second};
+  const std::vector<double> all = comm.allgather_values(std::span<const double>(v));
+  TopTwo out;
+  for (double d : all) out.add(d);
+  return out;
+}
+
+std::uint64_t quantile_rank(double quantile, std::uint64_t n) noexcept {
+  return n == 0 ? 0 : static_cast<std::uint64_t>(quantile * static_cast<double>(n - 1));
+}
+
+double global_kth_smallest(const Comm& comm, std::span<const double> mine, std::uint64_t k) {
+  double v_max = 0.0;
+  for (double v : mine) v_max = std::max(v_max, v);
+  v_max = comm.max(v_max);
+  if (!(v_max > 0.0)) return 0.0;
+  constexpr std::size_t kBuckets = 1024;
+  const double scale = static_cast<double>(kBuckets) / v_max;
+  const auto bucket = [&](double v) {
+    return std::min(kBuckets - 1, static_cast<std::size_t>(v * scale));
+  };
+  std::vector<std::uint64_t> counts(kBuckets, 0);
+  for (double v : mine) ++counts[bucket(v)];
+  comm.sum(counts);
+  std::uint64_t below = 0;
+  std::size_t hit = 0;
+  while (hit < kBuckets && below + counts[hit] <= k) below += counts[hit++];
+  if (hit == kBuckets) throw std::out_of_range("global_kth_smallest: k beyond the values");
+  std::vector<double> in_bucket;
+  for (double v : mine)
+    if (bucket(v) == hit) in_bucket.push_back(v);
+  std::vector<double> all = comm.allgather_values(std::span<const double>(in_bucket));
+  const auto r = static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(all.begin(), all.begin() + r, all.end());
+  return all[static_cast<std::size_t>(r)];
+}
+
+}  // namespace mgcd::dist

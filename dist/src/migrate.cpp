@@ -1,0 +1,118 @@
+#include "mgcd/dist/migrate.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+namespace mgcd::dist {
+
+namespace {
+
+std::uint64_t sent_to_others(const Comm& comm, const std::vector<Bytes>& to) {
+  std::uint64_t s = 0;
+  for (std::size_t r = 0; r < to.size(); ++r)
+    if (static_cast<int>(r) != comm.rank()) s += to[r].size();
+  return s;
+}
+
+}  // namespace
+
+Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
+               std::uint64_t* bytes_sent) {
+  if (grid.ranks() != comm.size())
+    throw std::invalid_argument("mgcd::dist: the grid has " + std::to_string(grid.ranks()) +
+                                " bricks for " + std::to_string(comm.size()) + " ranks");
+  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    pack(mine, k, to[static_cast<std::size_t>(grid.owner(mine.particles.position[k]))]);
+  if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
+  const Bytes got = comm.exchange(to);
+  Bundle out;
+  unpack(got, out);
+  (void)sort_by_slot(out);
+  return out;
+}
+
+std::uint64_t HaloPlan::ghosts_sent() const noexcept {
+  std::uint64_t s = 0;
+  for (const auto& v : send) s += v.size();
+  return s;
+}
+
+Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned, double w,
+                     HaloPlan& plan, std::uint64_t* bytes_sent) {
+  plan.send.assign(static_cast<std::size_t>(comm.size()), {});
+  std::vector<int> ranks;
+  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
+  for (std::size_t k = 0; k < owned.size(); ++k) {
+    grid.ghost_ranks(owned.particles.position[k], w, ranks);
+    for (int r : ranks) {
+      plan.send[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(k));
+      pack(owned, k, to[static_cast<std::size_t>(r)]);
+    }
+  }
+  if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
+  const Bytes got = comm.exchange(to);
+  Bundle ghosts;
+  unpack(got, ghosts);
+  plan.received_at = sort_by_slot(ghosts);
+  return ghosts;
+}
+
+std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
+                            const std::vector<std::uint32_t>& owned,
+                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local) {
+  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
+  for (std::size_t r = 0; r < to.size(); ++r) {
+    Bytes& b = to[r];
+    b.resize(plan.send[r].size() * kHaloBytes);
+    std::byte* at = b.data();
+    for (std::uint32_t k : plan.send[r]) {
+      const std::uint32_t s = owned[k];
+      for (const auto* v : {&local.position, &local.velocity, &local.omega}) {
+        std::memcpy(at, (*v)[s].data(), 3 * sizeof(double));
+        at += 3 * sizeof(double);
+      }
+      std::memcpy(at, &local.radius[s], sizeof(double));
+      at += sizeof(double);
+    }
+  }
+  const std::uint64_t sent = sent_to_others(comm, to);
+  const Bytes got = comm.exchange(to);
+  if (got.size() != plan.received_at.size() * kHaloBytes)
+    throw std::runtime_error("mgcd::dist: a ghost update of the wrong size (the plans disagree)");
+  for (std::size_t g = 0; g < ghost.size(); ++g) {
+    const std::byte* at = got.data() + std::size_t{plan.received_at[g]} * kHaloBytes;
+    const std::uint32_t s = ghost[g];
+    for (auto* v : {&local.position, &local.velocity, &local.omega}) {
+      std::memcpy((*v)[s].data(), at, 3 * sizeof(double));
+      at += 3 * sizeof(double);
+    }
+    std::memcpy(&local.radius[s], at, sizeof(double));
+  }
+  return sent;
+}
+
+LocalView merge_local(const Bundle& owned, const Bundle& ghosts) {
+  LocalView v;
+  std::size_t a = 0, b = 0;
+  while (a < owned.size() || b < ghosts.size()) {
+    const bool take_owned =
+        b == ghosts.size() || (a < owned.size() && owned.global_slot[a] < ghosts.global_slot[b]);
+    const auto at = static_cast<std::uint32_t>(v.local.size());
+    if (take_owned) {
+      append(v.local, owned, a++);
+      v.owned_at.push_back(at);
+    } else {
+      if (a < owned.size() && owned.global_slot[a] == ghosts.global_slot[b])
+        throw std::runtime_error("mgcd::dist: a particle is both owned and a ghost here");
+      append(v.local, ghosts, b++);
+      v.ghost_at.push_back(at);
+    }
+    v.is_owned.push_back(take_owned ? 1 : 0);
+  }
+  return v;
+}
+
+}  // namespace mgcd::dist

@@ -1,0 +1,229 @@
+#include "rank_partition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "mgcd/dist/global_decisions.hpp"
+#include "mgcd/dist/global_order.hpp"
+
+namespace mgcd::dist {
+
+namespace {
+
+// Slack on the shell width: the grid's distance to a brick and the list's reach are computed
+// differently, so a pair exactly at its reach must not fall outside the shell by a rounding.
+constexpr double kShellSlack = 1.0 + 1e-9;
+
+double shell_width(const Comm& comm, double largest_listed_radius, double skin) {
+  return (2.0 * comm.max(largest_listed_radius) + skin) * kShellSlack;
+}
+
+// A pair of the whole list, as gathered.
+struct PairRecord {
+  std::uint64_t i = 0, j = 0;
+  std::array<std::int8_t, 3> shift{};
+  std::array<double, 3> h{};
+};
+
+}  // namespace
+
+StateHead broadcast_head(const Comm& comm, const dem::SimulationState& whole) {
+  StateHead mine;
+  if (comm.rank() == 0)
+    mine = {whole.step, whole.neighbors.builds, whole.neighbors.detector_pairs,
+            whole.particles.size(), whole.box};
+  const std::vector<StateHead> all = comm.allgather_values(std::span<const StateHead>(&mine, 1));
+  return all.front();
+}
+
+std::string agree(const Comm& comm, const std::string& mine) {
+  std::vector<std::size_t> counts;
+  const Bytes all = comm.allgather(std::as_bytes(std::span(mine.data(), mine.size())), &counts);
+  std::size_t at = 0;
+  for (std::size_t c : counts) {
+    if (c > 0) return std::string(reinterpret_cast<const char*>(all.data() + at), c);
+    at += c;
+  }
+  return {};
+}
+
+void RankPartition::adopt(const LocalView& v) {
+  owned_ = v.is_owned;
+  slot_ = v.local.global_slot;
+  owned_at_ = v.owned_at;
+  ghost_at_ = v.ghost_at;
+}
+
+void RankPartition::refresh_ghosts(dem::ParticleStore& p) {
+  stats.ghost_bytes += update_ghosts(comm_, plan_, owned_at_, ghost_at_, p);
+  ++stats.steps;
+  stats.ghost_steps += ghost_at_.size();
+  stats.owned_steps += owned_at_.size();
+}
+
+std::array<double, 2> RankPartition::top_two(std::array<double, 2> mine) {
+  const TopTwo t = global_top_two(comm_, TopTwo{mine[0], mine[1]});
+  return {t.first, t.second};
+}
+
+dem::RankTally RankPartition::reduce(const dem::RankTally& mine) {
+  const std::vector<dem::RankTally> all =
+      comm_.allgather_values(std::span<const dem::RankTally>(&mine, 1));
+  dem::RankTally t;
+  for (const dem::RankTally& r : all) t = dem::RankTally::join(t, r);
+  return t;
+}
+
+std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& list, double skin,
+                                   const dem::SpeedMargins& margins, bool renumber) {
+  // The owned particles, each with the springs of its pairs.
+  Bundle local;
+  local.particles = std::move(s.particles);
+  local.wall_history = std::move(s.wall_history);
+  local.global_slot = slot_;
+  local.ref_position = std::move(s.neighbors.ref_position);
+  local.ref_radius = std::move(s.neighbors.ref_radius);
+  file_histories(local, s.neighbors, owned_);
+  Bundle mine;
+  for (std::uint32_t k : owned_at_) append(mine, local, k);
+  if (renumber) {
+    std::vector<std::uint64_t> renumbered;
+    global_renumber(comm_, s.box, mine.particles.position, mine.global_slot, renumbered);
+    mine.global_slot = std::move(renumbered);
+  }
+  const Bundle owned = migrate(comm_, grid_, mine, &stats.migrate_bytes);
+
+  // The margins' reference speed over all ranks (NeighborList::reference_speed's rules), and
+  // the shell: the largest listed reach.
+  const std::uint64_t n = comm_.sum(std::uint64_t{owned.size()});
+  double v_ref = -1.0;
+  std::vector<double> speed(owned.size());
+  for (std::size_t k = 0; k < owned.size(); ++k) {
+    const double v = owned.particles.velocity[k].norm();
+    speed[k] = std::isfinite(v) ? v : 0.0;
+  }
+  if (margins.quantile > 0.0 && margins.quantile < 1.0 && margins.max_ratio > 1.0 && n >= 2)
+    v_ref = global_kth_smallest(comm_, speed, quantile_rank(margins.quantile, n));
+  double listed = 0.0;
+  for (std::size_t k = 0; k < owned.size(); ++k) {
+    const double r = owned.particles.radius[k];
+    listed = std::max(listed, r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref,
+                                                    skin, margins, s.box));
+  }
+  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_width(comm_, listed, skin),
+                                      plan_, &stats.migrate_bytes);
+  const LocalView v = merge_local(owned, ghosts);
+  adopt(v);
+  s.particles = v.local.particles;
+  s.wall_history = v.local.wall_history;
+  s.neighbors.pairs.clear();
+  s.neighbors.history.clear();
+  list.set_reference_speed(v_ref);
+  std::string e = list.rebuild(s.particles, s.box, skin, s.neighbors, margins);
+  if (e.empty()) apply_histories(v.local, s.neighbors);
+  return agree(comm_, e);
+}
+
+dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole, double skin) {
+  const StateHead head = broadcast_head(comm_, whole);
+  std::string problem;
+  Bundle all;
+  if (comm_.rank() == 0) {
+    const dem::ParticleStore& p = whole.particles;
+    std::vector<std::uint64_t> ids = p.id;
+    std::sort(ids.begin(), ids.end());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+      problem = "a distributed run needs unique particle ids (the pair histories travel by id)";
+    if (whole.neighbors.builds == 0 || whole.neighbors.ref_position.size() != p.size())
+      problem = "a distributed run starts from a state with a built neighbour list";
+    if (problem.empty()) {
+      all.particles = p;
+      all.wall_history = whole.wall_history;
+      all.ref_position = whole.neighbors.ref_position;
+      all.ref_radius = whole.neighbors.ref_radius;
+      for (std::size_t k = 0; k < p.size(); ++k) all.global_slot.push_back(k);
+      all.history_start.assign(p.size() + 1, 0);
+      file_histories(all, whole.neighbors, std::vector<std::uint8_t>(p.size(), 1));
+    }
+  }
+  problem = agree(comm_, problem);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  const Bundle owned = migrate(comm_, grid_, all, &stats.migrate_bytes);
+  double listed = 0.0;
+  for (double r : owned.ref_radius) listed = std::max(listed, r);
+  const Bundle ghosts =
+      gather_ghosts(comm_, grid_, owned, shell_width(comm_, listed, skin), plan_, &stats.migrate_bytes);
+  const LocalView v = merge_local(owned, ghosts);
+  adopt(v);
+
+  dem::SimulationState s;
+  s.step = head.step;
+  s.box = head.box;
+  s.particles = v.local.particles;
+  s.wall_history = v.local.wall_history;
+  // The last build's list over these particles: its boxes again (reference positions, listed
+  // radii, no margins on top), so the same pairs and images as the build found.
+  dem::ParticleStore boxes;
+  boxes.resize(v.local.size());
+  boxes.position = v.local.ref_position;
+  boxes.radius = v.local.ref_radius;
+  dem::NeighborList relist;
+  relist.set_reference_speed(-1.0);
+  if (std::string e = agree(comm_, relist.rebuild(boxes, s.box, skin, s.neighbors)); !e.empty())
+    throw std::invalid_argument(e);
+  s.neighbors.ref_position = v.local.ref_position;
+  s.neighbors.ref_radius = v.local.ref_radius;
+  s.neighbors.builds = head.builds;
+  s.neighbors.detector_pairs = head.detector_pairs;
+  apply_histories(v.local, s.neighbors);
+  return s;
+}
+
+dem::SimulationState RankPartition::gather(const dem::SimulationState& s) const {
+  Bundle mine;
+  Bundle local;
+  local.particles = s.particles;
+  local.wall_history = s.wall_history;
+  local.global_slot = slot_;
+  local.ref_position = s.neighbors.ref_position;
+  local.ref_radius = s.neighbors.ref_radius;
+  local.history_start.assign(local.size() + 1, 0);
+  Bytes packed;
+  for (std::uint32_t k : owned_at_) pack(local, k, packed);
+  std::vector<PairRecord> pairs;
+  for (std::size_t q = 0; q < s.neighbors.pairs.size(); ++q) {
+    const Pair& pr = s.neighbors.pairs[q];
+    if (!owned_[pr.i]) continue;
+    const dem::Vec3d& h = s.neighbors.history[q];
+    pairs.push_back({slot_[pr.i], slot_[pr.j], pr.shift, {h.x(), h.y(), h.z()}});
+  }
+  Bundle all;
+  unpack(comm_.allgather(packed), all);
+  (void)sort_by_slot(all);
+  std::vector<PairRecord> all_pairs =
+      comm_.allgather_values(std::span<const PairRecord>(pairs.data(), pairs.size()));
+  std::sort(all_pairs.begin(), all_pairs.end(), [](const PairRecord& a, const PairRecord& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  dem::SimulationState w;
+  w.step = s.step;
+  w.box = s.box;
+  w.particles = std::move(all.particles);
+  w.wall_history = std::move(all.wall_history);
+  w.neighbors.ref_position = std::move(all.ref_position);
+  w.neighbors.ref_radius = std::move(all.ref_radius);
+  w.neighbors.builds = s.neighbors.builds;
+  w.neighbors.detector_pairs = comm_.sum(s.neighbors.detector_pairs);
+  for (const PairRecord& r : all_pairs) {
+    Pair pr;
+    pr.i = static_cast<std::uint32_t>(r.i);
+    pr.j = static_cast<std::uint32_t>(r.j);
+    pr.shift = r.shift;
+    w.neighbors.pairs.push_back(pr);
+    w.neighbors.history.emplace_back(r.h[0], r.h[1], r.h[2]);
+  }
+  return w;
+}
+
+}  // namespace mgcd::dist

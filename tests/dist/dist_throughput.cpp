@@ -1,0 +1,125 @@
+// Development benchmark (not a test): steps per second of a distributed run and what it
+// communicates. Run under mpirun:
+//   mpirun -np R mgcd_dist_throughput SCENARIO.toml [--threads T] [--warm W] [--steps K]
+//          [--decomposition PxQxR|auto] [--plain]
+// Every rank reads the scenario; rank 0 makes the start (the scenario's initial state, primed
+// by a one-process Simulation), the run is spread over the ranks, W steps are run untimed and K
+// timed (between barriers). Rank 0 prints one line of key=value: ranks, threads, grid, steps,
+// seconds, steps_per_s, ghost_fraction (ghosts held / particles owned, summed over ranks and
+// steps), ghost_bytes_per_step and migrate_bytes_per_step (sent to other ranks, all ranks),
+// builds, and the state_hash of the gathered state (the same for every rank count). --plain
+// runs the one-process dem::Simulation instead (no partition; one rank only).
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "mgcd/core/parallel.hpp"
+#include "mgcd/dem/simulation.hpp"
+#include "mgcd/dist/comm.hpp"
+#include "mgcd/dist/distributed_simulation.hpp"
+#include "mgcd/io/scenario.hpp"
+
+namespace {
+
+using namespace mgcd;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  std::string scenario;
+  int threads = 1;
+  std::uint64_t warm = 20, steps = 200;
+  std::string decomposition = "auto";
+  bool plain = false;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--threads") a.threads = std::stoi(val());
+    else if (k == "--warm") a.warm = std::stoull(val());
+    else if (k == "--steps") a.steps = std::stoull(val());
+    else if (k == "--decomposition") a.decomposition = val();
+    else if (k == "--plain") a.plain = true;
+    else if (a.scenario.empty()) a.scenario = k;
+    else throw std::runtime_error("unknown argument " + k);
+  }
+  if (a.scenario.empty()) throw std::runtime_error("usage: mgcd_dist_throughput SCENARIO.toml ...");
+  return a;
+}
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+int run(int argc, char** argv) {
+  const dist::Comm comm = dist::Comm::world();
+  const Args a = parse(argc, argv);
+  par::ThreadLimit limit(a.threads);
+  const io::Scenario sc = io::load_scenario(a.scenario);
+  dem::SimulationState start;
+  if (comm.rank() == 0) start = dem::Simulation(sc.params, io::make_initial_state(sc)).state();
+  if (a.plain) {
+    if (comm.size() != 1) throw std::runtime_error("--plain runs on one rank");
+    dem::Simulation sim(sc.params, std::move(start));
+    (void)sim.run(a.warm);
+    const std::uint64_t b0 = sim.rebuilds();
+    const Clock::time_point t0 = Clock::now();
+    (void)sim.run(a.steps);
+    const double s = seconds(t0, Clock::now());
+    std::printf("ranks=1 threads=%d grid=plain steps=%llu seconds=%.4f steps_per_s=%.2f builds=%llu "
+                "state_hash=%016llx\n",
+                a.threads, static_cast<unsigned long long>(a.steps), s, a.steps / s,
+                static_cast<unsigned long long>(sim.rebuilds() - b0),
+                static_cast<unsigned long long>(dem::state_hash(sim.state())));
+    return 0;
+  }
+  std::string error;
+  const dist::GridDims dims = dist::parse_decomposition(a.decomposition, error);
+  if (!error.empty()) throw std::runtime_error(error);
+  dist::DistributedSimulation sim(comm, sc.params, start, dims);
+  (void)sim.run(a.warm);
+  const dist::CommStats c0 = sim.comm_stats();
+  const std::uint64_t b0 = sim.local().rebuilds();
+  comm.barrier();
+  const Clock::time_point t0 = Clock::now();
+  (void)sim.run(a.steps);
+  comm.barrier();
+  const double s = seconds(t0, Clock::now());
+  const dist::CommStats& c1 = sim.comm_stats();
+  const std::uint64_t ghost_bytes = comm.sum(c1.ghost_bytes - c0.ghost_bytes);
+  const std::uint64_t migrate_bytes = comm.sum(c1.migrate_bytes - c0.migrate_bytes);
+  const std::uint64_t ghosts = comm.sum(c1.ghost_steps - c0.ghost_steps);
+  const std::uint64_t owned = comm.sum(c1.owned_steps - c0.owned_steps);
+  const std::uint64_t hash = dem::state_hash(sim.gather());
+  if (comm.rank() == 0) {
+    const auto& d = sim.grid().dims();
+    std::printf("ranks=%d threads=%d grid=%dx%dx%d steps=%llu seconds=%.4f steps_per_s=%.2f "
+                "ghost_fraction=%.4f ghost_bytes_per_step=%.0f migrate_bytes_per_step=%.0f "
+                "builds=%llu state_hash=%016llx\n",
+                comm.size(), a.threads, d[0], d[1], d[2], static_cast<unsigned long long>(a.steps),
+                s, a.steps / s, owned > 0 ? static_cast<double>(ghosts) / owned : 0.0,
+                static_cast<double>(ghost_bytes) / a.steps,
+                static_cast<double>(migrate_bytes) / a.steps,
+                static_cast<unsigned long long>(sim.local().rebuilds() - b0),
+                static_cast<unsigned long long>(hash));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mgcd::dist::Runtime mpi(argc, argv);
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mgcd_dist_throughput: error: %s\n", e.what());
+    mgcd::dist::Comm::world().abort(2);
+  }
+}
