@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "forces.hpp"
 #include "integrator.hpp"
+#include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/detail/v3.hpp"
 
 namespace mgcd::dem::detail {
@@ -12,6 +12,7 @@ namespace mgcd::dem::detail {
 namespace {
 
 constexpr double kScale = 0x1p64, kLimit = 0x1p62;
+constexpr std::size_t kPairGrain = 8192, kParticleGrain = 4096;
 
 // As ContactTally::add, naming the particle by global slot.
 void add_contact(RankTally& t, double overlap, double r_min, std::uint64_t slot,
@@ -27,73 +28,102 @@ void add_contact(RankTally& t, double overlap, double r_min, std::uint64_t slot,
   }
 }
 
+// Particle k's wall contact, kinetic energies (close_kick's v . v) and speed guard.
+void add_particle(const ParticleStore& p, std::size_t k, std::uint64_t slot, double limit2,
+                  RankTally& t) {
+  ++t.particles;
+  const double z = p.position[k].z(), r = p.radius[k];
+  if (z < r) {
+    ++t.wall_contacts;
+    add_contact(t, r - z, p.target_radius[k], slot, p.id[k]);
+  }
+  const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
+  const double v2 = dot(v, v), w2 = dot(w, w);
+  const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
+  if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
+    t.kinetic_translational += static_cast<RankTally::Int128>(et * kScale);
+    t.kinetic_rotational += static_cast<RankTally::Int128>(er * kScale);
+  } else {
+    ++t.energy_bad;
+  }
+  if (v2 > t.max_speed2) t.max_speed2 = v2;
+  const double rt = p.target_radius[k];
+  if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && slot < t.bad_slot) {
+    t.bad_slot = slot;
+    t.bad_id = p.id[k];
+    t.bad_speed = p.velocity[k].norm();
+    t.bad_spin_speed = p.omega[k].norm() * rt;
+  }
+}
+
 }  // namespace
 
 RankTally owned_tally(const ParticleStore& p, const PackingBox& box, const NeighborState& nb,
                       const std::vector<std::uint8_t>& owned,
                       const std::vector<std::uint64_t>& global_slot, double limit2) {
-  RankTally t;
+  // Counts, maxima named by the lowest slot, and fixed-point sums: any split joins exactly.
+  const auto join = [](RankTally a, const RankTally& b) { return RankTally::join(a, b); };
   const double* x = raw(p.position);
-  for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
-    const Pair pr = nb.pairs[q];
-    if (!owned[pr.i]) continue;
-    ++t.listed_pairs;
-    V3 d = load(x, pr.i) - load(x, pr.j);
-    d.x -= static_cast<double>(pr.shift[0]) * box.lx;
-    d.y -= static_cast<double>(pr.shift[1]) * box.ly;
-    const double d2 = dot(d, d), sum = p.radius[pr.i] + p.radius[pr.j];
-    if (!(d2 < sum * sum)) continue;
-    ++t.contacts;
-    const double ti = p.target_radius[pr.i], tj = p.target_radius[pr.j];
-    add_contact(t, sum - std::sqrt(d2), tj < ti ? tj : ti, global_slot[pr.i], p.id[pr.i]);
-  }
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (!owned[k]) continue;
-    ++t.particles;
-    const double z = p.position[k].z(), r = p.radius[k];
-    if (z < r) {
-      ++t.wall_contacts;
-      add_contact(t, r - z, p.target_radius[k], global_slot[k], p.id[k]);
-    }
-    const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
-    const double v2 = dot(v, v), w2 = dot(w, w);
-    const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
-    if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
-      t.kinetic_translational += static_cast<RankTally::Int128>(et * kScale);
-      t.kinetic_rotational += static_cast<RankTally::Int128>(er * kScale);
-    } else {
-      ++t.energy_bad;
-    }
-    if (v2 > t.max_speed2) t.max_speed2 = v2;
-    const double rt = p.target_radius[k];
-    if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && global_slot[k] < t.bad_slot) {
-      t.bad_slot = global_slot[k];
-      t.bad_id = p.id[k];
-      t.bad_speed = p.velocity[k].norm();
-      t.bad_spin_speed = p.omega[k].norm() * rt;
-    }
-  }
-  return t;
+  const RankTally pairs = par::reduce(
+      std::size_t{0}, nb.pairs.size(), kPairGrain, RankTally{},
+      [&](std::size_t b, std::size_t e, RankTally t) {
+        for (std::size_t q = b; q < e; ++q) {
+          const Pair pr = nb.pairs[q];
+          if (!owned[pr.i]) continue;
+          ++t.listed_pairs;
+          V3 d = load(x, pr.i) - load(x, pr.j);
+          d.x -= static_cast<double>(pr.shift[0]) * box.lx;
+          d.y -= static_cast<double>(pr.shift[1]) * box.ly;
+          const double d2 = dot(d, d), sum = p.radius[pr.i] + p.radius[pr.j];
+          if (!(d2 < sum * sum)) continue;
+          ++t.contacts;
+          const double ti = p.target_radius[pr.i], tj = p.target_radius[pr.j];
+          add_contact(t, sum - std::sqrt(d2), tj < ti ? tj : ti, global_slot[pr.i], p.id[pr.i]);
+        }
+        return t;
+      },
+      join);
+  const RankTally particles = par::reduce(
+      std::size_t{0}, p.size(), kParticleGrain, RankTally{},
+      [&](std::size_t b, std::size_t e, RankTally t) {
+        for (std::size_t k = b; k < e; ++k) {
+          if (!owned[k]) continue;
+          add_particle(p, k, global_slot[k], limit2, t);
+        }
+        return t;
+      },
+      join);
+  return RankTally::join(pairs, particles);
 }
 
 std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState& nb,
                                     const std::vector<std::uint8_t>& owned) {
   // kick_drift's distances: |u|^2 ranked for the particles that did not grow, |u| + growth for
-  // the others, then the two square roots joined in (integrator.cpp).
-  TopTwo squared, linear;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (!owned[k]) continue;
-    const double growth = p.radius[k] - nb.ref_radius[k];
-    const V3 u = load(p.position[k]) - load(nb.ref_position[k]);
-    const double u2 = dot(u, u);
-    if (growth == 0.0)
-      squared.add(u2);
-    else
-      linear.add(std::sqrt(u2) + growth);
-  }
-  TopTwo d = linear;
-  d.add(std::sqrt(squared.first));
-  d.add(std::sqrt(squared.second));
+  // the others, then the two square roots joined in (integrator.cpp). Exact maxima.
+  struct Moved {
+    TopTwo squared, linear;
+  };
+  const Moved m = par::reduce(
+      std::size_t{0}, p.size(), kParticleGrain, Moved{},
+      [&](std::size_t b, std::size_t e, Moved acc) {
+        for (std::size_t k = b; k < e; ++k) {
+          if (!owned[k]) continue;
+          const double growth = p.radius[k] - nb.ref_radius[k];
+          const V3 u = load(p.position[k]) - load(nb.ref_position[k]);
+          const double u2 = dot(u, u);
+          if (growth == 0.0)
+            acc.squared.add(u2);
+          else
+            acc.linear.add(std::sqrt(u2) + growth);
+        }
+        return acc;
+      },
+      [](Moved a, const Moved& b) {
+        return Moved{TopTwo::join(a.squared, b.squared), TopTwo::join(a.linear, b.linear)};
+      });
+  TopTwo d = m.linear;
+  d.add(std::sqrt(m.squared.first));
+  d.add(std::sqrt(m.squared.second));
   return {d.first, d.second};
 }
 

@@ -79,7 +79,9 @@ TEST(BrickGrid, GhostRanksEqualTheBruteForceTwin) {
         ghosts += fast.size();
       }
     }
-    if (g.ranks() > 1) EXPECT_GT(ghosts, 0u);
+    if (g.ranks() > 1) {
+      EXPECT_GT(ghosts, 0u);
+    }
   }
 }
 

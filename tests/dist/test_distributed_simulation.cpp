@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
@@ -24,22 +25,22 @@ struct Case {
   std::uint64_t rebuilds = 0;
 };
 
-constexpr std::uint64_t kMiddle = 1200, kEnd = 2400;
+constexpr std::uint64_t kMiddle = 2000, kEnd = 3600;
 
-// 150 spheres of 4 cm and 600 of 2 cm with random velocities and friction: grown over 1500
+// 150 spheres of 4 cm and 600 of 2 cm with random velocities and friction: grown over 3000
 // steps (the radii change every step, gravity off), then settling under gravity (wall contacts);
 // the list is rebuilt tens of times and renumbered every tenth build.
 const Case& reference() {
   static const Case c = [] {
     Case r;
     r.params.mu_pp = 0.5;
-    r.params.growing_steps = 1500;
+    r.params.growing_steps = 3000;
     r.params.total_steps = 100000;
     dem::Simulation sim(r.params, testing::moving_binary_bed(150, 0.04, 600, 0.02, 3, 9));
     r.start = sim.state();
-    (void)sim.run(kMiddle);
+    if (!sim.run(kMiddle).ok()) throw std::runtime_error(sim.status().message);
     r.middle = sim.state();
-    (void)sim.run(kEnd - kMiddle);
+    if (!sim.run(kEnd - kMiddle).ok()) throw std::runtime_error(sim.status().message);
     r.end = sim.state();
     r.last = sim.last_step();
     r.rebuilds = sim.rebuilds();
@@ -84,7 +85,9 @@ TEST(DistributedSimulation, IsTheOneProcessRunBitForBit) {
                   1e-12 * ref.last.kinetic_rotational);
       const CommStats& cs = run.comm_stats();
       EXPECT_EQ(cs.steps, kEnd);
-      if (c.size() > 1) EXPECT_GT(c.sum(cs.ghost_bytes), 0u);
+      if (c.size() > 1) {
+        EXPECT_GT(c.sum(cs.ghost_bytes), 0u);
+      }
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <bit>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/dist/global_decisions.hpp"
@@ -41,13 +42,13 @@ const Reference& reference() {
   static const Reference ref = [] {
     Reference r;
     r.params.mu_pp = 0.5;
-    r.params.growing_steps = 1500;
+    r.params.growing_steps = 3000;
     r.params.total_steps = 100000;
     dem::Simulation sim(r.params, testing::moving_binary_bed(150, 0.04, 600, 0.02, 3, 9));
-    (void)sim.run(1700);
+    if (!sim.run(3200).ok()) throw std::runtime_error(sim.status().message);
     for (;;) {
       dem::SimulationState s = sim.state();
-      (void)sim.step();
+      if (!sim.step().ok()) throw std::runtime_error(sim.status().message);
       if (!sim.last_step().rebuilt) {
         r.before = std::move(s);
         r.after = sim.state();
@@ -156,7 +157,9 @@ TEST(Migrate, GhostsAreExactlyTheParticlesWithinTheShell) {
     }
     EXPECT_EQ(missing, 0u);
     EXPECT_EQ(c.sum(std::uint64_t{owned.size()}), s.particles.size());
-    if (c.size() > 1) EXPECT_GT(c.sum(std::uint64_t{ghosts.size()}), 0u);
+    if (c.size() > 1) {
+      EXPECT_GT(c.sum(std::uint64_t{ghosts.size()}), 0u);
+    }
   }
 }
 
