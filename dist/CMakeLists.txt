@@ -1,6 +1,7 @@
 # mgcd::dist — the MPI spatial decomposition: the process group (the only code that includes
 # mpi.h), brick grids, global decisions and renumbering, particle records, migration and ghost
-# exchange. Above dem, below io (docs/architecture.md "`dist/`"); built when MGCD_MPI is on.
+# exchange. Above dem, below io (docs/architecture.md "dist/: the MPI decomposition"); built when
+# MGCD_MPI is on.
 add_library(mgcd_dist
   src/brick_grid.cpp
   src/bundle.cpp
