@@ -14,29 +14,11 @@ namespace {
 constexpr double kScale = 0x1p64, kLimit = 0x1p62;
 constexpr std::size_t kPairGrain = 8192, kParticleGrain = 4096;
 
-// As ContactTally::add, naming the particle by global slot.
-void add_contact(RankTally& t, double overlap, double r_min, std::uint64_t slot,
-                 std::uint64_t id) {
-  if (overlap > t.max_overlap) t.max_overlap = overlap;
-  if (overlap >= t.max_overlap_ratio * r_min * (1.0 - 0x1p-40)) {
-    const double ratio = overlap / r_min;
-    if (ratio > t.max_overlap_ratio || (ratio == t.max_overlap_ratio && slot < t.worst_slot)) {
-      t.max_overlap_ratio = ratio;
-      t.worst_slot = slot;
-      t.worst_id = id;
-    }
-  }
-}
-
 // Particle k's wall contact, kinetic energies (close_kick's v . v) and speed guard.
 void add_particle(const ParticleStore& p, std::size_t k, std::uint64_t slot, double limit2,
                   RankTally& t) {
   ++t.particles;
-  const double z = p.position[k].z(), r = p.radius[k];
-  if (z < r) {
-    ++t.wall_contacts;
-    add_contact(t, r - z, p.target_radius[k], slot, p.id[k]);
-  }
+  if (p.position[k].z() < p.radius[k]) ++t.wall_contacts;
   const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
   const double v2 = dot(v, v), w2 = dot(w, w);
   const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
@@ -58,27 +40,19 @@ void add_particle(const ParticleStore& p, std::size_t k, std::uint64_t slot, dou
 
 }  // namespace
 
-RankTally owned_tally(const ParticleStore& p, const PackingBox& box, const NeighborState& nb,
+RankTally owned_tally(const ParticleStore& p, const NeighborState& nb,
+                      const std::vector<std::uint8_t>& touched,
                       const std::vector<std::uint8_t>& owned,
                       const std::vector<std::uint64_t>& global_slot, double limit2) {
   // Counts, maxima named by the lowest slot, and fixed-point sums: any split joins exactly.
   const auto join = [](RankTally a, const RankTally& b) { return RankTally::join(a, b); };
-  const double* x = raw(p.position);
   const RankTally pairs = par::reduce(
       std::size_t{0}, nb.pairs.size(), kPairGrain, RankTally{},
       [&](std::size_t b, std::size_t e, RankTally t) {
         for (std::size_t q = b; q < e; ++q) {
-          const Pair pr = nb.pairs[q];
-          if (!owned[pr.i]) continue;
-          ++t.listed_pairs;
-          V3 d = load(x, pr.i) - load(x, pr.j);
-          d.x -= static_cast<double>(pr.shift[0]) * box.lx;
-          d.y -= static_cast<double>(pr.shift[1]) * box.ly;
-          const double d2 = dot(d, d), sum = p.radius[pr.i] + p.radius[pr.j];
-          if (!(d2 < sum * sum)) continue;
-          ++t.contacts;
-          const double ti = p.target_radius[pr.i], tj = p.target_radius[pr.j];
-          add_contact(t, sum - std::sqrt(d2), tj < ti ? tj : ti, global_slot[pr.i], p.id[pr.i]);
+          const std::uint64_t mine = owned[nb.pairs[q].i] != 0 ? 1 : 0;
+          t.listed_pairs += mine;
+          t.contacts += mine & (touched[q] != 0 ? 1 : 0);
         }
         return t;
       },

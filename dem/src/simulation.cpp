@@ -283,6 +283,7 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   last_.listed_pairs = state_.neighbors.pairs.size();
   last_.max_overlap = all.max_overlap;
   last_.max_overlap_ratio = all.max_overlap_ratio;
+  worst_ = all.worst;
   // (With a partition the guard runs on every rank's figures: partitioned_figures.)
   if (partition_ == nullptr && all.max_overlap_ratio > params_.max_overlap_ratio) {
     const std::uint32_t k = all.worst;
@@ -350,6 +351,7 @@ RunStatus Simulation::step() {
   last_.max_speed = std::sqrt(kt.max_speed2);
   if (partition_ != nullptr) {
     partitioned_figures();
+    seconds_.gather += seconds_since(t);
   } else if (kt.first_bad < p.size()) {
     const std::size_t b = kt.first_bad;
     status_ = RunStatus{RunEnd::kError,
@@ -380,9 +382,18 @@ RunStatus Simulation::step() {
 
 void Simulation::partitioned_figures() {
   const ParticleStore& p = state_.particles;
-  const RankTally t = partition_->reduce(
-      detail::owned_tally(p, state_.box, state_.neighbors, partition_->owned(),
-                          partition_->global_slot(), params_.max_speed * params_.max_speed));
+  // The forces stage's overlaps are exact maxima over real pairs (ghosts' too: their positions
+  // and radii are their owners'), so the ranks' maxima are the one-process maximum.
+  RankTally mine = detail::owned_tally(p, state_.neighbors, pair_forces_->touched,
+                                       partition_->owned(), partition_->global_slot(),
+                                       params_.max_speed * params_.max_speed);
+  if (last_.max_overlap_ratio > 0.0 || last_.max_overlap > 0.0) {
+    mine.max_overlap = last_.max_overlap;
+    mine.max_overlap_ratio = last_.max_overlap_ratio;
+    mine.worst_slot = partition_->global_slot()[worst_];
+    mine.worst_id = p.id[worst_];
+  }
+  const RankTally t = partition_->reduce(mine);
   particles_all_ = t.particles;
   last_.contacts = t.contacts;
   last_.wall_contacts = t.wall_contacts;

@@ -89,12 +89,37 @@ Bytes Comm::allgather(std::span<const std::byte> mine, std::vector<std::size_t>*
   return out;
 }
 
+Bytes Comm::allgather_same(std::span<const std::byte> mine) const {
+  const int n = count_of(mine.size(), "a gather");
+  Bytes out(mine.size() * static_cast<std::size_t>(size_));
+  (void)count_of(out.size(), "a gather");
+  MPI_Allgather(mine.data(), n, MPI_BYTE, out.data(), n, MPI_BYTE, MPI_COMM_WORLD);
+  return out;
+}
+
+Bytes Comm::exchange_known(const std::vector<Bytes>& to, const std::vector<std::size_t>& from) const {
+  if (to.size() != static_cast<std::size_t>(size_) || from.size() != to.size())
+    throw std::invalid_argument("mgcd::dist: exchange needs one buffer and one count per rank");
+  std::vector<int> sc(to.size()), rc(to.size());
+  for (std::size_t r = 0; r < to.size(); ++r) {
+    sc[r] = count_of(to[r].size(), "a message");
+    rc[r] = count_of(from[r], "a message");
+  }
+  return alltoallv(to, sc, rc);
+}
+
 Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* counts) const {
   if (to.size() != static_cast<std::size_t>(size_))
     throw std::invalid_argument("mgcd::dist: exchange needs one buffer per rank");
   std::vector<int> sc(to.size()), rc(to.size(), 0);
   for (std::size_t r = 0; r < to.size(); ++r) sc[r] = count_of(to[r].size(), "a message");
   MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  if (counts != nullptr) counts->assign(rc.begin(), rc.end());
+  return alltoallv(to, sc, rc);
+}
+
+Bytes Comm::alltoallv(const std::vector<Bytes>& to, const std::vector<int>& sc,
+                      const std::vector<int>& rc) const {
   const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
   Bytes send(static_cast<std::size_t>(sd.back()) + static_cast<std::size_t>(sc.back()));
   for (std::size_t r = 0; r < to.size(); ++r)
@@ -102,7 +127,6 @@ Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* cou
   Bytes out(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
   MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(),
                 MPI_BYTE, MPI_COMM_WORLD);
-  if (counts != nullptr) counts->assign(rc.begin(), rc.end());
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "mgcd/dist/global_decisions.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <array>
 #include <stdexcept>
 #include <vector>
@@ -9,9 +10,13 @@ namespace mgcd::dist {
 
 TopTwo global_top_two(const Comm& comm, TopTwo mine) {
   const std::array<double, 2> v{mine.first, mine.second};
-  const std::vector<double> all = comm.allgather_values(std::span<const double>(v));
+  const Bytes all = comm.allgather_same(std::as_bytes(std::span<const double>(v)));
   TopTwo out;
-  for (double d : all) out.add(d);
+  for (std::size_t k = 0; k < all.size() / sizeof(double); ++k) {
+    double d;
+    std::memcpy(&d, all.data() + k * sizeof(double), sizeof d);
+    out.add(d);
+  }
   return out;
 }
 

@@ -53,9 +53,17 @@ Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owne
     }
   }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
-  const Bytes got = comm.exchange(to);
+  std::vector<std::size_t> counts;
+  const Bytes got = comm.exchange(to, &counts);
   Bundle ghosts;
-  unpack(got, ghosts);
+  plan.from_count.assign(counts.size(), 0);
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    const std::size_t before = ghosts.size();
+    unpack(std::span<const std::byte>(got).subspan(at, counts[r]), ghosts);
+    plan.from_count[r] = ghosts.size() - before;
+    at += counts[r];
+  }
   plan.received_at = sort_by_slot(ghosts);
   return ghosts;
 }
@@ -79,7 +87,9 @@ std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
     }
   }
   const std::uint64_t sent = sent_to_others(comm, to);
-  const Bytes got = comm.exchange(to);
+  std::vector<std::size_t> from(plan.from_count.size());
+  for (std::size_t r = 0; r < from.size(); ++r) from[r] = plan.from_count[r] * kHaloBytes;
+  const Bytes got = comm.exchange_known(to, from);
   if (got.size() != plan.received_at.size() * kHaloBytes)
     throw std::runtime_error("mgcd::dist: a ghost update of the wrong size (the plans disagree)");
   for (std::size_t g = 0; g < ghost.size(); ++g) {

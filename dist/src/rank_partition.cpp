@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "mgcd/dist/global_decisions.hpp"
@@ -68,10 +69,13 @@ std::array<double, 2> RankPartition::top_two(std::array<double, 2> mine) {
 }
 
 dem::RankTally RankPartition::reduce(const dem::RankTally& mine) {
-  const std::vector<dem::RankTally> all =
-      comm_.allgather_values(std::span<const dem::RankTally>(&mine, 1));
+  const Bytes all = comm_.allgather_same(std::as_bytes(std::span<const dem::RankTally>(&mine, 1)));
   dem::RankTally t;
-  for (const dem::RankTally& r : all) t = dem::RankTally::join(t, r);
+  for (std::size_t r = 0; r < all.size() / sizeof(dem::RankTally); ++r) {
+    dem::RankTally one;
+    std::memcpy(&one, all.data() + r * sizeof(dem::RankTally), sizeof one);
+    t = dem::RankTally::join(t, one);
+  }
   return t;
 }
 

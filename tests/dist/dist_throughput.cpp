@@ -86,6 +86,7 @@ int run(int argc, char** argv) {
   (void)sim.run(a.warm);
   const dist::CommStats c0 = sim.comm_stats();
   const std::uint64_t b0 = sim.local().rebuilds();
+  const_cast<dem::Simulation&>(sim.local()).reset_seconds();
   comm.barrier();
   const Clock::time_point t0 = Clock::now();
   (void)sim.run(a.steps);
@@ -108,6 +109,9 @@ int run(int argc, char** argv) {
                 static_cast<double>(migrate_bytes) / a.steps,
                 static_cast<unsigned long long>(sim.local().rebuilds() - b0),
                 static_cast<unsigned long long>(hash));
+    const dem::StageSeconds& st = sim.local().seconds();
+    std::printf("rank0_seconds integrate+ghosts=%.4f detect=%.4f forces=%.4f gather+figures=%.4f\n",
+                st.integrate, st.detect, st.forces, st.gather);
   }
   return 0;
 }

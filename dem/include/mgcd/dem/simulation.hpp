@@ -246,6 +246,7 @@ class Simulation {
   std::vector<std::string> warnings_;
   Partition* partition_ = nullptr;
   std::uint64_t particles_all_ = 0;  ///< With a partition: every rank's owned particles.
+  std::uint32_t worst_ = 0;  ///< Slot of the last forces stage's largest overlap ratio.
 };
 
 /// FNV-1a over the bytes of positions, velocities, angular velocities, radii, forces and torques:

@@ -52,6 +52,8 @@ class Comm {
   /// Every rank's bytes, concatenated in rank order; counts[r]: rank r's share.
   [[nodiscard]] Bytes allgather(std::span<const std::byte> mine,
                                 std::vector<std::size_t>* counts = nullptr) const;
+  /// As allgather when every rank sends the same number of bytes (one collective, not two).
+  [[nodiscard]] Bytes allgather_same(std::span<const std::byte> mine) const;
   /// As allgather, for trivially copyable values.
   template <class T>
   [[nodiscard]] std::vector<T> allgather_values(std::span<const T> mine) const {
@@ -61,6 +63,10 @@ class Comm {
     if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
     return out;
   }
+  /// As exchange when this rank knows how many bytes each rank sends it (from[r]): one
+  /// collective, not two (the ghost updates between builds).
+  [[nodiscard]] Bytes exchange_known(const std::vector<Bytes>& to,
+                                     const std::vector<std::size_t>& from) const;
   /// Sends to[r] to rank r (to.size() == size()); returns what every rank sent to this one,
   /// concatenated in rank order; counts[r]: the bytes from rank r.
   [[nodiscard]] Bytes exchange(const std::vector<Bytes>& to,
@@ -72,6 +78,8 @@ class Comm {
 
  private:
   Comm(int rank, int size) : rank_(rank), size_(size) {}
+  [[nodiscard]] Bytes alltoallv(const std::vector<Bytes>& to, const std::vector<int>& sc,
+                                const std::vector<int>& rc) const;
   int rank_ = 0;
   int size_ = 1;
 };

@@ -28,6 +28,8 @@ struct HaloPlan {
   std::vector<std::vector<std::uint32_t>> send;  ///< Per rank: indices into the owned bundle.
   /// Ghost g (sorted order) is the place_of[g]-th record received (in rank order).
   std::vector<std::uint32_t> received_at;
+  /// Ghosts received from each rank (the updates' sizes are known from it).
+  std::vector<std::size_t> from_count;
   [[nodiscard]] std::uint64_t ghosts_sent() const noexcept;
 };
 
