@@ -46,13 +46,7 @@ Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const 
     const V3 x = load(pos, i) + dt * v;
     store(pos, i, x);
     if (grow) rad[i] = grow_fraction * target[i];
-    const double growth = rad[i] - ref_r[i];
-    const V3 u = x - load(ref_x, i);
-    const double u2 = dot(u, u);
-    if (growth == 0.0)
-      acc.squared.add(u2);
-    else
-      acc.linear.add(std::sqrt(u2) + growth);
+    add_distance(x, load(ref_x, i), rad[i], ref_r[i], acc.squared, acc.linear);
   }
   return acc;
 }

@@ -15,32 +15,28 @@
 #include <limits>
 #include <vector>
 
+#include "mgcd/dem/detail/top_two.hpp"
 #include "mgcd/dem/detail/v3.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
 
 namespace mgcd::dem::detail {
 
-/// The two largest values of a multiset (0 when there are fewer, or all are below 0). Exact
-/// maxima: any split into pieces joined in any order gives the same two numbers.
-struct TopTwo {
-  double first = 0.0;   ///< Largest.
-  double second = 0.0;  ///< Second largest (== first when the largest occurs twice).
-
-  void add(double v) noexcept {
-    if (v > first) {
-      second = first;
-      first = v;
-    } else if (v > second) {
-      second = v;
-    }
-  }
-  static TopTwo join(TopTwo a, const TopTwo& b) noexcept {
-    a.add(b.first);
-    a.add(b.second);
-    return a;
-  }
-};
+/// kick_drift's rebuild-test distance of particle k at x (reference position ref_x, radius r,
+/// reference radius ref_r): |u|^2 into `squared` while the radius is the build's (sqrt is
+/// monotone: only the winners need one), |u| + growth into `linear` otherwise. One definition
+/// for kick_drift and a distributed run's owned particles (owned_tally.cpp).
+[[gnu::always_inline]] inline void add_distance(const V3& x, const V3& ref_x, double r,
+                                                double ref_r, TopTwo& squared,
+                                                TopTwo& linear) noexcept {
+  const double growth = r - ref_r;
+  const V3 u = x - ref_x;
+  const double u2 = dot(u, u);
+  if (growth == 0.0)
+    squared.add(u2);
+  else
+    linear.add(std::sqrt(u2) + growth);
+}
 
 /// First half step. `grow_fraction` < 0 leaves the radii alone; otherwise radius =
 /// fraction * target_radius. Returns the two largest d_k = |x_k - x_k(build)| + (R_k -

@@ -82,13 +82,8 @@ std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState&
       [&](std::size_t b, std::size_t e, Moved acc) {
         for (std::size_t k = b; k < e; ++k) {
           if (!owned[k]) continue;
-          const double growth = p.radius[k] - nb.ref_radius[k];
-          const V3 u = load(p.position[k]) - load(nb.ref_position[k]);
-          const double u2 = dot(u, u);
-          if (growth == 0.0)
-            acc.squared.add(u2);
-          else
-            acc.linear.add(std::sqrt(u2) + growth);
+          add_distance(load(p.position[k]), load(nb.ref_position[k]), p.radius[k],
+                       nb.ref_radius[k], acc.squared, acc.linear);
         }
         return acc;
       },

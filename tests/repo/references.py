@@ -32,6 +32,7 @@ OUTSIDE = [re.compile(r"\bDESIGN\.md\b"), re.compile(r"\.\./shared\b"), re.compi
 EXTERNAL = {
     "--allow-run-as-root": "mpirun (Open MPI), tests/dem/peer_compare.sh",
     "--oversubscribe": "mpirun (Open MPI), tests/dist/CMakeLists.txt",
+    "--bind-to": "mpirun (Open MPI), docs/distributed.md",
 }
 SKIP_DIRS = {".git", "build", "runs", "results", "__pycache__", "node_modules"}
 

@@ -10,24 +10,13 @@
 #include <cstdint>
 #include <span>
 
+#include "mgcd/dem/detail/top_two.hpp"
 #include "mgcd/dist/comm.hpp"
 
 namespace mgcd::dist {
 
-/// The two largest values of a multiset (0 when there are fewer, or all are below 0), as
-/// dem's rebuild test takes them.
-struct TopTwo {
-  double first = 0.0;
-  double second = 0.0;
-  void add(double v) noexcept {
-    if (v > first) {
-      second = first;
-      first = v;
-    } else if (v > second) {
-      second = v;
-    }
-  }
-};
+/// The two largest values of a multiset, as dem's rebuild test takes them.
+using TopTwo = dem::detail::TopTwo;
 
 /// The two largest of every rank's values (each rank passes the top two of its own).
 [[nodiscard]] TopTwo global_top_two(const Comm& comm, TopTwo mine);
