@@ -1,10 +1,12 @@
 // The distributed run against the one-process run of the same input: the same state_hash
 // (particles, pair list, springs, wall springs) over a growing stage and a settling window, at
 // 1 to 4 ranks (the mpirun of this executable), on the auto grid and on z layers, at 1 and 2
-// threads per rank; the same step figures; and resumes across rank counts (a state gathered
-// from N ranks goes on in one process, and one process's state goes on over N ranks).
+// threads per rank; the same step figures; resumes across rank counts (a state gathered from N
+// ranks goes on in one process, and one process's state goes on over N ranks); and a fast
+// sphere across every rank boundary and the seam, with a big sphere spanning several ranks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -107,6 +109,64 @@ TEST(DistributedSimulation, ResumesAcrossRankCounts) {
   DistributedSimulation second(c, ref.params, ref.middle, {0, 0, 0});
   (void)second.run(kEnd - kMiddle);
   EXPECT_EQ(dem::state_hash(second.gather()), dem::state_hash(ref.end));
+}
+
+}  // namespace
+}  // namespace mgcd::dist
+
+namespace mgcd::dist {
+namespace {
+
+// A layer of 625 small spheres on the floor in contact, a big sphere (R = 0.2 in a box of side 1:
+// wider than a 4-rank column) drifting through them, and a fast small sphere flying over the
+// bed at 40 m/s across every column boundary and the periodic seam (1.2 box sides in 3,000
+// steps): the distributed run ends with the one-process state bit for bit, the fast sphere
+// crossed the whole box, and the big sphere is held (owned or ghost) by several ranks.
+TEST(DistributedSimulation, FastAndBigSpheresCrossRanksAndTheSeam) {
+  const Comm c = Comm::world();
+  dem::InitialState s;
+  s.box = {1.0, 1.0, 1.0};
+  auto add = [&](dem::Vec3d x, double r, dem::Vec3d v) {
+    s.position.push_back(x);
+    s.radius.push_back(r);
+    s.velocity.push_back(v);
+  };
+  // A layer on the floor, neighbours overlapping by 0.1 mm and the floor by 0.5 mm (the floor
+  // throws them up, and they collide).
+  for (int a = 0; a < 25; ++a)
+    for (int b = 0; b < 25; ++b)
+      add({0.02 + 0.0399 * a, 0.02 + 0.0399 * b, 0.0195}, 0.02,
+          {0.3 * ((a % 3) - 1), 0.3 * ((b % 3) - 1), 0.0});
+  add({0.5, 0.5, 0.45}, 0.2, {3.0, 1.0, -1.0});
+  add({0.1, 0.9, 0.85}, 0.02, {40.0, 13.0, 0.0});
+  dem::DemParams params;
+  params.growing_steps = 0;
+  params.total_steps = 100000;
+  params.mu_pp = 0.5;
+  dem::Simulation one(params, s);
+  const dem::SimulationState start = one.state();
+  std::uint64_t contacts = 0;  // the most seen at once
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_TRUE(one.run(100).ok()) << one.status().message;
+    contacts = std::max(contacts, one.last_step().contacts);
+  }
+
+  DistributedSimulation run(c, params, start, {0, 0, 0});
+  EXPECT_TRUE(run.run(3000).ok()) << run.local().status().message;
+  const dem::SimulationState whole = run.gather();
+  EXPECT_EQ(dem::state_hash(whole), dem::state_hash(one.state()));
+  // The fast sphere (id 626) kept above 35 m/s in x for 0.03 s: more than a box side, through
+  // every column and the seam.
+  std::size_t fast = 0;
+  while (fast < whole.particles.size() && whole.particles.id[fast] != 626) ++fast;
+  ASSERT_LT(fast, whole.particles.size());
+  EXPECT_GT(whole.particles.velocity[fast].x(), 35.0);
+  EXPECT_GT(one.rebuilds(), 10u);
+  // Ranks that hold the big sphere (id 625).
+  const dem::ParticleStore& lp = run.local().particles();
+  const bool holds = std::find(lp.id.begin(), lp.id.end(), 625u) != lp.id.end();
+  EXPECT_GE(c.sum(std::uint64_t{holds ? 1u : 0u}), std::uint64_t(std::min(c.size(), 3)));
+  EXPECT_GT(contacts, 100u);
 }
 
 }  // namespace
