@@ -78,12 +78,16 @@ struct MultilevelBoxing::Impl {
                        const std::uint32_t* order, std::size_t count, std::uint64_t& total) {
     const double reach = 0.5 * g.cell_size;
     counts.resize(count + 1);
+    // A count above the limit is as good as any: saturate there, so that the product of three
+    // huge spans cannot wrap around to a small number (found by fuzzing: it wrapped to 0).
+    const std::uint64_t saturated = options.boxing_max_entries + 1;
     par::parallel_for(0, count, 4096, [&](std::size_t b, std::size_t e) {
       for (std::size_t t = b; t < e; ++t) {
         std::uint64_t c = 1;
         for (int k = 0; k < 3; ++k) {
           const Span sp = axis_span(g, k, boxes[order[t]], reach);
-          c *= sp.hi >= sp.lo ? static_cast<std::uint64_t>(sp.hi - sp.lo + 1) : 0;
+          const std::uint64_t n = sp.hi >= sp.lo ? static_cast<std::uint64_t>(sp.hi - sp.lo + 1) : 0;
+          c = n != 0 && c > saturated / n ? saturated : std::min(c * n, saturated);
         }
         counts[t] = c;
       }
@@ -94,6 +98,9 @@ struct MultilevelBoxing::Impl {
     entries.resize(total);
     par::parallel_for(0, count, 1024, [&](std::size_t b, std::size_t e) {
       for (std::size_t t = b; t < e; ++t) {
+        // No cell on some axis: nothing to register (and the other axes' loops, over spans that
+        // may be huge, must not run for nothing: fuzzing found that hang).
+        if (counts[t + 1] == counts[t]) continue;
         const std::uint32_t id = order[t];
         Span sp[3];
         for (int k = 0; k < 3; ++k) sp[k] = axis_span(g, k, boxes[id], reach);
