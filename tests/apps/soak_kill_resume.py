@@ -63,15 +63,17 @@ def fail(msg, who="soak"):
 
 def checkpoint_step(path):
     """The step of a complete checkpoint file (header 24 bytes, then hash and step), or None."""
+    # The size of the file that was opened, not of the path: while the run goes on, a newer
+    # checkpoint may be renamed over the path between the read and a stat of the path.
     try:
         with open(path, "rb") as f:
             head = f.read(40)
+            size = os.fstat(f.fileno()).st_size
     except FileNotFoundError:
         return None
     if len(head) < 40 or head[:8] != b"MGCDCKPT":
         fail(f"{path} is not a checkpoint (first bytes {head[:8]!r})")
     (payload,) = struct.unpack("<Q", head[16:24])
-    size = os.path.getsize(path)
     if size != 24 + payload + 8:
         fail(f"{path} is incomplete: {size} bytes, its header announces {24 + payload + 8}")
     return struct.unpack("<Q", head[32:40])[0]
