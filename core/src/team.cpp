@@ -28,7 +28,8 @@ inline void cpu_relax() noexcept {
 // microseconds apart, a step's serial parts and its neighbour build (on the task scheduler)
 // take longer.
 constexpr std::chrono::microseconds kSpin{200};
-// Polls of the gate the caller makes, once its pieces are claimed, before it sleeps (a few microseconds).
+// Polls of the gate the caller makes, once every piece is claimed, before it sleeps (a few
+// microseconds).
 constexpr unsigned kCallerSpins = 4096;
 
 thread_local bool in_piece = false;
