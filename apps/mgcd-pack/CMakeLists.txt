@@ -2,6 +2,7 @@
 find_package(spdlog CONFIG REQUIRED)
 find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 add_executable(mgcd-pack
+  creep.cpp
   history.cpp
   main.cpp
   pack_options.cpp

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <stdexcept>
 #include <string_view>
 
 #include "mgcd/dem/bed_density.hpp"
@@ -19,19 +20,29 @@ constexpr std::string_view kHeader =
 
 }  // namespace
 
-History::History(std::filesystem::path file, bool keep_existing, std::uint64_t resume_step)
+History::History(std::filesystem::path file, const std::filesystem::path& earlier,
+                 std::uint64_t resume_step)
     : file_(std::move(file)) {
-  if (!keep_existing) return;
-  std::ifstream in(file_);
+  if (earlier.empty()) return;
+  std::ifstream in(earlier);
   std::string line;
   if (!in || !std::getline(in, line) || line != kHeader) return;  // none, or not ours: anew
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const std::uint64_t step = std::stoull(line.substr(0, line.find(',')));
-    if (step > resume_step) break;
-    rows_.push_back(line);
-    last_step_ = step;
+  std::vector<std::string> rows;
+  std::vector<HistorySample> samples;
+  try {
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      const HistorySample s = parse_history_sample(line);
+      if (s.step > resume_step) break;
+      rows.push_back(line);
+      samples.push_back(s);
+    }
+  } catch (const std::invalid_argument&) {
+    return;  // not a file this program wrote: start anew rather than carry a broken row
   }
+  rows_ = std::move(rows);
+  samples_ = std::move(samples);
+  if (!samples_.empty()) last_step_ = samples_.back().step;
 }
 
 void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
@@ -45,6 +56,7 @@ void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
       st.kinetic_translational + st.kinetic_rotational, st.kinetic_translational,
       st.kinetic_rotational, st.contacts, st.wall_contacts, st.max_overlap, st.max_overlap_ratio,
       bd.bed.density, bd.bed.top, sim.rebuilds(), bd.highest_top, bd.airborne));
+  samples_.push_back(parse_history_sample(rows_.back()));
   last_step_ = step;
   write();
 }

@@ -4,8 +4,10 @@
 // while a bed settles -- kinetic energy, contacts, overlap and the Eq. 17 packing density -- so
 // that "has it settled, and would stopping earlier change phi?" is answered from the run
 // folder. The file is rewritten atomically after each row (a few hundred rows of ~200 bytes): a
-// killed run leaves a complete file. A run resumed in its own folder keeps the rows up to its
-// checkpoint's step and drops any written after it.
+// killed run leaves a complete file. A resumed run keeps the earlier run's rows up to its
+// checkpoint's step (from its own folder's file, or from the file beside the checkpoint when it
+// continues in another folder) and drops any written after it, so that its history.csv -- and
+// the creep rule that reads it (creep.hpp) -- is that of an uninterrupted run.
 //
 // Columns: step, time (s), stage (growing while the radii are below their targets, then
 // settling), kinetic_energy, kinetic_translational, kinetic_rotational (J), contacts,
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "creep.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/scenario.hpp"
 
@@ -26,18 +29,24 @@ namespace mgcd::apps {
 
 class History {
  public:
-  /// With `keep_existing` (a run continued in its own folder) the rows of an existing file up to
-  /// `resume_step` are kept; otherwise the file starts anew at the first record().
-  History(std::filesystem::path file, bool keep_existing, std::uint64_t resume_step);
+  /// With `earlier` (a resumed run: its own folder's file, or the one beside the checkpoint) the
+  /// rows of that file up to `resume_step` are kept, if it is there and is a history.csv;
+  /// otherwise the file starts anew at the first record().
+  History(std::filesystem::path file, const std::filesystem::path& earlier,
+          std::uint64_t resume_step);
 
   /// Appends the row for the simulation's current step (once per step) and rewrites the file.
   void record(const dem::Simulation& sim, const io::Scenario& sc);
+
+  /// The rows so far as the creep rule reads them.
+  [[nodiscard]] const std::vector<HistorySample>& samples() const noexcept { return samples_; }
 
  private:
   void write() const;
 
   std::filesystem::path file_;
   std::vector<std::string> rows_;
+  std::vector<HistorySample> samples_;
   std::uint64_t last_step_ = ~std::uint64_t{0};
 };
 

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "app_main.hpp"
+#include "creep.hpp"
 #include "history.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
@@ -128,6 +129,13 @@ dem::Simulation make_simulation(const PackOptions& o, const io::Scenario& sc,
   }
 }
 
+// The history.csv whose rows a resumed run keeps: its own folder's, or the checkpoint's folder's.
+fs::path earlier_history(const PackOptions& o, const RunFolder& folder, bool resumed) {
+  if (!resumed) return {};
+  if (folder.continue_here) return folder.out / kHistoryName;
+  return fs::path(o.resume).parent_path() / kHistoryName;
+}
+
 // --- the run: its outputs, their schedule, the finish -----------------------------------------
 
 class PackRun {
@@ -144,7 +152,7 @@ class PackRun {
         start_step_(sim.step_count()),
         log_(open_folder(folder)),
         series_(out_, sim.box(), io::SeriesOptions{sc.output.contacts, folder.continue_here}),
-        history_(out_ / kHistoryName, folder.continue_here, start_step_),
+        history_(out_ / kHistoryName, earlier_history(o, folder, resumed), start_step_),
         progress_(sc.output.progress_interval, start_step_) {
     const int threads = par::max_threads();
     log_->info(
@@ -237,13 +245,25 @@ class PackRun {
   // frame and checkpoint are the finish's).
   void outputs_due() {
     const std::uint64_t k = sim_.step_count();
-    const bool finished = sim_.status().finished();
+    bool finished = sim_.status().finished();
     const io::OutputSpec& out = sc_.output;
     if (levels_pending_ && sim_.last_step().rebuilt && full_size()) write_levels();
-    if (out.history_interval > 0 && (finished || k % out.history_interval == 0))
+    if (out.history_interval > 0 && (finished || k % out.history_interval == 0)) {
       history_.record(sim_, sc_);
+      if (!finished) finished = stopped_creeping();
+    }
     if (!finished && out.frame_interval > 0 && k % out.frame_interval == 0) frame();
     if (!finished && out.checkpoint_interval > 0 && k % out.checkpoint_interval == 0) save();
+  }
+
+  // The creep rule on the history row just written: ends the run as settled when it holds.
+  bool stopped_creeping() {
+    const CreepContext ctx{sc_.params.growing_steps, sc_.params.settle_min_steps,
+                           sc_.output.history_interval, sim_.particles().size()};
+    std::optional<std::string> why = creep_settled(history_.samples(), sc_.creep, ctx);
+    if (!why) return false;
+    sim_.end_settled(std::move(*why));
+    return true;
   }
 
   // By how the run ended: a blow-up keeps the last good checkpoint and lists the frames so

@@ -263,7 +263,31 @@ def point_state(run_dir: Path) -> str:
     return "pending"
 
 
-def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path]]:
+# The scenario keys that only decide when a run ends or what it writes (mgcd-pack leaves them
+# out of the scenario hash, so a checkpoint resumes under other values): a point whose file
+# differs from its run's only in these is continued -- extended, or judged by the new criterion
+# -- rather than refused.
+RUN_END_KEYS = {"total_steps", "settled_ke_per_particle", "settle_min_steps", "max_speed",
+                "max_overlap_ratio", "creep_phi_change", "creep_window", "creep_ke_per_particle"}
+
+
+def step_part(doc: dict) -> dict:
+    """The scenario without its run-end, measure, output and threads keys."""
+    d = {k: v for k, v in doc.items() if k not in ("output", "measure", "threads")}
+    if isinstance(d.get("run"), dict):
+        d["run"] = {k: v for k, v in d["run"].items() if k not in RUN_END_KEYS}
+    return d
+
+
+def same_steps(old_text: str, new_text: str) -> bool:
+    try:
+        return step_part(tomllib.loads(old_text)) == step_part(tomllib.loads(new_text))
+    except tomllib.TOMLDecodeError:
+        return False
+
+
+def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path, bool]]:
+    """Writes each point's scenario file; the jobs with a flag: its run-end keys changed."""
     folder = sweep["folder"]
     folder.mkdir(parents=True, exist_ok=True)
     header = (f"# point of sweep '{sweep['file']}' (base '{sweep['base']}'), written by "
@@ -275,17 +299,18 @@ def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path]]:
         run_dir = folder / p["name"]
         if p["name"] in redo and run_dir.exists():
             shutil.rmtree(run_dir)
-        if scen.exists() and scen.read_text() != text:
-            if run_dir.exists() and any(run_dir.iterdir()):
-                raise SweepError(
-                    f"point '{p['name']}': its scenario changed since it ran ('{scen}' differs "
-                    f"from the sweep file's); nothing was overwritten: use another folder, or "
-                    f"--redo {p['name']}")
-        if not scen.exists() or scen.read_text() != text:
+        changed = scen.exists() and scen.read_text() != text
+        ran = run_dir.exists() and any(run_dir.iterdir())
+        if changed and ran and not same_steps(scen.read_text(), text):
+            raise SweepError(
+                f"point '{p['name']}': its scenario changed since it ran ('{scen}' differs "
+                f"from the sweep file's in keys that change the steps); nothing was "
+                f"overwritten: use another folder, or --redo {p['name']}")
+        if not scen.exists() or changed:
             tmp = scen.with_suffix(".toml.tmp")
             tmp.write_text(text)
             os.replace(tmp, scen)
-        jobs.append((p, scen, run_dir))
+        jobs.append((p, scen, run_dir, changed and ran))
     return jobs
 
 
@@ -297,7 +322,7 @@ def point_cost(scen: dict) -> float:
 def command(pack: str, scen: Path, run_dir: Path, threads: int) -> list[str]:
     state = point_state(run_dir)
     cmd = [pack, str(scen), "--out", str(run_dir), "--threads", str(threads), "--quiet"]
-    if state == "resumable":
+    if state == "resumable" or (state == "done" and (run_dir / "checkpoint.bin").is_file()):
         cmd += ["--resume", str(run_dir / "checkpoint.bin")]
     elif state == "restart":
         cmd += ["--force"]
@@ -313,7 +338,7 @@ def last_line(path: Path) -> str:
 
 
 def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
-              retry_failed: bool) -> int:
+              retry_failed: bool, only: set[str] | None = None) -> int:
     sweep["folder"].mkdir(parents=True, exist_ok=True)
     lock = open(sweep["folder"] / ".mgcd-sweep.lock", "w")
     try:
@@ -323,17 +348,23 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
                          f"wait for it, or stop it (Ctrl-C) first")
     jobs = prepare(sweep, redo)
     todo = []
-    for p, scen, run_dir in jobs:
+    for p, scen, run_dir, run_end_changed in jobs:
+        if only is not None and p["name"] not in only:
+            continue
         st = point_state(run_dir)
-        if st == "done" or (st == "failed" and not retry_failed):
+        if st == "done" and run_end_changed:
+            print(f"[sweep] {p['name']}: done, but its run-end keys changed: continuing it",
+                  flush=True)
+        elif st == "done" or (st == "failed" and not retry_failed):
             print(f"[sweep] {p['name']}: {st}, skipped", flush=True)
             continue
         if st == "failed":
             shutil.rmtree(run_dir)
         todo.append((p, scen, run_dir))
-    # Longest first (spheres x steps), so that -j N points end together rather than one long
-    # point running alone at the end.
-    todo.sort(key=lambda job: -point_cost(point_scenario(sweep, job[0])))
+    # With -j N > 1, longest first (spheres x steps), so that the points end together rather
+    # than one long point running alone at the end; one at a time, in the sweep file's order.
+    if jobs_n > 1:
+        todo.sort(key=lambda job: -point_cost(point_scenario(sweep, job[0])))
     running: list[tuple[dict, subprocess.Popen, float, Path]] = []
     stopping = False
 
@@ -558,6 +589,8 @@ def main(argv: list[str]) -> int:
     r.add_argument("--redo", action="append", default=[], metavar="NAME",
                    help="discard point NAME's run and run it again")
     r.add_argument("--retry-failed", action="store_true", help="run blown-up points again")
+    r.add_argument("--only", action="append", default=None, metavar="NAME",
+                   help="run only point NAME (repeatable; the others are collected as they are)")
     for name, what in (("status", "list the points and their state"),
                        ("collect", "write results.csv and the plot from what is done")):
         c = sub.add_parser(name, help=what)
@@ -573,7 +606,14 @@ def main(argv: list[str]) -> int:
             pack = a.pack or default_pack()
             if not shutil.which(pack) and not Path(pack).is_file():
                 raise SweepError(f"mgcd-pack not found at '{pack}' (build it, or pass --pack)")
-            code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed)
+            only = None
+            if a.only is not None:
+                only = set(a.only)
+                unknown = sorted(only - {p["name"] for p in sweep["points"]})
+                if unknown:
+                    raise SweepError(f"--only: no point named {', '.join(unknown)} in "
+                                     f"'{sweep['file']}'")
+            code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed, only)
         rows = collect(sweep, write=a.cmd != "status")
         print_table(rows)
         if a.cmd != "status":

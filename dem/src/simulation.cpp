@@ -380,6 +380,10 @@ RunStatus Simulation::step() {
   return status_;
 }
 
+void Simulation::end_settled(std::string message) {
+  if (!status_.finished()) status_ = RunStatus{RunEnd::kSettled, std::move(message)};
+}
+
 void Simulation::partitioned_figures() {
   const ParticleStore& p = state_.particles;
   // The forces stage's overlaps are exact maxima over real pairs (ghosts' too: their positions

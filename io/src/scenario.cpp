@@ -123,9 +123,10 @@ void read_material(const Section& s, dem::DemParams& p) {
   p.mu_wall = s.number_or("mu_wall", 0.5, "1", Range::non_negative());
 }
 
-void read_run(const Section& s, dem::DemParams& p) {
+void read_run(const Section& s, dem::DemParams& p, CreepRule& creep) {
   s.allow({"dt", "growing_steps", "total_steps", "settled_ke_per_particle", "settle_min_steps",
-           "skin", "gravity", "max_speed", "max_overlap_ratio"});
+           "skin", "gravity", "max_speed", "max_overlap_ratio", "creep_phi_change",
+           "creep_window", "creep_ke_per_particle"});
   p.dt = s.number_or("dt", 1.0e-5, "s", Range::positive());
   p.growing_steps = s.integer_or("growing_steps", 20000, "steps", 0, kU64Max);
   p.total_steps = s.integer_or("total_steps", 300000, "steps", 0, kU64Max);
@@ -141,6 +142,12 @@ void read_run(const Section& s, dem::DemParams& p) {
   p.gravity = s.number_or("gravity", 9.8, "m/s^2", Range::non_negative());
   p.max_speed = s.number_or("max_speed", 100.0, "m/s", Range::positive());
   p.max_overlap_ratio = s.number_or("max_overlap_ratio", 0.2, "1", Range::between(0.0, 1.0, true));
+  creep.phi_change = s.number_or("creep_phi_change", 0.0, "1", Range::between(0.0, 1.0, false, true));
+  creep.window = s.number_or("creep_window", 0.2, "1", Range::between(0.0, 1.0, true));
+  creep.ke_per_particle = s.number_or("creep_ke_per_particle", 0.0, "J", Range::non_negative());
+  for (const char* key : {"creep_window", "creep_ke_per_particle"})
+    if (s.has(key) && !creep.on())
+      s.fail(key, "applies with creep_phi_change > 0 (the creep rule is off without it)");
 }
 
 void read_measure(const Section& s, MeasureSpec& m) {
@@ -273,9 +280,14 @@ Scenario parse_scenario(std::string_view text, std::string_view source, const fs
   }
 
   read_material(Section(source, top.table("material"), "material"), sc.params);
-  read_run(Section(source, top.table("run"), "run"), sc.params);
+  read_run(Section(source, top.table("run"), "run"), sc.params, sc.creep);
   read_measure(Section(source, top.table("measure"), "measure"), sc.measure);
   read_output(Section(source, top.table("output"), "output"), sc.output, sc.source);
+  if (sc.creep.on() && sc.output.history_interval == 0)
+    Section(source, top.table("run"), "run")
+        .fail("creep_phi_change",
+              "the creep rule is judged on history.csv's rows: it needs output.history_interval "
+              "> 0");
   detail::finish_scenario(sc);  // Reads the initial file, sets the density, the hash.
   if (const std::string e = dem::validate(sc.params); !e.empty())
     throw Error(fmt::format("'{}': {}", source, e));

@@ -273,8 +273,8 @@ void check_resume_hash(std::uint64_t checkpoint_hash, const Scenario& sc,
   throw Error(fmt::format(
       "checkpoint '{}' belongs to another scenario (its hash {}, '{}' has {}): resume with the "
       "scenario that wrote it. Only run.total_steps, run.settled_ke_per_particle, "
-      "run.settle_min_steps, run.max_speed and run.max_overlap_ratio (and the threads, output "
-      "and measure settings) may differ -- or none of them, for a checkpoint written by mgcd "
+      "run.settle_min_steps, run.max_speed, run.max_overlap_ratio and run.creep_* (and the "
+      "threads, output and measure settings) may differ -- or none of them, for a checkpoint written by mgcd "
       "before run extension",
       checkpoint.string(), hash_hex(checkpoint_hash), sc.source.string(),
       hash_hex(sc.physics_hash)));

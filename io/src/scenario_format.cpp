@@ -129,6 +129,11 @@ std::string format_scenario(const Scenario& sc) {
   key(out, "gravity", p.gravity);
   key(out, "max_speed", p.max_speed);
   key(out, "max_overlap_ratio", p.max_overlap_ratio);
+  if (sc.creep.on()) {
+    key(out, "creep_phi_change", sc.creep.phi_change);
+    key(out, "creep_window", sc.creep.window);
+    key(out, "creep_ke_per_particle", sc.creep.ke_per_particle);
+  }
   out += "\n[measure]\n";
   key(out, "below_top", sc.measure.below_top);
   key(out, "profile_dz", sc.measure.profile_dz);

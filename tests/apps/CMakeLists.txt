@@ -33,10 +33,13 @@ if(TARGET mgcd-pack)
   add_executable(mgcd_pack_tests
     test_mgcd_pack.cpp
     test_mgcd_pack_errors.cpp
+    test_mgcd_pack_creep.cpp
     test_mgcd_pack_extend.cpp
     test_mgcd_pack_signals.cpp
+    ${PROJECT_SOURCE_DIR}/apps/mgcd-pack/creep.cpp  # the creep rule, tested on its own too
   )
-  target_include_directories(mgcd_pack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
+  target_include_directories(mgcd_pack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io
+    ${PROJECT_SOURCE_DIR}/apps/mgcd-pack)
   target_link_libraries(mgcd_pack_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json
     GTest::gtest_main)
   target_compile_definitions(mgcd_pack_tests PRIVATE

@@ -151,6 +151,29 @@ class SweepTest(unittest.TestCase):
         self.sweep("run", str(s), "--pack", PACK, "--redo", "a", check_rc=0)
         self.assertIn("seed = 2", (self.dir / "out" / "a.toml").read_text())
 
+    def test_a_point_whose_run_end_keys_changed_is_extended(self):
+        s = self.write_sweep('[[points]]\nname = "a"\nset = { seed = 5 }\n'
+                             '[[points]]\nname = "b"\nset = { seed = 6 }\n')
+        self.sweep("run", str(s), "--pack", PACK, "--only", "a", check_rc=0)
+        self.assertFalse((self.dir / "out" / "b").exists(), "--only a ran b")
+        s = self.write_sweep('[[points]]\nname = "a"\n'
+                             'set = { seed = 5, "run.total_steps" = 7000 }\n'
+                             '[[points]]\nname = "b"\nset = { seed = 6 }\n')
+        r = self.sweep("run", str(s), "--pack", PACK, "--only", "a", check_rc=0)
+        self.assertIn("a: done, but its run-end keys changed: continuing it", r.stdout)
+        self.assertIn("a: resuming", r.stdout)
+        extended = json.loads((self.dir / "out" / "a" / "summary.json").read_text())
+        self.assertEqual(extended["steps"], 7000)
+        self.assertEqual(extended["resumed_from_step"], 6000)
+        ref = subprocess.run([PACK, str(self.dir / "out" / "a.toml"), "--out",
+                              str(self.dir / "ref"), "--quiet", "--threads", "1"],
+                             capture_output=True, text=True)
+        self.assertEqual(ref.returncode, 0, ref.stderr)
+        reference = json.loads((self.dir / "ref" / "summary.json").read_text())
+        self.assertEqual(extended["state_hash"], reference["state_hash"])
+        r = self.sweep("run", str(s), "--pack", PACK, "--only", "nope", check_rc=2)
+        self.assertIn("--only: no point named nope", r.stderr)
+
     def test_a_point_mgcd_pack_refuses_is_reported_with_its_message(self):
         s = self.write_sweep('[[points]]\nname = "ok"\n'
                              '[[points]]\nname = "typo"\nset = { "run.totl_steps" = 5 }\n')

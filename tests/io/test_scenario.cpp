@@ -241,6 +241,41 @@ TEST(ScenarioErrors, BadCombinations) {
              "output.folder: must not be empty");
 }
 
+TEST(Scenario, TheCreepRule) {
+  const Scenario off = parse(kMinimal);
+  EXPECT_FALSE(off.creep.on());
+  EXPECT_EQ(off.creep.window, 0.2);
+  const Scenario on = parse(std::string(kMinimal) +
+                            "[run]\ncreep_phi_change = 0.001\ncreep_window = 0.25\n"
+                            "creep_ke_per_particle = 1e-6\n");
+  EXPECT_TRUE(on.creep.on());
+  EXPECT_EQ(on.creep.phi_change, 0.001);
+  EXPECT_EQ(on.creep.window, 0.25);
+  EXPECT_EQ(on.creep.ke_per_particle, 1e-6);
+  // It only decides when a run ends: a run can be extended under another rule.
+  EXPECT_EQ(on.physics_hash, off.physics_hash);
+  // Written out and read back, the rule is the same.
+  const Scenario again = parse(mgcd::io::format_scenario(on));
+  EXPECT_EQ(again.creep.phi_change, 0.001);
+  EXPECT_EQ(again.creep.window, 0.25);
+  EXPECT_EQ(again.creep.ke_per_particle, 1e-6);
+  EXPECT_FALSE(parse(mgcd::io::format_scenario(off)).creep.on());
+}
+
+TEST(ScenarioErrors, TheCreepRulesKeys) {
+  const std::string m(kMinimal);
+  EXPECT_HAS(error_of(m + "[run]\ncreep_phi_change = -0.1\n"),
+             "run.creep_phi_change = -0.1: must be in [0, 1)");
+  EXPECT_HAS(error_of(m + "[run]\ncreep_phi_change = 0.001\ncreep_window = 0\n"),
+             "run.creep_window = 0: must be in (0, 1]");
+  EXPECT_HAS(error_of(m + "[run]\ncreep_window = 0.3\n"),
+             "run.creep_window: applies with creep_phi_change > 0");
+  EXPECT_HAS(error_of(m + "[run]\ncreep_ke_per_particle = 1e-6\n"),
+             "run.creep_ke_per_particle: applies with creep_phi_change > 0");
+  EXPECT_HAS(error_of(m + "[run]\ncreep_phi_change = 0.001\n[output]\nhistory_interval = 0\n"),
+             "run.creep_phi_change: the creep rule is judged on history.csv's rows");
+}
+
 TEST(ScenarioErrors, NotToml) {
   const std::string e = error_of("[[species]]\nradius = 0.05\ncount = = 3\n");
   EXPECT_HAS(e, "'bed.toml' line 3");

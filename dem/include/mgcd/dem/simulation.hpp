@@ -167,6 +167,9 @@ class Simulation {
   RunStatus run(std::uint64_t n);
   /// Steps until total_steps, the settled criterion, or an error.
   RunStatus run_to_end();
+  /// Ends the run as settled by a criterion its caller judges (mgcd-pack's creep rule): status()
+  /// becomes RunEnd::kSettled with `message`. Does nothing once the run has ended.
+  void end_settled(std::string message);
   /// Rebuilds the neighbour list now (histories carried), e.g. to test or before a checkpoint.
   /// Counts as a build for SimulationOptions::reorder_every.
   [[nodiscard]] std::string rebuild_neighbors();

@@ -15,7 +15,7 @@
 /// the bytes of the initial-state file), with numbers written as their shortest round-trip text.
 /// Output, measure and thread settings are left out, and so are the keys that only decide when a
 /// run ends (run.total_steps, run.settled_ke_per_particle, run.settle_min_steps, run.max_speed,
-/// run.max_overlap_ratio): a run resumed with another thread count, frame interval or output
+/// run.max_overlap_ratio, run.creep_*): a run resumed with another thread count, frame interval or output
 /// folder, or extended with more steps, keeps its hash; a checkpoint is only resumed under a
 /// scenario with the same hash (check_resume_hash).
 
@@ -80,6 +80,20 @@ struct MeasureSpec {
   double profile_dz = 0.0;  ///< (m) profile bin height; 0: the largest target radius.
 };
 
+/// [run]'s creep rule: the run ends as settled once the bed has stopped creeping. It is judged
+/// at history.csv's rows (so it needs output.history_interval > 0): at a settling row of step s,
+/// at least settle_min_steps after the growing stage, the rows of the window [s (1 - window), s]
+/// -- all of them in the settling stage, at least three, the first at most one history interval
+/// after the window's start -- have packing densities within `phi_change` of each other (max -
+/// min), and, when ke_per_particle > 0, the row's kinetic energy per particle is below it. The
+/// apps read it; dem never sees it. Off while phi_change is 0.
+struct CreepRule {
+  double phi_change = 0.0;       ///< (1) run.creep_phi_change; 0: off.
+  double window = 0.2;           ///< (1) run.creep_window, in (0, 1]: a share of the steps so far.
+  double ke_per_particle = 0.0;  ///< (J) run.creep_ke_per_particle; 0: no energy condition.
+  [[nodiscard]] bool on() const noexcept { return phi_change > 0.0; }
+};
+
 /// [output].
 struct OutputSpec {
   std::string folder;                          ///< As written (or "runs/<scenario stem>").
@@ -98,6 +112,7 @@ struct Scenario {
   std::vector<SpeciesSpec> species;
   std::optional<InitialSpec> initial;
   dem::DemParams params;
+  CreepRule creep;
   MeasureSpec measure;
   OutputSpec output;
   std::string canonical;          ///< The normalised physics text the hash is taken of.
