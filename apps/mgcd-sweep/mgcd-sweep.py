@@ -6,7 +6,7 @@ base's keys (dotted paths; `species.1.count` is the second [[species]] table's c
 
     base = "../../mgcd-pack/scenarios/paper_monosize.toml"   # relative to the sweep file
     folder = "runs/sweeps/monosize"      # relative to the working directory (default: runs/sweeps/<stem>)
-    plot = "mu"                          # mu | binary | none
+    plot = "mu"                          # mu | binary | finite_size | none
     [defaults]                           # overrides for every point
     "run.settled_ke_per_particle" = 1e-4
     [[points]]
@@ -90,8 +90,8 @@ def load_sweep(path: Path) -> dict:
     if not base.is_file():
         raise SweepError(f"'{path}': base scenario '{base}' not found")
     plot = sw.get("plot", "none")
-    if plot not in ("mu", "binary", "none"):
-        raise SweepError(f"'{path}': plot = '{plot}' is not one of mu, binary, none")
+    if plot not in ("mu", "binary", "finite_size", "none"):
+        raise SweepError(f"'{path}': plot = '{plot}' is not one of mu, binary, finite_size, none")
     points = sw.get("points", [])
     if not points:
         raise SweepError(f"'{path}': no [[points]]")
@@ -438,6 +438,17 @@ def species_of(scen: dict) -> tuple[float, int, float, int]:
     return float(big["radius"]), int(big["count"]), float(small["radius"]), int(small["count"])
 
 
+def box_side(scen: dict, sum_r3: float) -> float | None:
+    """The box's side (m): the explicit lx, or the paper's rule from the spheres' volume."""
+    box = scen.get("box", {})
+    if "lx" in box:
+        return float(box["lx"])
+    if "initial" in scen:
+        return None
+    volume = float(box.get("volume_factor", 2.0)) * 4.0 / 3.0 * math.pi * sum_r3
+    return (volume / float(box.get("aspect", 2.0))) ** (1.0 / 3.0)
+
+
 def collect(sweep: dict, write: bool = True) -> list[dict]:
     rows = []
     for p in sweep["points"]:
@@ -456,7 +467,10 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
             "ns_over_nb": ns / nb if nb else None,
             "x_small": vs / (vb + vs) if vb + vs > 0 else None,
             "below_top": scen.get("measure", {}).get("below_top"),
+            "box_side": box_side(scen, nb * rb ** 3 + ns * rs ** 3),
         }
+        row["side_in_big_diameters"] = (row["box_side"] / (2.0 * rb)
+                                        if row["box_side"] and rb else None)
         if s is not None:
             pd = s.get("packing_density") or {}
             row.update({
@@ -495,67 +509,13 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
     return rows
 
 
-def furnas(x_s: float, phi0: float) -> float:
-    """Furnas's upper bound for a binary mix of very different sizes (small volume share x_s)."""
-    coarse = phi0 / (1.0 - x_s) if x_s < 1.0 else math.inf
-    fine = 1.0 / ((1.0 - x_s) + x_s / phi0)
-    return min(coarse, fine)
-
-
 def plot(sweep: dict, rows: list[dict]) -> Path | None:
+    """The sweep's plot (sweep_plots.py, beside this script), or None."""
     if sweep["plot"] == "none":
         return None
-    done = [r for r in rows if r["state"] == "done" and r.get("phi") is not None]
-    if not done:
-        return None
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
-    if sweep["plot"] == "mu":
-        by_mu: dict[float, list[float]] = {}
-        for r in done:
-            by_mu.setdefault(float(r["mu_pp"]), []).append(float(r["phi"]))
-        mus = sorted(by_mu)
-        means = [sum(by_mu[m]) / len(by_mu[m]) for m in mus]
-        for m in mus:
-            ax.plot([m] * len(by_mu[m]), by_mu[m], "o", color="0.6", ms=4)
-        ax.plot(mus, means, "s-", color="C0", label="mgcd (mean over seeds; grey: each seed)")
-        ax.axhspan(0.631, 0.641, color="C3", alpha=0.08, lw=0)
-        ax.axhline(0.636, color="C3", ls="--", lw=1, label="paper, monosize: 0.636 ± 0.005")
-        ax.set_xlabel("particle-particle friction μ")
-        ax.set_ylabel("packing density φ (Eq. 17)")
-        n = done[0]["n_big"]
-        ax.set_title(f"Monosize packing, {n} spheres R = {done[0]['r_big'] * 100:g} cm")
-    else:
-        pts = sorted(done, key=lambda r: float(r["ns_over_nb"]))
-        xs = [float(r["ns_over_nb"]) for r in pts]
-        ax.plot(xs, [float(r["phi"]) for r in pts], "o-", color="C0",
-                label=f"mgcd, N_b = {pts[0]['n_big']}")
-        ratio = pts[0]["r_big"] / pts[0]["r_small"] if pts[0]["r_small"] else 10.0
-        phi0 = 0.636
-        grid = [i * max(xs + [500.0]) / 400.0 for i in range(401)]
-        env = [furnas(g / (g + ratio ** 3), phi0) for g in grid]
-        ax.plot(grid, env, "-", color="0.5", lw=1, label=f"Furnas envelope (φ₀ = {phi0})")
-        ax.plot([0, 300], [0.636, 0.824], "D", color="C3", ms=6,
-                label="paper: 0.636 at 0, maximum 0.824 at 300")
-        best = max(pts, key=lambda r: float(r["phi"]))
-        ax.annotate(f"max {float(best['phi']):.3f} at {float(best['ns_over_nb']):g}",
-                    (float(best["ns_over_nb"]), float(best["phi"])), textcoords="offset points",
-                    xytext=(8, -14))
-        ax.set_xlabel("N_s / N_b")
-        ax.set_ylabel("packing density φ (Eq. 17)")
-        ax.set_title(f"Binary packing, size ratio {ratio:g} (paper Fig. 6)")
-        ax.set_ylim(0.55, 0.9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    out = sweep["folder"] / f"{sweep['plot']}.png"
-    tmp = out.with_name(out.stem + ".tmp.png")
-    fig.savefig(tmp)
-    os.replace(tmp, out)
-    return out
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import sweep_plots
+    return sweep_plots.plot(sweep["plot"], sweep["folder"], rows)
 
 
 def print_table(rows: list[dict]) -> None:
@@ -565,6 +525,23 @@ def print_table(rows: list[dict]) -> None:
         wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") is not None else "-"
         print(f"{r['point']:<24} {r['state']:<10} {phi:>8} {str(r.get('end') or '-'):<11} "
               f"{str(r.get('steps') or '-'):>8} {wall:>8}")
+
+
+def print_missing(sweep: dict, rows: list[dict]) -> None:
+    """Under the table: what each point's folder lacks and the command that completes it."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import sweep_status
+    run_cmd = f"mgcd-sweep run {sweep['file']}"
+    locked = sweep_status.folder_locked(sweep["folder"])
+    if locked:
+        print(f"[sweep] an mgcd-sweep is running the points in '{sweep['folder']}' now")
+    for p, r in zip(sweep["points"], rows):
+        run_dir = sweep["folder"] / p["name"]
+        total = int(point_scenario(sweep, p).get("run", {}).get("total_steps", 300000))
+        for line in sweep_status.report(p["name"], r["state"], run_dir,
+                                        sweep["folder"] / f"{p['name']}.toml", total,
+                                        read_summary(run_dir), run_cmd, locked):
+            print(f"[sweep] {p['name']}: {line}")
 
 
 def default_pack() -> str:
@@ -616,7 +593,9 @@ def main(argv: list[str]) -> int:
             code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed, only)
         rows = collect(sweep, write=a.cmd != "status")
         print_table(rows)
-        if a.cmd != "status":
+        if a.cmd == "status":
+            print_missing(sweep, rows)
+        else:
             png = plot(sweep, rows)
             print(f"[sweep] {sweep['folder'] / 'results.csv'}" + (f", {png}" if png else ""))
         return code

@@ -174,6 +174,59 @@ class SweepTest(unittest.TestCase):
         r = self.sweep("run", str(s), "--pack", PACK, "--only", "nope", check_rc=2)
         self.assertIn("--only: no point named nope", r.stderr)
 
+    def test_status_says_what_a_folder_lacks_and_what_to_run(self):
+        (self.dir / "base.toml").write_text(TINY.replace("frame_interval = 0",
+                                                         "frame_interval = 2000"))
+        s = self.write_sweep('[[points]]\nname = "a"\n[[points]]\nname = "b"\n')
+        self.sweep("run", str(s), "--pack", PACK, "--only", "a", check_rc=0)
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertNotIn("a: ", out.split("\n", 3)[-1])  # nothing missing for a
+        self.assertIn("b: its run folder out/b is missing or empty", out)
+        run = self.dir / "out" / "a"
+        (run / "history.csv").unlink()
+        frames = sorted((run / "frames").glob("frame_*.vtu"))
+        frames[1].unlink()
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertIn("history.csv is missing", out)
+        self.assertIn(f"1 of the {len(frames)} frames series.pvd lists are gone", out)
+        self.assertIn("--redo a", out)
+        for f in run.iterdir():
+            if f.is_file():
+                f.unlink()
+        for f in (run / "frames").iterdir():
+            f.unlink()
+        (run / "frames").rmdir()
+        run.rmdir()
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertIn("a: its run folder", out)
+        self.assertIn("is missing or empty", out)
+        self.assertIn("--only a", out)
+
+    def test_the_finite_size_fit_extrapolates_a_line_in_one_over_l(self):
+        sys.path.insert(0, str(Path(SWEEP).resolve().parent))
+        import sweep_plots
+        # phi = 0.83 - 0.5 / L exactly, at L = 10, 12.6, 15.9 big diameters (N_b = 100, 200,
+        # 400 at a fixed composition: L grows as N_b^(1/3)).
+        rows = [{"point": f"nb{n}", "state": "done", "n_big": n,
+                 "side_in_big_diameters": 10.0 * (n / 100) ** (1 / 3),
+                 "phi": 0.83 - 0.5 / (10.0 * (n / 100) ** (1 / 3))} for n in (100, 200, 400)]
+        fit = sweep_plots.finite_size_fit(rows)
+        self.assertAlmostEqual(fit["phi_inf"], 0.83, places=12)
+        self.assertAlmostEqual(fit["a"], -0.5, places=10)
+        self.assertAlmostEqual(fit["phi_inf_se"], 0.0, places=10)
+        self.assertAlmostEqual(fit["L_paper"], 10.0 * 20 ** (1 / 3), places=10)
+        self.assertAlmostEqual(fit["phi_at_paper_N_big"], 0.83 - 0.5 / fit["L_paper"], places=10)
+        # Noise gives an uncertainty that grows away from the points.
+        rows[1]["phi"] += 0.003
+        fit = sweep_plots.finite_size_fit(rows)
+        self.assertGreater(fit["phi_inf_se"], fit["phi_at_paper_N_big_se"])
+        self.assertGreater(fit["phi_at_paper_N_big_se"], 0.0)
+        self.assertIsNone(sweep_plots.finite_size_fit(rows[:1]))
+        if have_matplotlib():
+            png = sweep_plots.plot("finite_size", self.dir, rows)
+            self.assertGreater(png.stat().st_size, 1000)
+            self.assertTrue((self.dir / "finite_size_fit.json").is_file())
+
     def test_a_point_mgcd_pack_refuses_is_reported_with_its_message(self):
         s = self.write_sweep('[[points]]\nname = "ok"\n'
                              '[[points]]\nname = "typo"\nset = { "run.totl_steps" = 5 }\n')
