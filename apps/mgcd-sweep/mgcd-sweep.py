@@ -279,6 +279,13 @@ def step_part(doc: dict) -> dict:
     return d
 
 
+def same_doc(old_text: str, new_text: str) -> bool:
+    try:
+        return tomllib.loads(old_text) == tomllib.loads(new_text)
+    except tomllib.TOMLDecodeError:
+        return False
+
+
 def same_steps(old_text: str, new_text: str) -> bool:
     try:
         return step_part(tomllib.loads(old_text)) == step_part(tomllib.loads(new_text))
@@ -301,6 +308,9 @@ def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path, bool]]:
             shutil.rmtree(run_dir)
         changed = scen.exists() and scen.read_text() != text
         ran = run_dir.exists() and any(run_dir.iterdir())
+        if changed and same_doc(scen.read_text(), text):
+            changed = False  # only comments differ (a run folder copied from another sweep)
+            scen.write_text(text)
         if changed and ran and not same_steps(scen.read_text(), text):
             raise SweepError(
                 f"point '{p['name']}': its scenario changed since it ran ('{scen}' differs "
@@ -518,32 +528,6 @@ def plot(sweep: dict, rows: list[dict]) -> Path | None:
     return sweep_plots.plot(sweep["plot"], sweep["folder"], rows)
 
 
-def print_table(rows: list[dict]) -> None:
-    print(f"{'point':<24} {'state':<10} {'phi':>8} {'end':<11} {'steps':>8} {'wall s':>8}")
-    for r in rows:
-        phi = f"{r['phi']:.4f}" if r.get("phi") is not None else "-"
-        wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") is not None else "-"
-        print(f"{r['point']:<24} {r['state']:<10} {phi:>8} {str(r.get('end') or '-'):<11} "
-              f"{str(r.get('steps') or '-'):>8} {wall:>8}")
-
-
-def print_missing(sweep: dict, rows: list[dict]) -> None:
-    """Under the table: what each point's folder lacks and the command that completes it."""
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    import sweep_status
-    run_cmd = f"mgcd-sweep run {sweep['file']}"
-    locked = sweep_status.folder_locked(sweep["folder"])
-    if locked:
-        print(f"[sweep] an mgcd-sweep is running the points in '{sweep['folder']}' now")
-    for p, r in zip(sweep["points"], rows):
-        run_dir = sweep["folder"] / p["name"]
-        total = int(point_scenario(sweep, p).get("run", {}).get("total_steps", 300000))
-        for line in sweep_status.report(p["name"], r["state"], run_dir,
-                                        sweep["folder"] / f"{p['name']}.toml", total,
-                                        read_summary(run_dir), run_cmd, locked):
-            print(f"[sweep] {p['name']}: {line}")
-
-
 def default_pack() -> str:
     here = Path(__file__).resolve().parent
     for cand in (here.parent.parent / "build/release/apps/mgcd-pack/mgcd-pack",
@@ -592,9 +576,15 @@ def main(argv: list[str]) -> int:
                                      f"'{sweep['file']}'")
             code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed, only)
         rows = collect(sweep, write=a.cmd != "status")
-        print_table(rows)
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import sweep_status
+        sweep_status.print_table(rows)
         if a.cmd == "status":
-            print_missing(sweep, rows)
+            totals = [int(point_scenario(sweep, p).get("run", {}).get("total_steps", 300000))
+                      for p in sweep["points"]]
+            sweep_status.print_missing(sweep, rows, totals,
+                                       [read_summary(sweep["folder"] / p["name"])
+                                        for p in sweep["points"]])
         else:
             png = plot(sweep, rows)
             print(f"[sweep] {sweep['folder'] / 'results.csv'}" + (f", {png}" if png else ""))

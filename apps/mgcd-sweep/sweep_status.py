@@ -123,3 +123,26 @@ def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: i
             out.append(f"{len(gone)} of the {listed} frames series.pvd lists are gone "
                        f"(first: {gone[0]}); `{run_cmd} --redo {name}` writes them again")
     return out
+
+
+def print_table(rows: list[dict]) -> None:
+    print(f"{'point':<24} {'state':<10} {'phi':>8} {'end':<11} {'steps':>8} {'wall s':>8}")
+    for r in rows:
+        phi = f"{r['phi']:.4f}" if r.get("phi") is not None else "-"
+        wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") is not None else "-"
+        print(f"{r['point']:<24} {r['state']:<10} {phi:>8} {str(r.get('end') or '-'):<11} "
+              f"{str(r.get('steps') or '-'):>8} {wall:>8}")
+
+
+def print_missing(sweep: dict, rows: list[dict], totals: list[int],
+                  summaries: list[dict | None]) -> None:
+    """Under the table: what each point's folder lacks and the command that completes it."""
+    run_cmd = f"mgcd-sweep run {sweep['file']}"
+    locked = folder_locked(sweep["folder"])
+    if locked:
+        print(f"[sweep] an mgcd-sweep is running the points in '{sweep['folder']}' now")
+    for p, r, total, summary in zip(sweep["points"], rows, totals, summaries):
+        run_dir = sweep["folder"] / p["name"]
+        for line in report(p["name"], r["state"], run_dir, sweep["folder"] / f"{p['name']}.toml",
+                           total, summary, run_cmd, locked):
+            print(f"[sweep] {p['name']}: {line}")
