@@ -129,11 +129,13 @@ dem::Simulation make_simulation(const PackOptions& o, const io::Scenario& sc,
   }
 }
 
-// The history.csv whose rows a resumed run keeps: its own folder's, or the checkpoint's folder's.
-fs::path earlier_history(const PackOptions& o, const RunFolder& folder, bool resumed) {
+// The earlier run's file `name` (history.csv, summary.json) that a resumed run continues: its own
+// folder's, or the checkpoint's folder's.
+fs::path earlier_file(const PackOptions& o, const RunFolder& folder, bool resumed,
+                      const char* name) {
   if (!resumed) return {};
-  if (folder.continue_here) return folder.out / kHistoryName;
-  return fs::path(o.resume).parent_path() / kHistoryName;
+  if (folder.continue_here) return folder.out / name;
+  return fs::path(o.resume).parent_path() / name;
 }
 
 // --- the run: its outputs, their schedule, the finish -----------------------------------------
@@ -152,7 +154,7 @@ class PackRun {
         start_step_(sim.step_count()),
         log_(open_folder(folder)),
         series_(out_, sim.box(), io::SeriesOptions{sc.output.contacts, folder.continue_here}),
-        history_(out_ / kHistoryName, earlier_history(o, folder, resumed), start_step_),
+        history_(out_ / kHistoryName, earlier_file(o, folder, resumed, kHistoryName), start_step_),
         progress_(sc.output.progress_interval, start_step_) {
     const int threads = par::max_threads();
     log_->info(
@@ -164,7 +166,11 @@ class PackRun {
     if (resumed) log_->info("resuming from '{}' at step {}", o.resume, start_step_);
     rec_.threads = threads;
     rec_.warnings = sim.warnings();
-    if (resumed) rec_.resumed_from = start_step_;
+    if (resumed) {
+      rec_.resumed_from = start_step_;
+      rec_.earlier_wall_seconds =
+          earlier_wall_seconds(earlier_file(o, folder, resumed, kSummaryName), start_step_);
+    }
     for (const std::string& w : sim.warnings()) log_->warn("{}", w);
     if (resumed && fs::exists(out_ / kLevelsName))
       levels_pending_ = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -74,6 +75,7 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
       {"resumed_from_step", run.resumed_from ? json(*run.resumed_from) : json(nullptr)},
       {"threads", run.threads},
       {"wall_seconds", run.wall_seconds},
+      {"run_wall_seconds", run.earlier_wall_seconds + run.wall_seconds},
       {"steps_run", run.steps_run},
       {"steps_per_second", run.wall_seconds > 0.0 ? json(steps / run.wall_seconds) : json(nullptr)},
       {"particle_steps_per_second",
@@ -111,6 +113,19 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
       {"warnings", run.warnings},
   };
   return doc.dump(2) + "\n";
+}
+
+double earlier_wall_seconds(const std::filesystem::path& file, std::uint64_t resume_step) {
+  std::ifstream in(file);
+  if (!in) return 0.0;
+  const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object() || !doc.contains("steps") || !doc["steps"].is_number_unsigned() ||
+      doc["steps"].get<std::uint64_t>() != resume_step)
+    return 0.0;
+  for (const char* key : {"run_wall_seconds", "wall_seconds"})
+    if (doc.contains(key) && doc[key].is_number() && doc[key].get<double>() >= 0.0)
+      return doc[key].get<double>();
+  return 0.0;
 }
 
 void write_summary(const std::filesystem::path& file, const std::string& text) {

@@ -5,6 +5,9 @@
 // Keys: version, scenario, scenario_hash, state_hash, end ("step limit" | "settled" | "error" |
 // "interrupted"), end_message, exit_code, particles, steps, total_steps, growing_steps,
 // simulated_time, resumed_from_step (null for a fresh run), threads, wall_seconds,
+// run_wall_seconds (the run's processes together: wall_seconds plus the earlier summary's
+// run_wall_seconds when this process resumed the checkpoint that summary ended with; a process
+// killed without writing its summary is not counted, so it is then a lower bound),
 // steps_per_second, particle_steps_per_second (both over this process's steps), peak_rss_bytes
 // and peak_rss_bytes_per_particle (the process's peak resident memory, getrusage), stage_seconds
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
@@ -30,6 +33,7 @@ struct RunRecord {
   std::optional<std::uint64_t> resumed_from;
   int threads = 1;
   double wall_seconds = 0.0;     ///< This process's step loop, output included.
+  double earlier_wall_seconds = 0.0;  ///< The processes this one continues (run_wall_seconds).
   std::uint64_t steps_run = 0;   ///< Steps this process made.
   double output_seconds = 0.0;   ///< Frame snapshots, checkpoints, levels (step loop's thread).
   dem::StageSeconds stages;
@@ -44,6 +48,10 @@ struct RunRecord {
 
 [[nodiscard]] std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc,
                                        const RunRecord& run);
+/// The run_wall_seconds of the summary `file` when it ended at `resume_step` (the run this one
+/// continues), else 0: no summary, not ours, or from another state.
+[[nodiscard]] double earlier_wall_seconds(const std::filesystem::path& file,
+                                          std::uint64_t resume_step);
 /// Atomic write (temporary file + rename), replacing an earlier summary.
 void write_summary(const std::filesystem::path& file, const std::string& json);
 

@@ -488,7 +488,9 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
                 "airborne": pd.get("airborne"), "highest_top": pd.get("highest_top"),
                 "end": s.get("end"),
                 "steps": s.get("steps"), "particles": s.get("particles"),
-                "threads": s.get("threads"), "wall_seconds": s.get("wall_seconds"),
+                "threads": s.get("threads"),
+                # The run's processes together (a resumed point's earlier ones included).
+                "wall_seconds": s.get("run_wall_seconds", s.get("wall_seconds")),
                 "kinetic_energy": s.get("kinetic_energy"),
                 "particle_steps_per_second": s.get("particle_steps_per_second"),
             })

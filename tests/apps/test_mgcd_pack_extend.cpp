@@ -32,7 +32,9 @@ TEST(MgcdPackExtend, AFinishedRunGoesOnBitwiseAsIfItHadBeenLonger) {
   const fs::path a = dir / "a", b = dir / "b";
   auto r = pack(dir, {(dir / "short.toml").string(), "--out", a.string(), "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_EQ(mgcd::test::read_json(a / "summary.json")["steps"], 6000);
+  const nlohmann::json first = mgcd::test::read_json(a / "summary.json");
+  ASSERT_EQ(first["steps"], 6000);
+  EXPECT_EQ(first["run_wall_seconds"], first["wall_seconds"]);
   r = pack(dir, {(dir / "long.toml").string(), "--out", b.string(), "--threads", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Extend the finished run in its own folder, at another thread count.
@@ -45,6 +47,9 @@ TEST(MgcdPackExtend, AFinishedRunGoesOnBitwiseAsIfItHadBeenLonger) {
   EXPECT_EQ(ext["steps"], 7500);
   EXPECT_EQ(ext["state_hash"], whole["state_hash"]);
   EXPECT_EQ(ext["scenario_hash"], whole["scenario_hash"]);
+  // The run's wall time adds the process it continued.
+  EXPECT_DOUBLE_EQ(ext["run_wall_seconds"].get<double>(),
+                   first["wall_seconds"].get<double>() + ext["wall_seconds"].get<double>());
   EXPECT_EQ(mgcd::test::read_csv_rows(a / "history.csv"),
             mgcd::test::read_csv_rows(b / "history.csv"));
   mgcd::test::expect_complete_series(a);
