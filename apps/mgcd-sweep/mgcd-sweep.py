@@ -433,14 +433,6 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
 # ----------------------------------------------------------------------------------------------
 
 
-def read_history(run_dir: Path) -> list[dict]:
-    try:
-        with open(run_dir / "history.csv") as f:
-            return list(csv.DictReader(f))
-    except FileNotFoundError:
-        return []
-
-
 def species_of(scen: dict) -> tuple[float, int, float, int]:
     sp = sorted(scen.get("species", []), key=lambda s: -float(s["radius"]))
     big = sp[0]
@@ -494,19 +486,11 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
                 "kinetic_energy": s.get("kinetic_energy"),
                 "particle_steps_per_second": s.get("particle_steps_per_second"),
             })
-        # Would stopping earlier have changed phi? The first settling row whose kinetic energy
-        # per particle fell below each threshold, and phi there.
-        hist = [h for h in read_history(run_dir) if h["stage"] == "settling"]
-        n = (nb + ns) or 1
-        for thr in sweep["settle_check"]:
-            hit = next((h for h in hist if float(h["kinetic_energy"]) / n < thr), None)
-            row[f"step_ke<{thr:g}"] = int(hit["step"]) if hit else None
-            row[f"phi_ke<{thr:g}"] = float(hit["packing_density"]) if hit else None
-        # phi at fractions of the run: has it stopped changing?
-        total = int(scen.get("run", {}).get("total_steps", 0))
-        for frac in sweep["phi_at"]:
-            at = next((h for h in hist if int(h["step"]) >= frac * total), None)
-            row[f"phi_at_{frac:g}"] = float(at["packing_density"]) if at else None
+        # Would stopping earlier have changed phi, had it stopped changing (sweep_evidence.py)?
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import sweep_evidence
+        row.update(sweep_evidence.evidence(run_dir, nb + ns, (s or {}).get("steps"),
+                                           sweep["settle_check"], sweep["phi_at"]))
         rows.append(row)
     if rows and write:
         sweep["folder"].mkdir(parents=True, exist_ok=True)

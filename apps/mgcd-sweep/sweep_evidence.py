@@ -1,0 +1,52 @@
+"""The settling evidence of a point, from its history.csv: would stopping earlier have changed
+phi, and had phi stopped changing when the run ended? Columns of results.csv:
+  step_ke<T, phi_ke<T   the first settling row whose kinetic energy per particle fell below T,
+                        and phi there (for each T of the sweep's settle_check)
+  phi_at_F              phi at the first row at or after F x the steps the run made (phi_at)
+  phi_change_last_20pct max - min of phi over the rows of the run's last 20 % of steps
+  phi_rate_last_20pct   the least-squares slope of phi over those rows, per 10^5 steps
+  ke_per_particle_end   the last row's kinetic energy per particle (J)"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+
+def read_history(run_dir: Path) -> list[dict]:
+    try:
+        with open(run_dir / "history.csv") as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        return []
+
+
+def slope(xs: list[float], ys: list[float]) -> float | None:
+    if len(xs) < 2:
+        return None
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else None
+
+
+def evidence(run_dir: Path, particles: int, steps_run: int | None, settle_check: list[float],
+             phi_at: list[float]) -> dict:
+    hist = [h for h in read_history(run_dir) if h["stage"] == "settling"]
+    n = particles or 1
+    out: dict = {}
+    for thr in settle_check:
+        hit = next((h for h in hist if float(h["kinetic_energy"]) / n < thr), None)
+        out[f"step_ke<{thr:g}"] = int(hit["step"]) if hit else None
+        out[f"phi_ke<{thr:g}"] = float(hit["packing_density"]) if hit else None
+    last = int(hist[-1]["step"]) if hist else 0
+    total = steps_run or last
+    for frac in phi_at:
+        at = next((h for h in hist if int(h["step"]) >= frac * total), None)
+        out[f"phi_at_{frac:g}"] = float(at["packing_density"]) if at else None
+    tail = [h for h in hist if int(h["step"]) >= 0.8 * last] if hist else []
+    phis = [float(h["packing_density"]) for h in tail]
+    out["phi_change_last_20pct"] = max(phis) - min(phis) if phis else None
+    rate = slope([int(h["step"]) / 1e5 for h in tail], phis)
+    out["phi_rate_last_20pct"] = rate
+    out["ke_per_particle_end"] = float(hist[-1]["kinetic_energy"]) / n if hist else None
+    return out
