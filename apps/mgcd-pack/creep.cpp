@@ -37,7 +37,7 @@ HistorySample parse_history_sample(std::string_view row) {
   HistorySample s;
   s.step = number<std::uint64_t>(column(row, 0), "step");
   s.settling = column(row, 2) == "settling";
-  s.kinetic_energy = number<double>(column(row, 3), "kinetic_energy");
+  s.kinetic_translational = number<double>(column(row, 4), "kinetic_translational");
   s.packing_density = number<double>(column(row, 10), "packing_density");
   return s;
 }
@@ -64,15 +64,16 @@ std::optional<std::string> creep_settled(const std::vector<HistorySample>& rows,
     hi = std::max(hi, r->packing_density);
   }
   if (!(hi - lo < rule.phi_change)) return std::nullopt;
-  const double ke = last.kinetic_energy / static_cast<double>(ctx.particles);
+  const double ke = last.kinetic_translational / static_cast<double>(ctx.particles);
   if (rule.ke_per_particle > 0.0 && !(ke < rule.ke_per_particle)) return std::nullopt;
   std::string msg = fmt::format(
       "stopped creeping at step {}: packing density {:.6f}, within {:.6f} < creep_phi_change = "
       "{:g} over steps {} .. {} (the last {:g} % of the run)",
       s, last.packing_density, hi - lo, rule.phi_change, first->step, s, 100.0 * rule.window);
   if (rule.ke_per_particle > 0.0)
-    msg += fmt::format(", kinetic energy per particle {:.3g} J < creep_ke_per_particle = {:g} J",
-                       ke, rule.ke_per_particle);
+    msg += fmt::format(
+        ", translational kinetic energy per particle {:.3g} J < creep_ke_per_particle = {:g} J",
+        ke, rule.ke_per_particle);
   return msg;
 }
 

@@ -2,7 +2,10 @@
 // The creep rule (io::CreepRule; README "[run]"): has the bed stopped creeping? A bed of
 // frictionless spheres keeps compacting slowly long after its kinetic energy has dropped, so a
 // fixed step count or an energy threshold alone ends some beds early (Fig. 6's points crept by
-// 0.002-0.011 over their last quarter). The rule is judged on history.csv's rows as printed --
+// 0.002-0.011 over their last quarter). The energy condition reads the translational energy:
+// with mu_pp = 0 nothing damps a sphere's spin (no tangential force, no torque, except on the
+// floor), so the rotational energy left from the growing stage stays for good -- 9.3e-6 J per
+// sphere in a 30,100-sphere binary bed, while the translational energy fell below 1e-6. The rule is judged on history.csv's rows as printed --
 // the values a resumed run reads back are the values an uninterrupted run kept -- so a run ends
 // at the same step however often it was stopped and resumed.
 
@@ -20,7 +23,7 @@ namespace mgcd::apps {
 struct HistorySample {
   std::uint64_t step = 0;
   bool settling = false;
-  double kinetic_energy = 0.0;   ///< (J) all particles.
+  double kinetic_translational = 0.0;  ///< (J) all particles' translational kinetic energy.
   double packing_density = 0.0;  ///< Eq. 17; 0 while the bed is below the plane.
 };
 

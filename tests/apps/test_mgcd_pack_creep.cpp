@@ -39,11 +39,11 @@ bool settled_by_definition(const std::vector<HistorySample>& rows, const mgcd::i
   for (double v : phi) lo = std::min(lo, v), hi = std::max(hi, v);
   if (!(hi - lo < r.phi_change)) return false;
   return r.ke_per_particle <= 0.0 ||
-         last.kinetic_energy / static_cast<double>(c.particles) < r.ke_per_particle;
+         last.kinetic_translational / static_cast<double>(c.particles) < r.ke_per_particle;
 }
 
 // A bed that grows for 1,000 steps, compacts as phi = 0.64 - 0.05 exp(-step / tau), and loses its
-// energy as KE = 10 exp(-step / 2000); rows every 100 steps.
+// translational energy as KE = 10 exp(-step / 2000); rows every 100 steps.
 std::vector<HistorySample> compaction(double tau, std::uint64_t steps) {
   std::vector<HistorySample> rows;
   for (std::uint64_t k = 100; k <= steps; k += 100) {
@@ -122,7 +122,7 @@ TEST(CreepRule, ReadsHistoryRows) {
       "4000,0.04,settling,1.5e-3,1.4e-3,1e-4,120,30,1e-5,0.002,0.612345,0.41,12,0.5,0");
   EXPECT_EQ(s.step, 4000u);
   EXPECT_TRUE(s.settling);
-  EXPECT_EQ(s.kinetic_energy, 1.5e-3);
+  EXPECT_EQ(s.kinetic_translational, 1.4e-3);
   EXPECT_EQ(s.packing_density, 0.612345);
   EXPECT_THROW((void)mgcd::apps::parse_history_sample("4000,0.04,settling"), std::invalid_argument);
   EXPECT_THROW((void)mgcd::apps::parse_history_sample("x,0,growing,1,1,0,0,0,0,0,0,0,0,0,0"),

@@ -85,12 +85,13 @@ struct MeasureSpec {
 /// at least settle_min_steps after the growing stage, the rows of the window [s (1 - window), s]
 /// -- all of them in the settling stage, at least three, the first at most one history interval
 /// after the window's start -- have packing densities within `phi_change` of each other (max -
-/// min), and, when ke_per_particle > 0, the row's kinetic energy per particle is below it. The
+/// min), and, when ke_per_particle > 0, the row's translational kinetic energy per particle is
+/// below it (a frictionless sphere's spin is never damped, so the rotational part is left out). The
 /// apps read it; dem never sees it. Off while phi_change is 0.
 struct CreepRule {
   double phi_change = 0.0;       ///< (1) run.creep_phi_change; 0: off.
   double window = 0.2;           ///< (1) run.creep_window, in (0, 1]: a share of the steps so far.
-  double ke_per_particle = 0.0;  ///< (J) run.creep_ke_per_particle; 0: no energy condition.
+  double ke_per_particle = 0.0;  ///< (J) run.creep_ke_per_particle (translational); 0: none.
   [[nodiscard]] bool on() const noexcept { return phi_change > 0.0; }
 };
 
