@@ -25,6 +25,15 @@ class AppError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A failure another process of the same run reports (a run over MPI ranks: rank 0 prints the
+/// one message): this process exits 2 without a line of its own.
+class ReportedElsewhere : public std::exception {
+ public:
+  [[nodiscard]] const char* what() const noexcept override {
+    return "an error reported by another process of the run";
+  }
+};
+
 /// Prints "<program>: error: <message>" on one line (newlines in the message become spaces).
 inline int report_error(std::string_view program, std::string message) {
   for (char& c : message)
@@ -47,6 +56,8 @@ int run_main(std::string_view program, CLI::App& app, int argc, char** argv, Bod
   }
   try {
     return body();
+  } catch (const ReportedElsewhere&) {
+    return kExitError;
   } catch (const std::exception& e) {
     return report_error(program, e.what());
   }

@@ -5,6 +5,7 @@ add_executable(mgcd-pack
   creep.cpp
   history.cpp
   main.cpp
+  pack_engine.cpp
   pack_options.cpp
   pack_run.cpp
   progress.cpp
@@ -14,6 +15,14 @@ add_executable(mgcd-pack
 )
 target_link_libraries(mgcd-pack PRIVATE mgcd_app_common mgcd::io spdlog::spdlog
   nlohmann_json::nlohmann_json)
+# Runs over MPI ranks where dist/ is built (MGCD_MPI); without it --decomposition is refused.
+if(TARGET mgcd_dist)
+  target_sources(mgcd-pack PRIVATE pack_ranks.cpp)
+  target_link_libraries(mgcd-pack PRIVATE mgcd::dist)
+  target_compile_definitions(mgcd-pack PRIVATE MGCD_HAVE_MPI=1)
+else()
+  target_compile_definitions(mgcd-pack PRIVATE MGCD_HAVE_MPI=0)
+endif()
 install(TARGETS mgcd-pack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The README's run command: the default scenario (a few thousand spheres, about a minute on two

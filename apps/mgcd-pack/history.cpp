@@ -46,10 +46,14 @@ History::History(std::filesystem::path file, const std::filesystem::path& earlie
 }
 
 void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
+  if (sim.step_count() == last_step_) return;
+  record(sim, dem::bed_density(sim, sc.measure.below_top));
+}
+
+void History::record(const dem::Simulation& sim, const dem::BedDensity& bd) {
   const std::uint64_t step = sim.step_count();
   if (step == last_step_) return;
   const dem::StepStats& st = sim.last_step();
-  const dem::BedDensity bd = dem::bed_density(sim, sc.measure.below_top);
   rows_.push_back(fmt::format(
       "{},{:.9g},{},{:.9g},{:.9g},{:.9g},{},{},{:.6g},{:.6g},{:.6f},{:.9g},{},{:.9g},{}", step,
       sim.time(), sim.stage() == dem::Stage::kGrowing ? "growing" : "settling",

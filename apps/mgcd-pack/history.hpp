@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "creep.hpp"
+#include "mgcd/dem/bed_density.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/scenario.hpp"
 
@@ -37,6 +38,8 @@ class History {
 
   /// Appends the row for the simulation's current step (once per step) and rewrites the file.
   void record(const dem::Simulation& sim, const io::Scenario& sc);
+  /// The same with the bed's density given (a run over ranks: of the gathered bed).
+  void record(const dem::Simulation& sim, const dem::BedDensity& bed);
 
   /// The rows so far as the creep rule reads them.
   [[nodiscard]] const std::vector<HistorySample>& samples() const noexcept { return samples_; }

@@ -25,6 +25,9 @@ void add_pack_options(CLI::App& app, PackArgs& a) {
   app.add_option("--tune-steps", a.tune_steps,
                  "With --tune-threads: timed steps per thread count (default: about 2 s of one "
                  "thread)");
+  app.add_option("--decomposition", a.decomposition,
+                 "Under mpirun: the ranks' grid of bricks, PxQxR (P x Q x R = ranks) or auto "
+                 "(the default: columns, z uncut); README \"On a cluster\"");
   app.footer(
       "Exit codes: 0 done (step limit or settled); 2 bad command line, scenario, checkpoint or "
       "output folder, or an I/O error; 3 the simulation blew up (outputs up to then are kept); "
@@ -42,6 +45,11 @@ PackOptions check_pack_options(const CLI::App& app, const PackArgs& a) {
   o.quiet = a.quiet;
   o.tune_threads = a.tune_threads;
   o.tune_steps = a.tune_steps;
+  o.decomposition = a.decomposition;
+  if (app.count("--decomposition") > 0 && o.decomposition.empty())
+    throw AppError("--decomposition must not be empty (PxQxR or auto)");
+  if (app.count("--decomposition") > 0 && o.tune_threads)
+    throw AppError("--tune-threads times one process; it takes no --decomposition");
   if (app.count("--out") > 0 && o.out.empty()) throw AppError("--out must not be empty");
   if (app.count("--resume") > 0 && o.resume.empty()) throw AppError("--resume must not be empty");
   if (app.count("--tune-steps") > 0 && !o.tune_threads)

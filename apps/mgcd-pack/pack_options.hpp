@@ -16,6 +16,7 @@ struct PackArgs {
   bool quiet = false;
   bool tune_threads = false;
   std::uint64_t tune_steps = 0;
+  std::string decomposition;
 };
 
 struct PackOptions {
@@ -28,6 +29,8 @@ struct PackOptions {
   bool quiet = false;
   bool tune_threads = false;
   std::uint64_t tune_steps = 0;  ///< --tune-steps (0: about two seconds of one thread).
+  /// --decomposition as given ("PxQxR" or "auto"; empty: not given, auto under mpirun).
+  std::string decomposition;
 };
 
 void add_pack_options(CLI::App& app, PackArgs& args);

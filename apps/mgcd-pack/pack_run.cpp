@@ -21,6 +21,7 @@
 #include "mgcd/io/checkpoint.hpp"
 #include "mgcd/io/scenario.hpp"
 #include "mgcd/io/vtk_series.hpp"
+#include "pack_engine.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "summary.hpp"
@@ -38,10 +39,12 @@ constexpr const char* kSummaryName = "summary.json";
 constexpr const char* kLevelsName = "levels.json";
 constexpr const char* kHistoryName = "history.csv";
 
-std::shared_ptr<spdlog::logger> make_logger(bool quiet) {
+// Rank 0 (or the one process) logs; the other ranks of a run over MPI say nothing (rank 0
+// prints the errors every rank agreed on).
+std::shared_ptr<spdlog::logger> make_logger(bool quiet, bool root) {
   auto log = spdlog::stderr_color_mt("mgcd-pack");
   log->set_pattern("[%T] %^%l%$: %v");
-  log->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  log->set_level(!root ? spdlog::level::off : quiet ? spdlog::level::warn : spdlog::level::info);
   return log;
 }
 
@@ -66,7 +69,8 @@ void remove_previous_run(const fs::path& dir) {
     std::vector<fs::path> old;
     for (const auto& e : fs::directory_iterator(d)) {
       const std::string f = e.path().filename().string();
-      if (e.is_regular_file() && f.rfind(prefix, 0) == 0 && e.path().extension() == ".vtu")
+      const fs::path ext = e.path().extension();  // a run over ranks: pieces and their .pvtu
+      if (e.is_regular_file() && f.rfind(prefix, 0) == 0 && (ext == ".vtu" || ext == ".pvtu"))
         old.push_back(e.path());
     }
     for (const fs::path& f : old) fs::remove(f);
@@ -119,16 +123,6 @@ RunFolder check_run_folder(const PackOptions& o, const io::Scenario& sc, bool re
   return f;
 }
 
-dem::Simulation make_simulation(const PackOptions& o, const io::Scenario& sc,
-                                std::optional<io::Checkpoint>& checkpoint) {
-  try {
-    if (checkpoint) return dem::Simulation(sc.params, std::move(checkpoint->state));
-    return dem::Simulation(sc.params, io::make_initial_state(sc));
-  } catch (const std::invalid_argument& e) {
-    throw AppError(fmt::format("'{}': {}", o.scenario, e.what()));
-  }
-}
-
 // The earlier run's file `name` (history.csv, summary.json) that a resumed run continues: its own
 // folder's, or the checkpoint's folder's.
 fs::path earlier_file(const PackOptions& o, const RunFolder& folder, bool resumed,
@@ -144,37 +138,49 @@ class PackRun {
  public:
   /// Sets up the run folder and its outputs (from here on a signal stops the run cleanly) and
   /// writes what a run starts with: levels.json when the spheres have their full size, the
-  /// first frame.
+  /// first frame. Collective (pack_engine.hpp).
   PackRun(const PackOptions& o, const io::Scenario& sc, const RunFolder& folder,
-          dem::Simulation& sim, bool resumed)
+          RunGroup& group, PackEngine& engine, bool resumed)
       : o_(o),
         sc_(sc),
         out_(folder.out),
-        sim_(sim),
-        start_step_(sim.step_count()),
-        log_(open_folder(folder)),
-        series_(out_, sim.box(), io::SeriesOptions{sc.output.contacts, folder.continue_here}),
-        history_(out_ / kHistoryName, earlier_file(o, folder, resumed, kHistoryName), start_step_),
+        group_(group),
+        eng_(engine),
+        sim_(engine.sim()),
+        start_step_(sim_.step_count()),
+        log_(make_logger(o.quiet, group.root())),
         progress_(sc.output.progress_interval, start_step_) {
+    install_stop_handlers();
+    // Rank 0 clears and creates the folder before any rank writes there.
+    group_.together([&] {
+      if (group_.root()) open_folder(folder);
+    });
+    group_.together([&] {
+      series_.emplace(out_, sim_.box(),
+                      eng_.series_options(io::SeriesOptions{sc.output.contacts, folder.continue_here}));
+      history_.emplace(out_ / kHistoryName, earlier_file(o, folder, resumed, kHistoryName),
+                       start_step_);
+    });
     const int threads = par::max_threads();
     log_->info(
         "mgcd-pack {}: '{}' (scenario hash {}), {} particles, box {:.4g} x {:.4g} x {:.4g} m, "
-        "{} thread{}, output '{}'",
-        MGCD_VERSION, o.scenario, io::hash_hex(sc.physics_hash), sim.particles().size(),
-        sim.box().lx, sim.box().ly, sim.box().height, threads, threads == 1 ? "" : "s",
-        out_.string());
+        "{}{} thread{}, output '{}'",
+        MGCD_VERSION, o.scenario, io::hash_hex(sc.physics_hash), eng_.particles(), sim_.box().lx,
+        sim_.box().ly, sim_.box().height,
+        group_.size() > 1 ? fmt::format("{} ranks x ", group_.size()) : std::string(), threads,
+        threads == 1 ? "" : "s", out_.string());
     if (resumed) log_->info("resuming from '{}' at step {}", o.resume, start_step_);
     rec_.threads = threads;
-    rec_.warnings = sim.warnings();
+    rec_.warnings = eng_.warnings();
     if (resumed) {
       rec_.resumed_from = start_step_;
       rec_.earlier_wall_seconds =
           earlier_wall_seconds(earlier_file(o, folder, resumed, kSummaryName), start_step_);
     }
-    for (const std::string& w : sim.warnings()) log_->warn("{}", w);
+    for (const std::string& w : rec_.warnings) log_->warn("{}", w);
     if (resumed && fs::exists(out_ / kLevelsName))
       levels_pending_ = false;
-    else if (full_size() && sim.detect_stats().n > 0)
+    else if (full_size() && eng_.levels_ready())
       write_levels();
     // The first frame: step 0 of a fresh run, or the checkpoint's state in a new folder. A
     // continued series has its frames up to the checkpoint, except when the old run was killed
@@ -182,21 +188,21 @@ class PackRun {
     // written in the background, the checkpoint right after it is handed over): write it again.
     const std::uint64_t fi = sc.output.frame_interval;
     if (fi > 0 && (!folder.continue_here ||
-                   (start_step_ % fi == 0 && !series_.lists_frame_at(sim.time()))))
+                   (start_step_ % fi == 0 && !series_->lists_frame_at(sim_.time()))))
       frame();
   }
 
   /// Steps until the run ends or a signal stops it, with the outputs due after each step.
   void loop() {
-    sim_.reset_seconds();
+    eng_.reset_seconds();
     t0_ = Clock::now();
-    while (!sim_.status().finished() && (stop_ = stop_signal()) == 0) {
-      (void)sim_.step();
+    while (!sim_.status().finished() && (stop_ = group_.agree_stop(stop_signal())) == 0) {
+      eng_.step();
       if (sim_.status().end == dem::RunEnd::kError) break;
       const Clock::time_point a = Clock::now();
       outputs_due();
       output_seconds_ += seconds(a, Clock::now());
-      if (progress_.due()) log_->info("{}", progress_.line(sim_));
+      if (group_.root() && progress_.due()) log_->info("{}", progress_.line(sim_));
     }
   }
 
@@ -204,46 +210,66 @@ class PackRun {
   int finish() {
     const Clock::time_point a = Clock::now();
     const int code = final_outputs();
-    if (levels_pending_ && sim_.rebuilds() > 0 && sim_.detect_stats().n > 0) write_levels();
+    if (levels_pending_ && sim_.rebuilds() > 0 && eng_.levels_ready()) write_levels();
     output_seconds_ += seconds(a, Clock::now());
     rec_.exit_code = code;
     rec_.wall_seconds = seconds(t0_, Clock::now());
     rec_.output_seconds = output_seconds_;
-    rec_.frames = series_.frames_written();
-    write_summary(out_ / kSummaryName, summary_json(sim_, sc_, rec_));
-    report(code);
+    rec_.frames = series_->frames_written();
+    rec_.ranks = eng_.ranks_record();
+    const dem::BedDensity bed = eng_.bed_density(sc_.measure.below_top);
+    const dem::SimulationState* whole = eng_.whole_state();
+    group_.together([&] {
+      if (whole != nullptr)
+        write_summary(out_ / kSummaryName, summary_json(sim_, *whole, bed, sc_, rec_));
+    });
+    if (group_.root()) report(code);
     return code;
   }
 
  private:
-  // Clears an earlier run's files (with --force), creates the folder, makes the logger.
-  std::shared_ptr<spdlog::logger> open_folder(const RunFolder& folder) const {
-    install_stop_handlers();
+  // Clears an earlier run's files (with --force), creates the folder.
+  void open_folder(const RunFolder& folder) const {
     if (folder.used && !folder.continue_here) remove_previous_run(out_);
     fs::create_directories(out_);
     // Temporary files of an earlier run of this folder that was killed mid-write (never listed,
     // never read: only clutter, as large as a checkpoint).
     for (const fs::path& d : {out_, out_ / "frames", out_ / "contacts"})
       (void)io::remove_stale_temporaries(d);
-    return make_logger(o_.quiet);
   }
 
   // The level plan of the spheres at their full size: the constructor's build when nothing
   // grows, else the first rebuild after the growing stage (earlier builds see radii near 0).
   [[nodiscard]] bool full_size() const { return sim_.stage() != dem::Stage::kGrowing; }
+  // (A run over ranks: rank 0's detector, its owned and ghost particles.)
   void write_levels() {
-    io::write_levels_json(out_ / kLevelsName, sim_.detect_stats(), /*overwrite=*/true);
+    group_.together([&] {
+      if (group_.root())
+        io::write_levels_json(out_ / kLevelsName, sim_.detect_stats(), /*overwrite=*/true);
+    });
     levels_pending_ = false;
   }
+  // The whole state, by rank 0 (a run over ranks gathers it there): one format for any number
+  // of ranks, resumable on any number.
   void save() {
     const fs::path file = out_ / kCheckpointName;
-    io::save_checkpoint(file, sim_.state(), sc_.physics_hash, /*overwrite=*/true);
+    const dem::SimulationState* whole = eng_.whole_state();
+    group_.together([&] {
+      if (whole != nullptr)
+        io::save_checkpoint(file, *whole, sc_.physics_hash, /*overwrite=*/true);
+    });
     rec_.checkpoint_step = sim_.step_count();
     rec_.checkpoint_file = file.string();
   }
   void frame() {
-    series_.write_frame(sim_);
+    eng_.write_frame(*series_, group_);
     last_frame_step_ = sim_.step_count();
+  }
+  void record_history() {
+    const dem::BedDensity bed = eng_.bed_density(sc_.measure.below_top);
+    group_.together([&] {
+      if (group_.root()) history_->record(sim_, bed);
+    });
   }
 
   // The schedule after a step: levels.json once, a history row every history_interval steps,
@@ -255,7 +281,7 @@ class PackRun {
     const io::OutputSpec& out = sc_.output;
     if (levels_pending_ && sim_.last_step().rebuilt && full_size()) write_levels();
     if (out.history_interval > 0 && (finished || k % out.history_interval == 0)) {
-      history_.record(sim_, sc_);
+      record_history();
       if (!finished) finished = stopped_creeping();
     }
     if (!finished && out.frame_interval > 0 && k % out.frame_interval == 0) frame();
@@ -263,12 +289,18 @@ class PackRun {
   }
 
   // The creep rule on the history row just written: ends the run as settled when it holds.
+  // Collective: rank 0 has the rows and decides for every rank.
   bool stopped_creeping() {
-    const CreepContext ctx{sc_.params.growing_steps, sc_.params.settle_min_steps,
-                           sc_.output.history_interval, sim_.particles().size()};
-    std::optional<std::string> why = creep_settled(history_.samples(), sc_.creep, ctx);
-    if (!why) return false;
-    sim_.end_settled(std::move(*why));
+    std::string why;  // "" : goes on
+    if (group_.root()) {
+      const CreepContext ctx{sc_.params.growing_steps, sc_.params.settle_min_steps,
+                             sc_.output.history_interval, eng_.particles()};
+      if (std::optional<std::string> w = creep_settled(history_->samples(), sc_.creep, ctx))
+        why = w->empty() ? std::string("settled (creep rule)") : std::move(*w);
+    }
+    why = group_.from_root(std::move(why));
+    if (why.empty()) return false;
+    eng_.end_settled(std::move(why));
     return true;
   }
 
@@ -292,7 +324,7 @@ class PackRun {
       save();
       rec_.end_message = status.message;
     }
-    series_.flush();
+    group_.together([&] { series_->flush(); });
     rec_.end = status.finished() ? std::string(dem::run_end_name(status.end)) : "interrupted";
     return code;
   }
@@ -313,7 +345,7 @@ class PackRun {
                  checkpoint_file.string());
     } else {
       const double pss = rec_.wall_seconds > 0.0
-                             ? static_cast<double>(sim_.particles().size()) *
+                             ? static_cast<double>(eng_.particles()) *
                                    static_cast<double>(rec_.steps_run) / rec_.wall_seconds
                              : 0.0;
       log_->info(
@@ -327,12 +359,14 @@ class PackRun {
   const PackOptions& o_;
   const io::Scenario& sc_;
   const fs::path out_;
-  dem::Simulation& sim_;
+  RunGroup& group_;
+  PackEngine& eng_;
+  const dem::Simulation& sim_;  ///< eng_.sim(): the run's figures
   const std::uint64_t start_step_;
   const std::shared_ptr<spdlog::logger> log_;
   RunRecord rec_;
-  io::VtuSeries series_;
-  History history_;
+  std::optional<io::VtuSeries> series_;
+  std::optional<History> history_;
   ProgressMeter progress_;
   bool levels_pending_ = true;
   std::uint64_t last_frame_step_ = ~std::uint64_t{0};
@@ -341,20 +375,45 @@ class PackRun {
   int stop_ = 0;
 };
 
+// The run on the group's processes (every step collective: pack_engine.hpp).
+int run_pack_on(RunGroup& group, const PackOptions& o) {
+  io::Scenario sc;
+  int threads_wanted = 0;
+  group.together([&] {
+    sc = io::load_scenario(o.scenario);
+    threads_wanted = resolve_threads(o, sc);
+    if (o.tune_threads && group.size() > 1)
+      throw AppError("--tune-threads times one process: run it without mpirun");
+  });
+  if (o.tune_threads) return tune_threads(sc, TuneRequest{threads_wanted, o.resume, o.tune_steps});
+  const par::ThreadLimit limit(threads_wanted);  // per rank
+  // Everything that can be wrong with the input is checked before anything is written.
+  std::optional<io::Checkpoint> checkpoint;
+  RunFolder folder;
+  group.together([&] {
+    if (group.root()) checkpoint = load_resume_checkpoint(o, sc);
+    folder = check_run_folder(o, sc, !o.resume.empty());
+  });
+  const std::unique_ptr<PackEngine> engine = start_engine(group, o, sc, checkpoint);
+  PackRun run(o, sc, folder, group, *engine, !o.resume.empty());
+  run.loop();
+  return run.finish();
+}
+
 }  // namespace
 
 int run_pack(const PackOptions& o) {
-  const io::Scenario sc = io::load_scenario(o.scenario);
-  const int threads_wanted = resolve_threads(o, sc);
-  if (o.tune_threads) return tune_threads(sc, TuneRequest{threads_wanted, o.resume, o.tune_steps});
-  const par::ThreadLimit limit(threads_wanted);
-  // Everything that can be wrong with the input is checked before anything is written.
-  std::optional<io::Checkpoint> checkpoint = load_resume_checkpoint(o, sc);
-  const RunFolder folder = check_run_folder(o, sc, checkpoint.has_value());
-  dem::Simulation sim = make_simulation(o, sc, checkpoint);
-  PackRun run(o, sc, folder, sim, checkpoint.has_value());
-  run.loop();
-  return run.finish();
+  const std::unique_ptr<RunGroup> group = open_group(o);
+  try {
+    return run_pack_on(*group, o);
+  } catch (const AgreedError&) {
+    throw;
+  } catch (const ReportedElsewhere&) {
+    throw;
+  } catch (const std::exception& e) {
+    group->fail_alone(e);  // a rank: reports and ends the job
+    throw;
+  }
 }
 
 }  // namespace mgcd::apps

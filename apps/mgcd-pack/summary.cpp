@@ -20,34 +20,43 @@ using nlohmann::json;
 // JSON has no NaN or infinity: a blown-up run reports null there.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// The process's peak resident set so far (getrusage: kilobytes on Linux), in bytes; null when
-// the system does not say.
-json peak_rss_bytes() {
-  rusage u{};
-  if (getrusage(RUSAGE_SELF, &u) != 0 || u.ru_maxrss <= 0) return json(nullptr);
-  return json(static_cast<std::uint64_t>(u.ru_maxrss) * 1024u);
+json optional(const std::optional<std::uint64_t>& v) { return v ? json(*v) : json(nullptr); }
+
+json decomposition(const std::optional<RanksRecord>& r) {
+  if (!r) return json(nullptr);
+  return {{"grid", json::array({r->grid[0], r->grid[1], r->grid[2]})},
+          {"ghost_fraction", r->ghost_fraction},
+          {"ghost_bytes_per_step", r->ghost_bytes_per_step},
+          {"migrate_bytes_per_step", r->migrate_bytes_per_step},
+          {"peak_rss_bytes_all_ranks", optional(r->peak_rss_bytes_all_ranks)}};
 }
 
 }  // namespace
 
-double profile_bin(const dem::Simulation& sim, const io::Scenario& sc) {
+std::optional<std::uint64_t> peak_rss_bytes() {
+  rusage u{};  // ru_maxrss: kilobytes on Linux
+  if (getrusage(RUSAGE_SELF, &u) != 0 || u.ru_maxrss <= 0) return std::nullopt;
+  return static_cast<std::uint64_t>(u.ru_maxrss) * 1024u;
+}
+
+double profile_bin(const dem::ParticleStore& p, const io::Scenario& sc) {
   if (sc.measure.profile_dz > 0.0) return sc.measure.profile_dz;
-  const auto& r = sim.particles().target_radius;
+  const auto& r = p.target_radius;
   return r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
 }
 
-std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, const RunRecord& run) {
-  const dem::ParticleStore& p = sim.particles();
+std::string summary_json(const dem::Simulation& sim, const dem::SimulationState& whole,
+                         const dem::BedDensity& bd, const io::Scenario& sc, const RunRecord& run) {
+  const dem::ParticleStore& p = whole.particles;
   const dem::StepStats& st = sim.last_step();
-  const dem::BedDensity bd = dem::bed_density(sim, sc.measure.below_top);
   const dem::PackingDensity& pd = bd.bed;
 
   json profile = {{"dz", nullptr}, {"z_lo", json::array()}, {"phi", json::array()}};
-  const double dz = profile_bin(sim, sc);
+  const double dz = profile_bin(p, sc);
   if (dz > 0.0 && std::isfinite(pd.top) && pd.top > 0.0) {
     // At most 100,000 bins: a profile finer than that is not a summary.
     const auto bins = static_cast<std::size_t>(std::min(std::ceil(pd.top / dz), 1.0e5));
-    const std::vector<double> phi = dem::density_profile(p, sim.box(), dz, bins);
+    const std::vector<double> phi = dem::density_profile(p, whole.box, dz, bins);
     profile["dz"] = dz;
     for (std::size_t k = 0; k < phi.size(); ++k) {
       profile["z_lo"].push_back(static_cast<double>(k) * dz);
@@ -57,13 +66,15 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
 
   const double steps = static_cast<double>(run.steps_run);
   const double n = static_cast<double>(p.size());
-  const json rss = peak_rss_bytes();
+  const json rss = optional(peak_rss_bytes());
+  // Per particle: of every rank's memory in a run over ranks.
+  const json rss_all = run.ranks ? optional(run.ranks->peak_rss_bytes_all_ranks) : rss;
   const double stage_total = run.stages.total();
   json doc = {
       {"version", MGCD_VERSION},
       {"scenario", sc.source.string()},
       {"scenario_hash", io::hash_hex(sc.physics_hash)},
-      {"state_hash", io::hash_hex(dem::state_hash(sim.state()))},
+      {"state_hash", io::hash_hex(dem::state_hash(whole))},
       {"end", run.end},
       {"end_message", run.end_message},
       {"exit_code", run.exit_code},
@@ -82,7 +93,7 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
        run.wall_seconds > 0.0 ? json(n * steps / run.wall_seconds) : json(nullptr)},
       {"peak_rss_bytes", rss},
       {"peak_rss_bytes_per_particle",
-       n > 0.0 && !rss.is_null() ? json(rss.get<double>() / n) : json(nullptr)},
+       n > 0.0 && !rss_all.is_null() ? json(rss_all.get<double>() / n) : json(nullptr)},
       {"stage_seconds",
        {{"detect", run.stages.detect},
         {"forces", run.stages.forces},
@@ -111,6 +122,8 @@ std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc, con
                          ? json{{"file", run.checkpoint_file}, {"step", *run.checkpoint_step}}
                          : json(nullptr)},
       {"warnings", run.warnings},
+      {"ranks", run.ranks ? run.ranks->ranks : 1},
+      {"decomposition", decomposition(run.ranks)},
   };
   return doc.dump(2) + "\n";
 }

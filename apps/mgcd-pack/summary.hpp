@@ -13,18 +13,36 @@
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
 // below_top, highest_top, airborne} (Eq. 17 under the bed's top: dem/bed_density.hpp), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
 // highest particle top), kinetic_energy (= _translational + _rotational), contacts, wall_contacts, max_overlap,
-// max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[].
+// max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[],
+// ranks (1 for one process), decomposition (null for one process; a run over MPI ranks: grid
+// [P, Q, R], ghost_fraction (ghosts held per particle owned, over ranks and steps),
+// ghost_bytes_per_step and migrate_bytes_per_step (sent between ranks, all ranks, averaged over
+// this process's steps), peak_rss_bytes_all_ranks). In a run over ranks the figures are those
+// of all ranks (the whole bed); wall_seconds, stage_seconds, threads and peak_rss_bytes are
+// rank 0's.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mgcd/dem/bed_density.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/io/scenario.hpp"
 
 namespace mgcd::apps {
+
+/// What a run over MPI ranks reports about its decomposition (summary.json "decomposition").
+struct RanksRecord {
+  int ranks = 1;
+  std::array<int, 3> grid{1, 1, 1};
+  double ghost_fraction = 0.0;
+  double ghost_bytes_per_step = 0.0;
+  double migrate_bytes_per_step = 0.0;
+  std::optional<std::uint64_t> peak_rss_bytes_all_ranks;
+};
 
 struct RunRecord {
   std::string end;          ///< run_end_name, or "interrupted".
@@ -41,12 +59,20 @@ struct RunRecord {
   std::optional<std::uint64_t> checkpoint_step;
   std::string checkpoint_file;
   std::vector<std::string> warnings;
+  std::optional<RanksRecord> ranks;  ///< A run over MPI ranks.
 };
 
-/// The φ(z) bin height the summary uses: measure.profile_dz, else the largest target radius.
-[[nodiscard]] double profile_bin(const dem::Simulation& sim, const io::Scenario& sc);
+/// This process's peak resident set so far (getrusage), in bytes; nullopt when the system does
+/// not say.
+[[nodiscard]] std::optional<std::uint64_t> peak_rss_bytes();
 
-[[nodiscard]] std::string summary_json(const dem::Simulation& sim, const io::Scenario& sc,
+/// The φ(z) bin height the summary uses: measure.profile_dz, else the largest target radius.
+[[nodiscard]] double profile_bin(const dem::ParticleStore& p, const io::Scenario& sc);
+
+/// `sim`: the run's figures (status, step, last step); `whole`: the whole state (one process:
+/// sim.state(); a run over ranks: gathered) and `bed` its Eq. 17 density.
+[[nodiscard]] std::string summary_json(const dem::Simulation& sim, const dem::SimulationState& whole,
+                                       const dem::BedDensity& bed, const io::Scenario& sc,
                                        const RunRecord& run);
 /// The run_wall_seconds of the summary `file` when it ended at `resume_step` (the run this one
 /// continues), else 0: no summary, not ours, or from another state.

@@ -7,8 +7,11 @@
 namespace mgcd::dem {
 
 BedDensity bed_density(const Simulation& sim, double below_top) {
-  const ParticleStore& p = sim.particles();
-  const std::vector<std::uint32_t> contacts = sim.coordination();  // wall contacts included
+  return bed_density(sim.particles(), sim.box(), sim.coordination(), below_top);
+}
+
+BedDensity bed_density(const ParticleStore& p, const PackingBox& box,
+                       std::span<const std::uint32_t> contacts, double below_top) {
   double highest = -std::numeric_limits<double>::infinity();
   double bed_top = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -23,7 +26,7 @@ BedDensity bed_density(const Simulation& sim, double below_top) {
     if (contacts[i] == 0 && p.position[i].z() + p.radius[i] > bed_top) ++out.airborne;
   out.bed.top = bed_top;
   out.bed.plane = bed_top - below_top;
-  out.bed.density = out.bed.plane > 0.0 ? slab_density(p, sim.box(), 0.0, out.bed.plane) : 0.0;
+  out.bed.density = out.bed.plane > 0.0 ? slab_density(p, box, 0.0, out.bed.plane) : 0.0;
   return out;
 }
 

@@ -33,9 +33,22 @@ std::vector<int> displacements(const std::vector<int>& counts, const char* what)
 
 }  // namespace
 
+bool launched_by_mpi() noexcept {
+  // OpenMPI's mpirun, MPICH / Intel MPI (Hydra: PMI_RANK), PMIx launchers (srun --mpi=pmix,
+  // prterun). Not SLURM_PROCID: a batch script's own shell has it too.
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_RANK", "PMI_SIZE", "PMIX_RANK"})
+    if (const char* s = std::getenv(v); s != nullptr && *s != '\0') return true;
+  return false;
+}
+
 Runtime::Runtime(int& argc, char**& argv) {
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+Runtime::Runtime() {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
 }
 
 Runtime::~Runtime() {
@@ -54,6 +67,12 @@ Comm Comm::world() {
 double Comm::max(double v) const {
   double out = v;
   MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+int Comm::max(int v) const {
+  int out = v;
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return out;
 }
 
@@ -87,6 +106,46 @@ Bytes Comm::allgather(std::span<const std::byte> mine, std::vector<std::size_t>*
                  MPI_COMM_WORLD);
   if (counts != nullptr) counts->assign(c.begin(), c.end());
   return out;
+}
+
+Bytes Comm::gather(std::span<const std::byte> mine, int root,
+                   std::vector<std::size_t>* counts) const {
+  int n = count_of(mine.size(), "a gather");
+  std::vector<int> c(static_cast<std::size_t>(size_), 0);
+  MPI_Gather(&n, 1, MPI_INT, c.data(), 1, MPI_INT, root, MPI_COMM_WORLD);
+  Bytes out;
+  std::vector<int> d(c.size(), 0);
+  if (rank_ == root) {
+    d = displacements(c, "a gather");
+    out.resize(static_cast<std::size_t>(d.back()) + static_cast<std::size_t>(c.back()));
+    if (counts != nullptr) counts->assign(c.begin(), c.end());
+  }
+  MPI_Gatherv(mine.data(), n, MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, root,
+              MPI_COMM_WORLD);
+  return out;
+}
+
+void Comm::broadcast(Bytes& bytes, int root) const {
+  // The size first, as a 64-bit count; the bytes in one message (countable: checked on root,
+  // where the size is known, before anything is sent).
+  std::uint64_t n = bytes.size();
+  if (rank_ == root) (void)count_of(bytes.size(), "a broadcast");
+  MPI_Bcast(&n, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
+  if (rank_ != root) bytes.assign(static_cast<std::size_t>(n), std::byte{0});
+  if (n > 0) MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_BYTE, root, MPI_COMM_WORLD);
+}
+
+Comm::Agreement Comm::agree(const std::string& mine) const {
+  std::vector<std::size_t> counts;
+  const Bytes all = allgather(std::as_bytes(std::span(mine.data(), mine.size())), &counts);
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    if (counts[r] > 0)
+      return {static_cast<int>(r),
+              std::string(reinterpret_cast<const char*>(all.data() + at), counts[r])};
+    at += counts[r];
+  }
+  return {};
 }
 
 Bytes Comm::allgather_same(std::span<const std::byte> mine) const {

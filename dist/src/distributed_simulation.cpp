@@ -40,7 +40,19 @@ dem::RunStatus DistributedSimulation::run(std::uint64_t n) { return sim_->run(n)
 dem::RunStatus DistributedSimulation::run_to_end() { return sim_->run_to_end(); }
 
 dem::SimulationState DistributedSimulation::gather() const {
-  return partition_->gather(sim_->state());
+  return partition_->gather(sim_->state(), /*to_root=*/false);
+}
+
+dem::SimulationState DistributedSimulation::gather_to_root() const {
+  return partition_->gather(sim_->state(), /*to_root=*/true);
+}
+
+const std::vector<std::uint8_t>& DistributedSimulation::owned() const noexcept {
+  return partition_->owned();
+}
+
+const std::vector<std::uint64_t>& DistributedSimulation::global_slot() const noexcept {
+  return partition_->global_slot();
 }
 
 const CommStats& DistributedSimulation::comm_stats() const noexcept { return partition_->stats; }

@@ -38,16 +38,7 @@ StateHead broadcast_head(const Comm& comm, const dem::SimulationState& whole) {
   return all.front();
 }
 
-std::string agree(const Comm& comm, const std::string& mine) {
-  std::vector<std::size_t> counts;
-  const Bytes all = comm.allgather(std::as_bytes(std::span(mine.data(), mine.size())), &counts);
-  std::size_t at = 0;
-  for (std::size_t c : counts) {
-    if (c > 0) return std::string(reinterpret_cast<const char*>(all.data() + at), c);
-    at += c;
-  }
-  return {};
-}
+std::string agree(const Comm& comm, const std::string& mine) { return comm.agree(mine).message; }
 
 void RankPartition::adopt(const LocalView& v) {
   owned_ = v.is_owned;
@@ -184,7 +175,7 @@ dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole
   return s;
 }
 
-dem::SimulationState RankPartition::gather(const dem::SimulationState& s) const {
+dem::SimulationState RankPartition::gather(const dem::SimulationState& s, bool to_root) const {
   Bundle mine;
   Bundle local;
   local.particles = s.particles;
@@ -202,11 +193,17 @@ dem::SimulationState RankPartition::gather(const dem::SimulationState& s) const 
     const dem::Vec3d& h = s.neighbors.history[q];
     pairs.push_back({slot_[pr.i], slot_[pr.j], pr.shift, {h.x(), h.y(), h.z()}});
   }
+  const std::span<const std::byte> pair_bytes = std::as_bytes(std::span(pairs));
+  const Bytes particle_bytes = to_root ? comm_.gather(packed) : comm_.allgather(packed);
+  const Bytes all_pair_bytes = to_root ? comm_.gather(pair_bytes) : comm_.allgather(pair_bytes);
+  const std::uint64_t detector_pairs = comm_.sum(s.neighbors.detector_pairs);
+  if (to_root && comm_.rank() != 0) return {};
   Bundle all;
-  unpack(comm_.allgather(packed), all);
+  unpack(particle_bytes, all);
   (void)sort_by_slot(all);
-  std::vector<PairRecord> all_pairs =
-      comm_.allgather_values(std::span<const PairRecord>(pairs.data(), pairs.size()));
+  std::vector<PairRecord> all_pairs(all_pair_bytes.size() / sizeof(PairRecord));
+  if (!all_pairs.empty())
+    std::memcpy(all_pairs.data(), all_pair_bytes.data(), all_pairs.size() * sizeof(PairRecord));
   std::sort(all_pairs.begin(), all_pairs.end(), [](const PairRecord& a, const PairRecord& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
@@ -218,7 +215,7 @@ dem::SimulationState RankPartition::gather(const dem::SimulationState& s) const 
   w.neighbors.ref_position = std::move(all.ref_position);
   w.neighbors.ref_radius = std::move(all.ref_radius);
   w.neighbors.builds = s.neighbors.builds;
-  w.neighbors.detector_pairs = comm_.sum(s.neighbors.detector_pairs);
+  w.neighbors.detector_pairs = detector_pairs;
   for (const PairRecord& r : all_pairs) {
     Pair pr;
     pr.i = static_cast<std::uint32_t>(r.i);

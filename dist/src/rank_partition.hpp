@@ -40,8 +40,9 @@ class RankPartition final : public dem::Partition {
   /// This rank's local state from the whole state on rank 0: its particles, and the last
   /// build's list over them rebuilt from the build's boxes (reference positions and radii).
   [[nodiscard]] dem::SimulationState distribute(const dem::SimulationState& whole, double skin);
-  /// The whole state from every rank's local state `s`, on every rank.
-  [[nodiscard]] dem::SimulationState gather(const dem::SimulationState& s) const;
+  /// The whole state from every rank's local state `s`, on every rank (to_root: on rank 0
+  /// only; the other ranks get an empty state).
+  [[nodiscard]] dem::SimulationState gather(const dem::SimulationState& s, bool to_root) const;
 
   CommStats stats;
 

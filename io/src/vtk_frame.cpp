@@ -16,6 +16,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
+#include <bit>
 #include <string>
 #include <utility>
 
@@ -106,7 +107,59 @@ void write_grid(const fs::path& file, vtkUnstructuredGrid* g) {
 
 }  // namespace
 
-void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f) {
+namespace {
+
+// v restricted to the slots `keep` lists, in place (keep ascending).
+template <class T>
+void keep_only(std::vector<T>& v, const std::vector<std::uint32_t>& keep) {
+  for (std::size_t k = 0; k < keep.size(); ++k) v[k] = v[keep[k]];
+  v.resize(keep.size());
+}
+
+// A rank's piece: the owned particles, and the contacts with an owned i-end (their other
+// ends renumbered into the piece, or into the partner arrays when another rank owns them).
+void keep_owned(FrameData& f, std::span<const std::uint8_t> owned) {
+  MGCD_ASSERT(owned.size() == f.position.size(), "one owned flag per particle");
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> keep, at(owned.size(), kNone);
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    if (owned[k] != 0) {
+      at[k] = static_cast<std::uint32_t>(keep.size());
+      keep.push_back(static_cast<std::uint32_t>(k));
+    }
+  f.partner_position.clear();
+  f.partner_id.clear();
+  std::size_t m = 0;
+  for (const dem::ContactRecord& r : f.contacts) {
+    if (at[r.i] == kNone) continue;
+    dem::ContactRecord c = r;
+    c.i = at[r.i];
+    if (r.j != dem::ContactRecord::kWall) {
+      c.j = at[r.j];
+      if (c.j == kNone) {
+        c.j = static_cast<std::uint32_t>(keep.size() + f.partner_position.size());
+        f.partner_position.push_back(f.position[r.j]);
+        f.partner_id.push_back(f.id[r.j]);
+      }
+    }
+    f.contacts[m++] = c;
+  }
+  f.contacts.resize(m);
+  keep_only(f.position, keep);
+  keep_only(f.velocity, keep);
+  keep_only(f.omega, keep);
+  keep_only(f.force, keep);
+  keep_only(f.radius, keep);
+  keep_only(f.id, keep);
+  keep_only(f.type, keep);
+  keep_only(f.coordination, keep);
+  keep_only(f.grid_level, keep);
+}
+
+}  // namespace
+
+void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f,
+              std::span<const std::uint8_t> owned) {
   const dem::ParticleStore& p = sim.particles();
   f.step = sim.step_count();
   f.time = sim.time();
@@ -123,13 +176,16 @@ void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f) {
   f.coordination = sim.coordination();
   sim.native_levels(f.grid_level);
   MGCD_ASSERT(f.grid_level.size() == f.position.size(), "one grid level per particle");
-  if (f.vertex_offsets.size() != f.position.size() + 1)
-    fill_cells(f.vertex_offsets, f.vertex_connectivity, f.position.size(), 1);
   f.with_contacts = with_contacts;
   if (with_contacts)
     f.contacts = sim.contacts();
   else
     f.contacts.clear();
+  f.partner_position.clear();
+  f.partner_id.clear();
+  if (!owned.empty()) keep_owned(f, owned);
+  if (f.vertex_offsets.size() != f.position.size() + 1)
+    fill_cells(f.vertex_offsets, f.vertex_connectivity, f.position.size(), 1);
 }
 
 void write_particles_vtu(const fs::path& file, const FrameData& f) {
@@ -158,6 +214,7 @@ void write_contacts_vtu(const fs::path& file, const FrameData& f) {
   std::vector<double> normal_force(m), overlap(m);
   std::vector<std::int64_t> id_i(m), id_j(m);
   const dem::Vec3d period(f.box.lx, f.box.ly, 0.0);
+  const std::size_t n = f.position.size();
   for (std::size_t c = 0; c < m; ++c) {
     const dem::ContactRecord& r = f.contacts[c];
     const dem::Vec3d& xi = f.position[r.i];
@@ -168,8 +225,10 @@ void write_contacts_vtu(const fs::path& file, const FrameData& f) {
     } else {
       // j's image seen from i: the branch vector is x_i - (x_j + shift L) (mgcd::Pair).
       const dem::Vec3d shift(r.shift[0], r.shift[1], r.shift[2]);
-      ends[2 * c + 1] = f.position[r.j] + shift.cwiseProduct(period);
-      id_j[c] = f.id[r.j];
+      const bool here = r.j < n;
+      ends[2 * c + 1] =
+          (here ? f.position[r.j] : f.partner_position[r.j - n]) + shift.cwiseProduct(period);
+      id_j[c] = here ? f.id[r.j] : f.partner_id[r.j - n];
     }
     id_i[c] = f.id[r.i];
     normal_force[c] = r.normal_force;
@@ -189,6 +248,55 @@ void write_contacts_vtu(const fs::path& file, const FrameData& f) {
   cd->AddArray(borrow<vtkTypeInt64Array>("id_j", id_j.data(), m));
   add_time(g, f.time, f.step);
   write_grid(file, g);
+}
+
+namespace {
+
+// An array as a .pvtu declares it: the name, VTK's type name and the components, as the
+// piece writers above write it.
+struct ArrayDecl {
+  const char* name;
+  const char* type;
+  int components;
+};
+constexpr ArrayDecl kParticleArrays[] = {
+    {"id", "Int64", 1},           {"radius", "Float64", 1},       {"type", "UInt32", 1},
+    {"velocity", "Float64", 3},   {"omega", "Float64", 3},        {"force", "Float64", 3},
+    {"coordination", "UInt32", 1}, {"grid_level", "UInt8", 1}};
+constexpr ArrayDecl kContactArrays[] = {
+    {"normal_force", "Float64", 1}, {"overlap", "Float64", 1}, {"id_i", "Int64", 1},
+    {"id_j", "Int64", 1}};
+
+void write_pvtu(const fs::path& file, const char* data_tag, std::span<const ArrayDecl> arrays,
+                const std::vector<std::string>& sources) {
+  std::string text = fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+      "byte_order=\"{}\" header_type=\"UInt64\">\n  <PUnstructuredGrid GhostLevel=\"0\">\n"
+      "    <{}>\n",
+      std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian", data_tag);
+  for (const ArrayDecl& a : arrays)
+    text += fmt::format(
+        "      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type,
+        a.name, a.components);
+  text += fmt::format(
+      "    </{}>\n    <PPoints>\n      <PDataArray type=\"Float64\" Name=\"Points\" "
+      "NumberOfComponents=\"3\"/>\n    </PPoints>\n",
+      data_tag);
+  for (const std::string& s : sources) text += fmt::format("    <Piece Source=\"{}\"/>\n", s);
+  text += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  AtomicFile out(file, /*overwrite=*/true);
+  out.write(text);
+  out.commit();
+}
+
+}  // namespace
+
+void write_particles_pvtu(const fs::path& file, const std::vector<std::string>& sources) {
+  write_pvtu(file, "PPointData", kParticleArrays, sources);
+}
+
+void write_contacts_pvtu(const fs::path& file, const std::vector<std::string>& sources) {
+  write_pvtu(file, "PCellData", kContactArrays, sources);
 }
 
 void write_box_vtu(const fs::path& file, const dem::PackingBox& box) {

@@ -90,8 +90,14 @@ bool attribute(std::string_view elem, std::string_view name, std::string& value)
   return false;
 }
 
-std::string frame_name(const char* folder, const char* stem, std::size_t index) {
-  return fmt::format("{}/{}_{:06d}.vtu", folder, stem, index);
+std::string frame_name(const char* folder, const char* stem, std::size_t index,
+                       const char* ext = "vtu") {
+  return fmt::format("{}/{}_{:06d}.{}", folder, stem, index, ext);
+}
+
+// A rank's piece of a frame, relative to the frame's folder.
+std::string piece_name(const char* stem, std::size_t index, int piece) {
+  return fmt::format("{}_{:06d}_r{}.vtu", stem, index, piece);
 }
 
 }  // namespace
@@ -185,13 +191,14 @@ VtuSeries::VtuSeries(fs::path dir, const dem::PackingBox& box, SeriesOptions opt
     : dir_(std::move(dir)), options_(options), box_(box) {
   make_dir(dir_ / "frames");
   if (options_.contacts) make_dir(dir_ / "contacts");
-  detail::write_box_vtu(dir_ / "box.vtu", box_);
+  const bool lists = options_.piece == 0;  // this object writes the shared files
+  if (lists) detail::write_box_vtu(dir_ / "box.vtu", box_);
   if (options_.resume) {
     if (fs::exists(dir_ / kSeries)) frames_ = read_pvd(dir_ / kSeries);
     if (options_.contacts && fs::exists(dir_ / kContacts)) contacts_ = read_pvd(dir_ / kContacts);
     written_ = frames_.size();
     trim_pending_ = true;
-  } else {
+  } else if (lists) {
     // A fresh series: an old collection in the folder must not list files about to be
     // overwritten.
     write_pvd(dir_ / kSeries, frames_);
@@ -235,7 +242,21 @@ void VtuSeries::rethrow_error() {
   }
 }
 
+std::size_t VtuSeries::next_frame(double t) {
+  if (trim_pending_) {
+    // Resume: the old run's frames from this time on are superseded by the new ones.
+    std::erase_if(frames_, [t](const SeriesEntry& e) { return !(e.time < t); });
+    std::erase_if(contacts_, [t](const SeriesEntry& e) { return !(e.time < t); });
+    next_index_ = frames_.size();
+    written_ = frames_.size();
+    trim_pending_ = false;
+  }
+  return next_index_++;
+}
+
 void VtuSeries::write_frame(const dem::Simulation& sim) {
+  if (options_.pieces > 1)
+    throw Error("VtuSeries::write_frame on a series of pieces (write_piece, list_pieces)");
   // Not the buffer of the frame in flight: the other one's write has completed.
   std::unique_ptr<detail::FrameData>& slot = buffers_[buffers_[0].get() == in_flight_ ? 1 : 0];
   if (!slot) slot = std::make_unique<detail::FrameData>();
@@ -243,16 +264,7 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
   detail::snapshot(sim, options_.contacts, *frame);
   wait_pending();
   rethrow_error();
-  if (trim_pending_) {
-    // Resume: the old run's frames from this time on are superseded by the new ones.
-    const double t = frame->time;
-    std::erase_if(frames_, [t](const SeriesEntry& e) { return !(e.time < t); });
-    std::erase_if(contacts_, [t](const SeriesEntry& e) { return !(e.time < t); });
-    next_index_ = frames_.size();
-    written_ = frames_.size();
-    trim_pending_ = false;
-  }
-  const std::size_t index = next_index_++;
+  const std::size_t index = next_frame(frame->time);
   in_flight_ = frame;
   auto write = [this, frame, index] {
     const SeriesEntry entry{frame->time, frame_name("frames", "frame", index)};
@@ -289,6 +301,46 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
 void VtuSeries::flush() {
   wait_pending();
   rethrow_error();
+}
+
+void VtuSeries::write_piece(const dem::Simulation& sim, std::span<const std::uint8_t> owned) {
+  if (options_.pieces <= 1) throw Error("VtuSeries::write_piece on a series of whole frames");
+  if (owned.size() != sim.particles().size())
+    throw Error(fmt::format("a frame piece of '{}' needs one owned flag per particle ({} for {})",
+                            dir_.string(), owned.size(), sim.particles().size()));
+  if (!buffers_[0]) buffers_[0] = std::make_unique<detail::FrameData>();
+  detail::FrameData& frame = *buffers_[0];
+  detail::snapshot(sim, options_.contacts, frame, owned);
+  const std::size_t index = next_frame(frame.time);
+  detail::write_particles_vtu(dir_ / "frames" / piece_name("frame", index, options_.piece), frame);
+  if (frame.with_contacts)
+    detail::write_contacts_vtu(dir_ / "contacts" / piece_name("contacts", index, options_.piece),
+                               frame);
+  unlisted_ = PieceFrame{frame.time, index, frame.with_contacts};
+}
+
+void VtuSeries::list_pieces() {
+  if (!unlisted_) throw Error(fmt::format("no frame piece of '{}' to list", dir_.string()));
+  const PieceFrame f = *std::exchange(unlisted_, std::nullopt);
+  const SeriesEntry entry{f.time, frame_name("frames", "frame", f.index, "pvtu")};
+  const SeriesEntry contact_entry{f.time, frame_name("contacts", "contacts", f.index, "pvtu")};
+  if (options_.piece == 0) {
+    std::vector<std::string> frame_pieces, contact_pieces;
+    for (int r = 0; r < options_.pieces; ++r) {
+      frame_pieces.push_back(piece_name("frame", f.index, r));
+      contact_pieces.push_back(piece_name("contacts", f.index, r));
+    }
+    detail::write_particles_pvtu(dir_ / entry.file, frame_pieces);
+    if (f.with_contacts) detail::write_contacts_pvtu(dir_ / contact_entry.file, contact_pieces);
+    std::vector<SeriesEntry> frames = frames_, contacts = contacts_;
+    frames.push_back(entry);
+    contacts.push_back(contact_entry);
+    write_pvd(dir_ / kSeries, frames);
+    if (f.with_contacts) write_pvd(dir_ / kContacts, contacts);
+  }
+  frames_.push_back(entry);
+  if (f.with_contacts) contacts_.push_back(contact_entry);
+  written_.fetch_add(1);
 }
 
 std::size_t VtuSeries::frames_written() const noexcept { return written_.load(); }

@@ -10,6 +10,7 @@ add_executable(mgcd_io_tests
   test_scenario.cpp
   test_scenario_files.cpp
   test_scenario_format.cpp
+  test_vtk_pieces.cpp
   test_vtk_series.cpp
 )
 target_link_libraries(mgcd_io_tests PRIVATE mgcd::io mgcd_warnings nlohmann_json::nlohmann_json

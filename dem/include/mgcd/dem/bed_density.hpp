@@ -11,6 +11,8 @@
 /// to the highest top of all.
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/simulation.hpp"
@@ -24,5 +26,11 @@ struct BedDensity {
 };
 
 [[nodiscard]] BedDensity bed_density(const Simulation& sim, double below_top);
+/// The same from the particles' positions and radii and their contacts (pairs, plus 1 when
+/// touching the wall: Simulation::coordination), e.g. a distributed run's particles gathered
+/// in one-process slot order (then the same bits as one process).
+[[nodiscard]] BedDensity bed_density(const ParticleStore& p, const PackingBox& box,
+                                     std::span<const std::uint32_t> coordination,
+                                     double below_top);
 
 }  // namespace mgcd::dem

@@ -15,17 +15,26 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 namespace mgcd::dist {
 
+/// Whether this process was started by an MPI launcher (mpirun / mpiexec of OpenMPI, MPICH's
+/// Hydra, srun with PMI or PMIx): reads the launchers' environment variables, calls no MPI. A
+/// program that runs alone as well asks this before it starts MPI, so that without mpirun it
+/// never touches MPI.
+[[nodiscard]] bool launched_by_mpi() noexcept;
+
 /// Initializes MPI for the lifetime of the object (threads: only the creating thread calls
 /// MPI; oneTBB's threads inside each rank never do). Without mpirun the program is one rank
-/// (MPI's singleton start). Create one, first thing in main.
+/// (MPI's singleton start). Create one, first thing in main (or before the first Comm).
 class Runtime {
  public:
   Runtime(int& argc, char**& argv);
+  /// Without the command line (MPI does not need it).
+  Runtime();
   ~Runtime();
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
@@ -43,6 +52,7 @@ class Comm {
   [[nodiscard]] int size() const noexcept { return size_; }
 
   [[nodiscard]] double max(double v) const;
+  [[nodiscard]] int max(int v) const;
   [[nodiscard]] double min(double v) const;
   [[nodiscard]] std::uint64_t sum(std::uint64_t v) const;
   /// Element-wise sums, in place (the same length on every rank).
@@ -52,6 +62,20 @@ class Comm {
   /// Every rank's bytes, concatenated in rank order; counts[r]: rank r's share.
   [[nodiscard]] Bytes allgather(std::span<const std::byte> mine,
                                 std::vector<std::size_t>* counts = nullptr) const;
+  /// Every rank's bytes, concatenated in rank order, on rank `root` only (empty elsewhere);
+  /// counts[r] (on root): rank r's share.
+  [[nodiscard]] Bytes gather(std::span<const std::byte> mine, int root = 0,
+                             std::vector<std::size_t>* counts = nullptr) const;
+  /// Rank `root`'s bytes on every rank (`bytes` is replaced elsewhere).
+  void broadcast(Bytes& bytes, int root = 0) const;
+  /// The "did any rank fail?" agreement: every rank's message, and on every rank the first
+  /// non-empty one in rank order with its rank (rank -1 and "" when every message is empty).
+  struct Agreement {
+    int rank = -1;
+    std::string message;
+    [[nodiscard]] bool failed() const noexcept { return rank >= 0; }
+  };
+  [[nodiscard]] Agreement agree(const std::string& mine) const;
   /// As allgather when every rank sends the same number of bytes (one collective, not two).
   [[nodiscard]] Bytes allgather_same(std::span<const std::byte> mine) const;
   /// As allgather, for trivially copyable values.

@@ -8,6 +8,7 @@
 /// accessors of the local part.
 
 #include <memory>
+#include <string>
 
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/dist/brick_grid.hpp"
@@ -47,8 +48,21 @@ class DistributedSimulation {
   /// The whole state (particles in one-process slot order, the pair list over global slots,
   /// histories, wall histories), on every rank.
   [[nodiscard]] dem::SimulationState gather() const;
+  /// As gather(), on rank 0 only (the other ranks get an empty state): what a checkpoint
+  /// needs, without a copy of the whole state on every rank.
+  [[nodiscard]] dem::SimulationState gather_to_root() const;
 
   [[nodiscard]] const dem::Simulation& local() const noexcept { return *sim_; }
+  /// 1 for the local slots (of local().particles()) this rank owns, 0 for its ghosts; and
+  /// their global slots (the one-process slots, increasing).
+  [[nodiscard]] const std::vector<std::uint8_t>& owned() const noexcept;
+  [[nodiscard]] const std::vector<std::uint64_t>& global_slot() const noexcept;
+  /// Restarts the local Simulation's stage seconds (dem::Simulation::reset_seconds).
+  void reset_seconds() noexcept { sim_->reset_seconds(); }
+  /// dem::Simulation::end_settled on this rank: call it on every rank with the same message
+  /// (a criterion judged on data every rank has, or rank 0's decision broadcast).
+  void end_settled(std::string message) { sim_->end_settled(std::move(message)); }
+  [[nodiscard]] const Comm& comm() const noexcept { return comm_; }
   [[nodiscard]] const BrickGrid& grid() const noexcept { return grid_; }
   [[nodiscard]] const CommStats& comm_stats() const noexcept;
   [[nodiscard]] std::uint64_t step_count() const noexcept { return sim_->step_count(); }

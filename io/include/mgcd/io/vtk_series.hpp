@@ -46,6 +46,8 @@
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -68,6 +70,12 @@ struct SeriesOptions {
   /// run at or after that time is dropped from the collection (its file is overwritten in turn).
   /// Without an old series.pvd this is a fresh series.
   bool resume = false;
+  /// A distributed run: `pieces` ranks (> 1) write each frame together, this one as `piece`.
+  /// Each rank writes its particles as frames/frame_%06d_r<piece>.vtu (write_piece); piece 0
+  /// writes box.vtu, frames/frame_%06d.pvtu naming every piece, and the collections
+  /// (list_pieces), which then list the .pvtu (contacts the same way). 1: write_frame.
+  int piece = 0;
+  int pieces = 1;
 };
 
 /// One entry of a .pvd collection.
@@ -96,6 +104,14 @@ class VtuSeries {
   void write_frame(const dem::Simulation& sim);
   /// Waits for the pending frame; rethrows its write error (Error) if it failed.
   void flush();
+  /// pieces > 1: this rank's piece of the next frame (the particles with owned[k] != 0, and
+  /// the contacts whose i-end is one of them), written before it returns; nothing is listed
+  /// yet. Throws Error. Every rank writes its piece of every frame, then, once all pieces are
+  /// complete (the caller's agreement), every rank calls list_pieces.
+  void write_piece(const dem::Simulation& sim, std::span<const std::uint8_t> owned);
+  /// pieces > 1: lists the frame of the last write_piece: piece 0 writes its .pvtu and
+  /// rewrites the collections; every rank counts it. Throws Error.
+  void list_pieces();
   /// Frames complete and listed in series.pvd (including those kept by resume). Any thread.
   [[nodiscard]] std::size_t frames_written() const noexcept;
   /// Whether series.pvd lists a frame of simulated time `time` (s), exactly. Caller's thread,
@@ -108,6 +124,8 @@ class VtuSeries {
  private:
   void wait_pending();
   void rethrow_error();
+  /// The index of the next frame, at simulated time t (resume: drops the old frames from t on).
+  std::size_t next_frame(double t);
 
   std::filesystem::path dir_;
   SeriesOptions options_;
@@ -120,6 +138,13 @@ class VtuSeries {
   std::unique_ptr<detail::FrameData> buffers_[2];
   const detail::FrameData* in_flight_ = nullptr;
   std::future<void> pending_;
+  /// pieces > 1: the frame written by write_piece and not yet listed.
+  struct PieceFrame {
+    double time = 0.0;
+    std::size_t index = 0;
+    bool with_contacts = false;
+  };
+  std::optional<PieceFrame> unlisted_;
   std::atomic<std::size_t> written_{0};
   std::exception_ptr error_;
 };
