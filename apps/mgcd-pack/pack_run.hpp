@@ -6,7 +6,8 @@
 // nothing. Then the step loop:
 //   step -> (every frame_interval steps) frame -> (every checkpoint_interval) checkpoint ->
 //   (every progress_interval s) progress line -> stop flag?
-// and at the end the final frame, a checkpoint, summary.json.
+// and at the end the final frame, a checkpoint, summary.json. Over MPI ranks (mpirun) every rank
+// runs this same order in step; rank 0 writes the shared files (pack_engine.hpp).
 //
 // Run folder:
 //   series.pvd, frames/, box.vtu, [contacts.pvd, contacts/]   io::VtuSeries

@@ -80,4 +80,16 @@ if(TARGET mgcd-pack AND MGCD_SYSTEM_PYTHON3)
     COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.py $<TARGET_FILE:mgcd-pack>)
   set_tests_properties(apps.soak_kill_resume apps.full_disk PROPERTIES LABELS "apps;soak"
     TIMEOUT 600)
+  # mgcd-pack under mpirun (label "mpi"; where dist/ is built): 2 and 3 ranks end where one
+  # process ends (summary, history, frames as .pvtu pieces), a SIGTERM on one rank stops every
+  # rank with a checkpoint that resumes on 3 ranks and on one process, SIGINT to mpirun, a
+  # SIGKILL of one rank ends the job and keeps the last checkpoint, and errors on one rank stop
+  # every rank with one message.
+  if(TARGET mgcd_dist AND MPIEXEC_EXECUTABLE)
+    add_test(NAME apps.mgcd_pack_mpi
+      COMMAND ${MGCD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_mgcd_pack_mpi.py
+              $<TARGET_FILE:mgcd-pack> ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(apps.mgcd_pack_mpi PROPERTIES LABELS "apps;mpi" TIMEOUT 900
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
 endif()

@@ -33,6 +33,9 @@ EXTERNAL = {
     "--allow-run-as-root": "mpirun (Open MPI), tests/dem/peer_compare.sh",
     "--oversubscribe": "mpirun (Open MPI), tests/dist/CMakeLists.txt",
     "--bind-to": "mpirun (Open MPI), docs/distributed.md",
+    "--hostfile": "mpirun (Open MPI), README.md",
+    "--map-by": "mpirun (Open MPI), README.md",
+    "--mca": "mpirun (Open MPI), README.md, docs/distributed.md",
     # A script of the repository without a --help: its usage is its header comment.
     "--merge": "tests/fuzz/run_fuzzers.sh, docs/reliability.md",
 }
