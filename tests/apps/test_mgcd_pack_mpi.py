@@ -3,7 +3,8 @@
 
 Against one-process runs of the same scenarios:
   equal      mpirun -np 2 and -np 3 (auto grid, and 1x2x1 on 2 ranks) end with the one-process
-             summary.json (state_hash, packing density, contacts, profile) and history.csv;
+             summary.json (state_hash, packing density, contacts, profile) and history.csv
+             (also where the creep rule ends the run, at its one-process step);
              series.pvd lists one .pvtu per frame naming every rank's piece, and the last
              frame read back with VTK's parallel reader holds the one-process frame's particles
              and arrays
@@ -49,6 +50,10 @@ checkpoint_interval = 2000
 progress_interval = 0
 history_interval = 500
 """
+# The creep rule (loose: it ends the run soon after the growing stage), judged by rank 0 on its
+# history rows and obeyed by every rank.
+CREEP = EQUAL.replace("total_steps = 6000", "total_steps = 30000\nsettle_min_steps = 500\n"
+                      "creep_phi_change = 0.05\ncreep_window = 0.25")
 # Long enough to be stopped mid-run: 400 spheres, 20,000 steps, a checkpoint every 500.
 LONG = """seed = 5
 [[species]]
@@ -269,6 +274,22 @@ def test_equal(t):
         check_series(t.path(out), {ranks}, ref["particles"], what, ref_frame)
 
 
+def test_creep(t):
+    r = t.run(0, "creep.toml", "creep_1")
+    if not expect_ok(r, "creep rule, one process"):
+        return
+    ref = summary(t.path("creep_1"))
+    if not check(ref["end"] == "settled" and ref["steps"] < 30000, f"creep rule: one process ended {ref['end']} at {ref['steps']}"):
+        return
+    r = t.run(2, "creep.toml", "creep_2")
+    if expect_ok(r, "creep rule, 2 ranks"):
+        got = summary(t.path("creep_2"))
+        expect_figures(got, ref, "creep rule, 2 ranks")
+        check(got["end_message"] == ref["end_message"], f"creep rule, 2 ranks: {got['end_message']}")
+        check(read(t.path("creep_2", "history.csv")) == read(t.path("creep_1", "history.csv")),
+              "creep rule, 2 ranks: history.csv differs")
+
+
 def test_signal(t, ref):
     p = t.start(2, "long.toml", "sig")
     if wait_for(checkpoint_written(t.path("sig")), "signal: the first checkpoint", p):
@@ -354,13 +375,14 @@ def main():
     a = ap.parse_args()
     work = a.keep or tempfile.mkdtemp(prefix="mgcd_pack_mpi_")
     os.makedirs(work, exist_ok=True)
-    for name, text in [("equal.toml", EQUAL), ("long.toml", LONG)]:
+    for name, text in [("equal.toml", EQUAL), ("creep.toml", CREEP), ("long.toml", LONG)]:
         with open(os.path.join(work, name), "w") as f:
             f.write(text)
     t = Runner(os.path.abspath(a.pack), a.mpiexec, work)
     t0 = time.time()
     try:
         test_equal(t)
+        test_creep(t)
         r = t.run(0, "long.toml", "long_1")
         if expect_ok(r, "one process, long"):
             ref = summary(t.path("long_1"))
