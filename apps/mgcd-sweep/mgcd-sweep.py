@@ -564,6 +564,8 @@ def main(argv: list[str]) -> int:
         rows = collect(sweep, write=a.cmd != "status")
         sys.path.insert(0, str(Path(__file__).resolve().parent))
         import sweep_status
+        if a.cmd == "status":
+            sweep_status.mark_running(sweep, rows)
         sweep_status.print_table(rows)
         if a.cmd == "status":
             totals = [int(point_scenario(sweep, p).get("run", {}).get("total_steps", 300000))

@@ -79,7 +79,7 @@ def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: i
     """What a user needs to know about one point, one line each (empty when nothing is
     missing)."""
     out = []
-    if state in ("resumable", "restart") and running(run_dir, locked):
+    if state in ("resumable", "restart", "running") and running(run_dir, locked):
         ck = checkpoint_step(run_dir / "checkpoint.bin")
         at = history_last_step(run_dir / "history.csv")
         return [f"running: step {at} of at most {total_steps}"
@@ -132,6 +132,16 @@ def print_table(rows: list[dict]) -> None:
         wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") is not None else "-"
         print(f"{r['point']:<24} {r['state']:<10} {phi:>8} {str(r.get('end') or '-'):<11} "
               f"{str(r.get('steps') or '-'):>8} {wall:>8}")
+
+
+def mark_running(sweep: dict, rows: list[dict]) -> None:
+    """The state "running" for the point an mgcd-sweep is running now (for the table)."""
+    locked = folder_locked(sweep["folder"])
+    for p, r in zip(sweep["points"], rows):
+        if r["state"] in ("resumable", "restart") and running(sweep["folder"] / p["name"], locked):
+            r["state"] = "running"
+            r["steps"] = history_last_step(sweep["folder"] / p["name"] / "history.csv")
+            r["phi"] = r["end"] = r["wall_seconds"] = None  # an earlier process's, if any
 
 
 def print_missing(sweep: dict, rows: list[dict], totals: list[int],
