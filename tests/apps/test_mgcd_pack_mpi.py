@@ -16,7 +16,8 @@ Against one-process runs of the same scenarios:
   kill       SIGKILL of one rank of 2: the job ends with an error, not a hang, and the last
              checkpoint is intact (it resumes on one process to the uninterrupted state_hash)
   errors     a bad scenario, a bad --decomposition, and an I/O error on rank 1 alone: exit 2
-             on every rank with one "mgcd-pack: error: ..." line (rank 0's), not a hang
+             on every rank with one "mgcd-pack: error: ..." line (rank 0's), not a hang; a
+             blow-up stops every rank at the one-process step with its message (exit 3)
 
   test_mgcd_pack_mpi.py MGCD_PACK MPIEXEC [--keep DIR]
 """
@@ -54,6 +55,9 @@ history_interval = 500
 # history rows and obeyed by every rank.
 CREEP = EQUAL.replace("total_steps = 6000", "total_steps = 30000\nsettle_min_steps = 500\n"
                       "creep_phi_change = 0.05\ncreep_window = 0.25")
+# A bad state: 600 spheres grown too fast blow up (an overlap runaway at step 1600).
+BLOW_UP = EQUAL.replace("count = 200", "count = 300").replace("growing_steps = 4000",
+                                                              "growing_steps = 2000")
 # Long enough to be stopped mid-run: 400 spheres, 20,000 steps, a checkpoint every 500.
 LONG = """seed = 5
 [[species]]
@@ -359,6 +363,12 @@ def test_errors(t):
         lines = error_lines(r.stderr)
         check(r.returncode == 2 and len(lines) == 1 and says in lines[0],
               f"{what}: exit {r.returncode}, error lines {lines}: {r.stderr[-2000:]}")
+    r1, r3 = t.run(0, "blow_up.toml", "blow_1"), t.run(3, "blow_up.toml", "blow_3")
+    one, three = error_lines(r1.stderr), error_lines(r3.stderr)
+    if check(r1.returncode == 3 and len(one) == 1, f"blow-up, one process: exit {r1.returncode}: {r1.stderr[-2000:]}"):
+        check(r3.returncode == 3 and len(three) == 1 and three[0].replace("blow_3", "blow_1") == one[0],
+              f"blow-up, 3 ranks: exit {r3.returncode}, error lines {three}, one process's {one}")
+        expect_figures(summary(t.path("blow_3")), summary(t.path("blow_1")), "blow-up, 3 ranks")
     # An I/O error on rank 1 alone: a folder where its piece of frame 2 goes.
     os.makedirs(t.path("io_error", "frames", "frame_000002_r1.vtu"))
     r = t.run(2, "equal.toml", "io_error", "--force")
@@ -375,7 +385,8 @@ def main():
     a = ap.parse_args()
     work = a.keep or tempfile.mkdtemp(prefix="mgcd_pack_mpi_")
     os.makedirs(work, exist_ok=True)
-    for name, text in [("equal.toml", EQUAL), ("creep.toml", CREEP), ("long.toml", LONG)]:
+    for name, text in [("equal.toml", EQUAL), ("creep.toml", CREEP), ("blow_up.toml", BLOW_UP),
+                       ("long.toml", LONG)]:
         with open(os.path.join(work, name), "w") as f:
             f.write(text)
     t = Runner(os.path.abspath(a.pack), a.mpiexec, work)
