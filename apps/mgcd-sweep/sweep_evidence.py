@@ -5,7 +5,9 @@ phi, and had phi stopped changing when the run ended? Columns of results.csv:
   phi_at_F              phi at the first row at or after F x the steps the run made (phi_at)
   phi_change_last_20pct max - min of phi over the rows of the run's last 20 % of steps
   phi_rate_last_20pct   the least-squares slope of phi over those rows, per 10^5 steps
-  ke_per_particle_end   the last row's kinetic energy per particle (J)"""
+  ke_translational_per_particle_end
+                        the last row's translational kinetic energy per particle (J; the
+                        creep rule's energy: a frictionless sphere's spin is never damped)"""
 
 from __future__ import annotations
 
@@ -48,5 +50,6 @@ def evidence(run_dir: Path, particles: int, steps_run: int | None, settle_check:
     out["phi_change_last_20pct"] = max(phis) - min(phis) if phis else None
     rate = slope([int(h["step"]) / 1e5 for h in tail], phis)
     out["phi_rate_last_20pct"] = rate
-    out["ke_per_particle_end"] = float(hist[-1]["kinetic_energy"]) / n if hist else None
+    out["ke_translational_per_particle_end"] = (float(hist[-1]["kinetic_translational"]) / n
+                                                if hist else None)
     return out
