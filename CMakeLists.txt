@@ -38,7 +38,10 @@ endif()
 
 # Flags every mgcd target gets (not exported to consumers).
 add_library(mgcd_warnings INTERFACE)
-target_compile_options(mgcd_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MGCD_WERROR}>:-Werror>)
+target_compile_options(mgcd_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MGCD_WERROR}>:-Werror>
+  # The detectors' candidate loops AND comparisons with `&` on purpose (no short-circuit branch
+  # to mispredict: core/src/grid/overlap.hpp); clang (the fuzz preset) warns about every one.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-bitwise-instead-of-logical>)
 # Deterministic floating point: no fused multiply-add contraction, so results do not depend on
 # how the compiler schedules a loop (Box2D does the same).
 add_library(mgcd_fp INTERFACE)

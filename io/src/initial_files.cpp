@@ -316,7 +316,7 @@ class LammpsReader {
     double x[3];
     for (int a = 0; a < 3; ++a) {
       x[a] = to_double(v[4 + static_cast<std::size_t>(a)], source_, w_.line,
-                       std::string_view("xyz" + a, 1));
+                       std::string_view("xyz").substr(static_cast<std::size_t>(a), 1));
       if (!std::isfinite(x[a])) throw_at(source_, w_.line, "position is not finite");
     }
     if (v.size() == 10) {

@@ -42,7 +42,7 @@ inline void check_refusal(const io::Error& e, std::string_view or_names = {}) {
 
 /// Bitwise equal, or both NaN (a NaN's payload does not survive text).
 inline bool same_double(double a, double b) {
-  return (std::isnan(a) && std::isnan(b)) || std::signbit(a) == std::signbit(b) && a == b;
+  return (std::isnan(a) && std::isnan(b)) || (std::signbit(a) == std::signbit(b) && a == b);
 }
 
 }  // namespace mgcd::fuzz
