@@ -491,6 +491,7 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
         import sweep_evidence
         row.update(sweep_evidence.evidence(run_dir, nb + ns, (s or {}).get("steps"),
                                            sweep["settle_check"], sweep["phi_at"]))
+        row["phi_bulk"] = sweep_evidence.bulk_density(s, rb)
         rows.append(row)
     if rows and write:
         sweep["folder"].mkdir(parents=True, exist_ok=True)

@@ -7,7 +7,10 @@ phi, and had phi stopped changing when the run ended? Columns of results.csv:
   phi_rate_last_20pct   the least-squares slope of phi over those rows, per 10^5 steps
   ke_translational_per_particle_end
                         the last row's translational kinetic energy per particle (J; the
-                        creep rule's energy: a frictionless sphere's spin is never damped)"""
+                        creep rule's energy: a frictionless sphere's spin is never damped)
+  phi_bulk              the mean of summary.json's phi(z) profile over the bins that lie one
+                        largest diameter or more above the floor and below Eq. 17's plane: the
+                        bed without its floor layer and the loose region under the plane"""
 
 from __future__ import annotations
 
@@ -53,3 +56,16 @@ def evidence(run_dir: Path, particles: int, steps_run: int | None, settle_check:
     out["ke_translational_per_particle_end"] = (float(hist[-1]["kinetic_translational"]) / n
                                                 if hist else None)
     return out
+
+
+def bulk_density(summary: dict | None, r_max: float) -> float | None:
+    """phi_bulk (see the module's docstring), or None without a profile or bulk bins."""
+    if not summary or not summary.get("profile") or not summary.get("packing_density"):
+        return None
+    prof, plane = summary["profile"], summary["packing_density"].get("plane")
+    dz = prof.get("dz")
+    if plane is None or not dz:
+        return None
+    d = 2.0 * r_max
+    bins = [p for z, p in zip(prof["z_lo"], prof["phi"]) if z >= d and z + dz <= plane - d]
+    return sum(bins) / len(bins) if bins else None

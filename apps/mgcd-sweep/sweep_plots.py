@@ -115,7 +115,11 @@ def _finite_size(ax, done: list[dict], folder: Path) -> None:
     pts = sorted((r for r in done if r.get("side_in_big_diameters")),
                  key=lambda r: float(r["side_in_big_diameters"]))
     xs = [1.0 / float(r["side_in_big_diameters"]) for r in pts]
-    ax.plot(xs, [float(r["phi"]) for r in pts], "o", color="C0", label="mgcd (settled beds)")
+    ax.plot(xs, [float(r["phi"]) for r in pts], "o", color="C0", label="mgcd, Eq. 17 (settled beds)")
+    bulk = [(x, float(r["phi_bulk"])) for r, x in zip(pts, xs) if r.get("phi_bulk")]
+    if bulk:
+        ax.plot([b[0] for b in bulk], [b[1] for b in bulk], "^", color="C2",
+                label="mgcd, bulk (a big diameter clear of floor and plane)")
     for r, x in zip(pts, xs):
         ax.annotate(f"N_b = {r['n_big']}", (x, float(r["phi"])), textcoords="offset points",
                     xytext=(6, -12), fontsize=7)
