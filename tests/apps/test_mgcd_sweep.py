@@ -227,6 +227,21 @@ class SweepTest(unittest.TestCase):
             self.assertGreater(png.stat().st_size, 1000)
             self.assertTrue((self.dir / "finite_size_fit.json").is_file())
 
+    def test_the_bulk_density_leaves_out_the_floor_and_plane_layers(self):
+        sys.path.insert(0, str(Path(SWEEP).resolve().parent))
+        import sweep_evidence
+        # Bins of 0.05 m: a loose floor bin, a bulk of 0.83, a loose region under the plane (0.6).
+        phi = [0.70, 0.80, 0.83, 0.83, 0.83, 0.83, 0.78, 0.70]
+        summary = {"profile": {"dz": 0.05, "z_lo": [0.05 * k for k in range(8)], "phi": phi},
+                   "packing_density": {"plane": 0.4}}
+        # R_max = 0.025: the bins in [0.05, 0.35] -> 0.80, 0.83 x 4, 0.78.
+        self.assertAlmostEqual(sweep_evidence.bulk_density(summary, 0.025),
+                               (0.80 + 4 * 0.83 + 0.78) / 6, places=12)
+        # R_max = 0.05: [0.1, 0.3] -> the four bulk bins only.
+        self.assertAlmostEqual(sweep_evidence.bulk_density(summary, 0.05), 0.83, places=12)
+        self.assertIsNone(sweep_evidence.bulk_density(summary, 0.2))  # no bin clear of both
+        self.assertIsNone(sweep_evidence.bulk_density(None, 0.05))
+
     def test_a_point_mgcd_pack_refuses_is_reported_with_its_message(self):
         s = self.write_sweep('[[points]]\nname = "ok"\n'
                              '[[points]]\nname = "typo"\nset = { "run.totl_steps" = 5 }\n')
