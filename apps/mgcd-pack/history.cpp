@@ -45,11 +45,6 @@ History::History(std::filesystem::path file, const std::filesystem::path& earlie
   if (!samples_.empty()) last_step_ = samples_.back().step;
 }
 
-void History::record(const dem::Simulation& sim, const io::Scenario& sc) {
-  if (sim.step_count() == last_step_) return;
-  record(sim, dem::bed_density(sim, sc.measure.below_top));
-}
-
 void History::record(const dem::Simulation& sim, const dem::BedDensity& bd) {
   const std::uint64_t step = sim.step_count();
   if (step == last_step_) return;

@@ -24,7 +24,6 @@
 #include "creep.hpp"
 #include "mgcd/dem/bed_density.hpp"
 #include "mgcd/dem/simulation.hpp"
-#include "mgcd/io/scenario.hpp"
 
 namespace mgcd::apps {
 
@@ -36,9 +35,8 @@ class History {
   History(std::filesystem::path file, const std::filesystem::path& earlier,
           std::uint64_t resume_step);
 
-  /// Appends the row for the simulation's current step (once per step) and rewrites the file.
-  void record(const dem::Simulation& sim, const io::Scenario& sc);
-  /// The same with the bed's density given (a run over ranks: of the gathered bed).
+  /// Appends the row for the simulation's current step (once per step), with the bed's Eq. 17
+  /// density (a run over ranks: of the gathered bed), and rewrites the file.
   void record(const dem::Simulation& sim, const dem::BedDensity& bed);
 
   /// The rows so far as the creep rule reads them.
