@@ -41,6 +41,12 @@ import time
 import tomllib
 from pathlib import Path
 
+# Its modules (settling evidence, plots, status report) sit beside the script, installed too.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import sweep_evidence  # noqa: E402
+import sweep_plots  # noqa: E402
+import sweep_status  # noqa: E402
+
 
 class SweepError(Exception):
     pass
@@ -279,18 +285,11 @@ def step_part(doc: dict) -> dict:
     return d
 
 
-def same_doc(old_text: str, new_text: str) -> bool:
+def toml_or_none(text: str) -> dict | None:
     try:
-        return tomllib.loads(old_text) == tomllib.loads(new_text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError:
-        return False
-
-
-def same_steps(old_text: str, new_text: str) -> bool:
-    try:
-        return step_part(tomllib.loads(old_text)) == step_part(tomllib.loads(new_text))
-    except tomllib.TOMLDecodeError:
-        return False
+        return None
 
 
 def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path, bool]]:
@@ -306,17 +305,19 @@ def prepare(sweep: dict, redo: set[str]) -> list[tuple[dict, Path, Path, bool]]:
         run_dir = folder / p["name"]
         if p["name"] in redo and run_dir.exists():
             shutil.rmtree(run_dir)
-        changed = scen.exists() and scen.read_text() != text
+        old_text = scen.read_text() if scen.exists() else None
+        old_doc = toml_or_none(old_text) if old_text is not None else None
+        new_doc = tomllib.loads(text)
+        # A file that differs only in comments (a run folder copied from another sweep) is no
+        # change.
+        changed = old_text is not None and old_doc != new_doc
         ran = run_dir.exists() and any(run_dir.iterdir())
-        if changed and same_doc(scen.read_text(), text):
-            changed = False  # only comments differ (a run folder copied from another sweep)
-            scen.write_text(text)
-        if changed and ran and not same_steps(scen.read_text(), text):
+        if changed and ran and (old_doc is None or step_part(old_doc) != step_part(new_doc)):
             raise SweepError(
                 f"point '{p['name']}': its scenario changed since it ran ('{scen}' differs "
                 f"from the sweep file's in keys that change the steps); nothing was "
                 f"overwritten: use another folder, or --redo {p['name']}")
-        if not scen.exists() or changed:
+        if old_text != text:
             tmp = scen.with_suffix(".toml.tmp")
             tmp.write_text(text)
             os.replace(tmp, scen)
@@ -487,8 +488,6 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
                 "particle_steps_per_second": s.get("particle_steps_per_second"),
             })
         # Would stopping earlier have changed phi, had it stopped changing (sweep_evidence.py)?
-        sys.path.insert(0, str(Path(__file__).resolve().parent))
-        import sweep_evidence
         row.update(sweep_evidence.evidence(run_dir, nb + ns, (s or {}).get("steps"),
                                            sweep["settle_check"], sweep["phi_at"]))
         row["phi_bulk"] = sweep_evidence.bulk_density(s, rb)
@@ -510,8 +509,6 @@ def plot(sweep: dict, rows: list[dict]) -> Path | None:
     """The sweep's plot (sweep_plots.py, beside this script), or None."""
     if sweep["plot"] == "none":
         return None
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    import sweep_plots
     return sweep_plots.plot(sweep["plot"], sweep["folder"], rows)
 
 
@@ -563,8 +560,6 @@ def main(argv: list[str]) -> int:
                                      f"'{sweep['file']}'")
             code = run_sweep(sweep, pack, a.jobs, threads, set(a.redo), a.retry_failed, only)
         rows = collect(sweep, write=a.cmd != "status")
-        sys.path.insert(0, str(Path(__file__).resolve().parent))
-        import sweep_status
         if a.cmd == "status":
             sweep_status.mark_running(sweep, rows)
         sweep_status.print_table(rows)

@@ -15,6 +15,7 @@ phi, and had phi stopped changing when the run ended? Columns of results.csv:
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 
 
@@ -26,12 +27,25 @@ def read_history(run_dir: Path) -> list[dict]:
         return []
 
 
-def slope(xs: list[float], ys: list[float]) -> float | None:
-    if len(xs) < 2:
-        return None
-    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+def line_fit(xs: list[float], ys: list[float]) -> dict:
+    """Least squares y = c + m x. With three points or more, the standard errors of c and m and
+    of a prediction's mean come from the residuals (s^2 (X^T X)^-1); with two, none."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
     sxx = sum((x - mx) ** 2 for x in xs)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else None
+    m = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    c = my - m * mx
+    fit = {"points": n, "intercept": c, "slope": m, "x_mean": mx, "sxx": sxx, "s": None}
+    if n > 2:
+        fit["s"] = math.sqrt(sum((y - c - m * x) ** 2 for x, y in zip(xs, ys)) / (n - 2))
+    return fit
+
+
+def slope(xs: list[float], ys: list[float]) -> float | None:
+    """line_fit's slope, or None with fewer than two distinct x."""
+    if len(set(xs)) < 2:
+        return None
+    return line_fit(xs, ys)["slope"]
 
 
 def evidence(run_dir: Path, particles: int, steps_run: int | None, settle_check: list[float],

@@ -10,6 +10,8 @@ import math
 import os
 from pathlib import Path
 
+from sweep_evidence import line_fit
+
 PAPER_MONOSIZE = 0.636
 PAPER_BINARY_MAX = 0.824  # at N_s / N_b = 300, N_b = 2000 (the paper, Fig. 6)
 PAPER_N_BIG = 2000
@@ -20,20 +22,6 @@ def furnas(x_s: float, phi0: float) -> float:
     coarse = phi0 / (1.0 - x_s) if x_s < 1.0 else math.inf
     fine = 1.0 / ((1.0 - x_s) + x_s / phi0)
     return min(coarse, fine)
-
-
-def line_fit(xs: list[float], ys: list[float]) -> dict:
-    """Least squares y = c + m x. With three points or more, the standard errors of c and m and
-    of a prediction's mean come from the residuals (s^2 (X^T X)^-1); with two, none."""
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    m = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
-    c = my - m * mx
-    fit = {"points": n, "intercept": c, "slope": m, "x_mean": mx, "sxx": sxx, "s": None}
-    if n > 2:
-        fit["s"] = math.sqrt(sum((y - c - m * x) ** 2 for x, y in zip(xs, ys)) / (n - 2))
-    return fit
 
 
 def predict(fit: dict, x: float) -> tuple[float, float | None]:

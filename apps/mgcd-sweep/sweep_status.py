@@ -109,12 +109,12 @@ def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: i
         out.append(f"blew up: {why}; `{run_cmd} --only {name} --retry-failed` runs it again "
                    f"from the start")
     if state == "done":
-        for f in ("history.csv", "checkpoint.bin"):
+        for f, why in (("history.csv", f"its settling evidence); `{run_cmd} --redo {name}` runs "
+                                       f"it again"),
+                       ("checkpoint.bin", "the result stands; the run can no longer be extended "
+                                          "without it)")):
             if not (run_dir / f).is_file():
-                out.append(f"{run_dir / f} is missing (the result stands; the run can no "
-                           f"longer be extended without it" if f == "checkpoint.bin" else
-                           f"{run_dir / f} is missing (its settling evidence); "
-                           f"`{run_cmd} --redo {name}` runs it again")
+                out.append(f"{run_dir / f} is missing ({why}")
         listed, gone = missing_frames(run_dir)
         if not (run_dir / "series.pvd").is_file():
             out.append(f"{run_dir / 'series.pvd'} is missing (no ParaView series); "
