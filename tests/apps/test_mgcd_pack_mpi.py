@@ -74,6 +74,9 @@ checkpoint_interval = 500
 progress_interval = 0
 history_interval = 1000
 """
+# The same, 400,000 steps: a run that is still going when mpirun forwards a Ctrl-C (on an idle
+# machine LONG's 20,000 steps can end between the first checkpoint and the forwarded signal).
+UNENDING = LONG.replace("total_steps = 20000", "total_steps = 400000")
 FIGURES = ["state_hash", "scenario_hash", "particles", "steps", "packing_density", "profile",
            "contacts", "wall_contacts", "max_overlap", "max_overlap_ratio", "neighbor_builds",
            "end", "exit_code"]
@@ -324,7 +327,7 @@ def test_signal(t, ref):
 
 
 def test_interrupt(t):
-    p = t.start(2, "long.toml", "int")
+    p = t.start(2, "unending.toml", "int")
     if wait_for(checkpoint_written(t.path("int")), "interrupt: the first checkpoint", p):
         p.send_signal(signal.SIGINT)
     code, err = finish(p, "interrupt")
@@ -386,7 +389,7 @@ def main():
     work = a.keep or tempfile.mkdtemp(prefix="mgcd_pack_mpi_")
     os.makedirs(work, exist_ok=True)
     for name, text in [("equal.toml", EQUAL), ("creep.toml", CREEP), ("blow_up.toml", BLOW_UP),
-                       ("long.toml", LONG)]:
+                       ("long.toml", LONG), ("unending.toml", UNENDING)]:
         with open(os.path.join(work, name), "w") as f:
             f.write(text)
     t = Runner(os.path.abspath(a.pack), a.mpiexec, work)
