@@ -51,8 +51,12 @@ Input decode(const std::uint8_t* data, std::size_t size) {
   o.detector.concurrent_levels = (data[1] & 0x80) != 0;
   // The boxing registers a big box in every fine cell it covers (its documented
   // O(N_b (W_b / W_s)^3)); below its default cap of 2^28 entries that can take gigabytes. A
-  // smaller cap keeps every input within the fuzz memory limit and tests the refusal.
-  o.detector.boxing_max_entries = std::uint64_t{1} << 18;
+  // smaller cap keeps every input within the fuzz memory limit and tests the refusal. At 2^18
+  // the registering and sorting of those entries took 60 % of the target's time (about 300
+  // executions per second on one core); at 2^14 the target runs about 2.2x faster, and the
+  // boxing still runs every input whose boxes cover at most 16,384 fine cells in all (one box
+  // about 25 fine cells a side).
+  o.detector.boxing_max_entries = std::uint64_t{1} << 14;
   mgcd::LevelPlanOptions& plan = o.detector.plan;
   switch (flags >> 5) {
     case 1:
