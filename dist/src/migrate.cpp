@@ -4,6 +4,7 @@
 #include <cstring>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace mgcd::dist {
 
@@ -42,11 +43,21 @@ std::uint64_t HaloPlan::ghosts_sent() const noexcept {
 
 Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned, double w,
                      HaloPlan& plan, std::uint64_t* bytes_sent) {
+  const std::vector<double> widths(owned.size(), w);
+  return gather_ghosts(comm, grid, owned, widths, plan, bytes_sent);
+}
+
+Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
+                     std::span<const double> widths, HaloPlan& plan, std::uint64_t* bytes_sent) {
+  if (widths.size() != owned.size())
+    throw std::invalid_argument("mgcd::dist: " + std::to_string(widths.size()) +
+                                " shell widths for " + std::to_string(owned.size()) +
+                                " owned particles");
   plan.send.assign(static_cast<std::size_t>(comm.size()), {});
   std::vector<int> ranks;
   std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
   for (std::size_t k = 0; k < owned.size(); ++k) {
-    grid.ghost_ranks(owned.particles.position[k], w, ranks);
+    grid.ghost_ranks(owned.particles.position[k], widths[k], ranks);
     for (int r : ranks) {
       plan.send[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(k));
       pack(owned, k, to[static_cast<std::size_t>(r)]);

@@ -12,12 +12,23 @@ namespace mgcd::dist {
 
 namespace {
 
-// Slack on the shell width: the grid's distance to a brick and the list's reach are computed
+// Slack on the shell widths: the grid's distance to a brick and the list's reach are computed
 // differently, so a pair exactly at its reach must not fall outside the shell by a rounding.
 constexpr double kShellSlack = 1.0 + 1e-9;
 
-double shell_width(const Comm& comm, double largest_listed_radius, double skin) {
-  return (2.0 * comm.max(largest_listed_radius) + skin) * kShellSlack;
+// The shell width of each owned particle k: reach[k] + (the largest reach on any rank) + skin.
+// A pair (k, j) is listed within R_k + m_k + R_j + m_j + skin of centre distance, so with
+// reach = R + m (and j's owner's brick holding j's centre) the owner of every listed partner of
+// k lies within k's width: every rank holds every listed partner of the particles it owns. One
+// width for all, 2 max(R + m) + skin, would do too, but with a size ratio of 10 it sends a small
+// sphere as far as a big one's reach (B late: 78 % ghosts against 2 ranks' owned spheres).
+std::vector<double> shell_widths(const Comm& comm, const std::vector<double>& reach, double skin) {
+  double largest = 0.0;
+  for (double r : reach) largest = std::max(largest, r);
+  largest = comm.max(largest);
+  std::vector<double> w(reach.size());
+  for (std::size_t k = 0; k < reach.size(); ++k) w[k] = (reach[k] + largest + skin) * kShellSlack;
+  return w;
 }
 
 // A pair of the whole list, as gathered.
@@ -89,8 +100,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   }
   const Bundle owned = migrate(comm_, grid_, mine, &stats.migrate_bytes);
 
-  // The margins' reference speed over all ranks (NeighborList::reference_speed's rules), and
-  // the shell: the largest listed reach.
+  // The margins' reference speed over all ranks (NeighborList::reference_speed's rules).
   const std::uint64_t n = comm_.sum(std::uint64_t{owned.size()});
   double v_ref = -1.0;
   std::vector<double> speed(owned.size());
@@ -100,14 +110,15 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   }
   if (margins.quantile > 0.0 && margins.quantile < 1.0 && margins.max_ratio > 1.0 && n >= 2)
     v_ref = global_kth_smallest(comm_, speed, quantile_rank(margins.quantile, n));
-  double listed = 0.0;
+  // The listed radii this build gives (NeighborList::rebuild's), as the shell's reaches.
+  std::vector<double> listed(owned.size());
   for (std::size_t k = 0; k < owned.size(); ++k) {
     const double r = owned.particles.radius[k];
-    listed = std::max(listed, r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref,
-                                                    skin, margins, s.box));
+    listed[k] =
+        r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref, skin, margins, s.box);
   }
-  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_width(comm_, listed, skin),
-                                      plan_, &stats.migrate_bytes);
+  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_widths(comm_, listed, skin), plan_,
+                                      &stats.migrate_bytes);
   const LocalView v = merge_local(owned, ghosts);
   adopt(v);
   s.particles = v.local.particles;
@@ -145,10 +156,14 @@ dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole
   problem = agree(comm_, problem);
   if (!problem.empty()) throw std::invalid_argument(problem);
   const Bundle owned = migrate(comm_, grid_, all, &stats.migrate_bytes);
-  double listed = 0.0;
-  for (double r : owned.ref_radius) listed = std::max(listed, r);
-  const Bundle ghosts =
-      gather_ghosts(comm_, grid_, owned, shell_width(comm_, listed, skin), plan_, &stats.migrate_bytes);
+  // The last build listed its pairs at the reference positions and radii; a particle has moved
+  // since by |x - x_ref| (positions are wrapped only at builds), so its reach from where it is
+  // now is its listed radius plus that distance.
+  std::vector<double> reach(owned.size());
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    reach[k] = owned.ref_radius[k] + (owned.particles.position[k] - owned.ref_position[k]).norm();
+  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_widths(comm_, reach, skin), plan_,
+                                      &stats.migrate_bytes);
   const LocalView v = merge_local(owned, ghosts);
   adopt(v);
 

@@ -13,10 +13,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "../common/dem_scenes.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/dist/global_decisions.hpp"
 #include "mgcd/dist/migrate.hpp"
-#include "../common/dem_scenes.hpp"
 
 namespace mgcd::dist {
 namespace {
@@ -92,9 +92,9 @@ void expect_same_particle(const Bundle& a, std::size_t i, const Bundle& b, std::
   EXPECT_EQ(a.global_slot[i], b.global_slot[j]);
   EXPECT_EQ(p.id[i], q.id[j]);
   EXPECT_EQ(p.species[i], q.species[j]);
-  for (const auto m : {&dem::ParticleStore::position, &dem::ParticleStore::velocity,
-                       &dem::ParticleStore::omega, &dem::ParticleStore::force,
-                       &dem::ParticleStore::torque})
+  for (const auto m :
+       {&dem::ParticleStore::position, &dem::ParticleStore::velocity, &dem::ParticleStore::omega,
+        &dem::ParticleStore::force, &dem::ParticleStore::torque})
     EXPECT_TRUE(same_bits((p.*m)[i], (q.*m)[j])) << "slot " << a.global_slot[i];
   for (const auto m : {&dem::ParticleStore::radius, &dem::ParticleStore::inv_mass,
                        &dem::ParticleStore::inv_inertia, &dem::ParticleStore::target_radius,
@@ -129,36 +129,76 @@ TEST(Migrate, EveryParticleArrivesAtItsOwnerBitForBit) {
   }
 }
 
+// The ghosts under shell width widths[g] for global slot g are exactly the brute-force set, bit
+// for bit, and hold every listed partner of every owned particle. Returns the ghosts held here.
+std::size_t expect_ghosts_within(const Comm& c, const BrickGrid& g, const dem::SimulationState& s,
+                                 const std::vector<double>& widths) {
+  const Bundle owned = scatter(c, g, s);
+  std::vector<double> mine;
+  for (std::uint64_t k : owned.global_slot) mine.push_back(widths[k]);
+  HaloPlan plan;
+  const Bundle ghosts = gather_ghosts(c, g, owned, mine, plan);
+  std::vector<std::uint64_t> brute;
+  for (std::size_t k = 0; k < s.particles.size(); ++k) {
+    const Vec3d& x = s.particles.position[k];
+    if (g.owner(x) != c.rank() && g.distance(x, c.rank()) <= widths[k]) brute.push_back(k);
+  }
+  EXPECT_EQ(ghosts.global_slot, brute);
+  for (std::size_t k = 0; k < ghosts.size(); ++k)
+    expect_same_particle(ghosts, k, whole(s), ghosts.global_slot[k]);
+  // Every listed partner of an owned particle is here.
+  const LocalView v = merge_local(owned, ghosts);
+  std::set<std::uint64_t> here(v.local.global_slot.begin(), v.local.global_slot.end());
+  std::size_t missing = 0;
+  for (const Pair& pr : s.neighbors.pairs) {
+    const bool own_i = g.owner(s.particles.position[pr.i]) == c.rank();
+    const bool own_j = g.owner(s.particles.position[pr.j]) == c.rank();
+    if ((own_i && !here.count(pr.j)) || (own_j && !here.count(pr.i))) ++missing;
+  }
+  EXPECT_EQ(missing, 0u);
+  EXPECT_EQ(c.sum(std::uint64_t{owned.size()}), s.particles.size());
+  return ghosts.size();
+}
+
 TEST(Migrate, GhostsAreExactlyTheParticlesWithinTheShell) {
   const Comm c = Comm::world();
   const dem::SimulationState& s = reference().before;
-  const double w = shell(s, reference().params.skin);
+  const std::vector<double> w(s.particles.size(), shell(s, reference().params.skin));
+  for (const GridDims d : grids(c, s.box)) {
+    const std::size_t held = expect_ghosts_within(c, BrickGrid(s.box, d), s, w);
+    if (c.size() > 1) {
+      EXPECT_GT(c.sum(std::uint64_t{held}), 0u);
+    }
+  }
+}
+
+// RankPartition::distribute's shells: particle k within its listed radius plus its distance
+// from the last build's reference position, plus the largest of those, plus the skin (the
+// state moved since its last build). Every listed partner is held, with fewer ghosts than one
+// width for all on this binary bed.
+TEST(Migrate, PerParticleShellsHoldEveryListedPartnerWithFewerGhosts) {
+  const Comm c = Comm::world();
+  const dem::SimulationState& s = reference().before;
+  const double skin = reference().params.skin;
+  std::vector<double> reach;
+  double moved = 0.0;
+  for (std::size_t k = 0; k < s.particles.size(); ++k) {
+    const double d = (s.particles.position[k] - s.neighbors.ref_position[k]).norm();
+    moved = std::max(moved, d);
+    reach.push_back(s.neighbors.ref_radius[k] + d);
+  }
+  ASSERT_GT(moved, 0.0);  // the state is between builds
+  const double largest = *std::max_element(reach.begin(), reach.end());
+  std::vector<double> w;
+  for (double r : reach) w.push_back((r + largest + skin) * (1.0 + 1e-9));
+  const std::vector<double> uniform(s.particles.size(), shell(s, skin));
   for (const GridDims d : grids(c, s.box)) {
     const BrickGrid g(s.box, d);
-    const Bundle owned = scatter(c, g, s);
-    HaloPlan plan;
-    const Bundle ghosts = gather_ghosts(c, g, owned, w, plan);
-    std::vector<std::uint64_t> brute;
-    for (std::size_t k = 0; k < s.particles.size(); ++k) {
-      const Vec3d& x = s.particles.position[k];
-      if (g.owner(x) != c.rank() && g.distance(x, c.rank()) <= w) brute.push_back(k);
-    }
-    EXPECT_EQ(ghosts.global_slot, brute);
-    for (std::size_t k = 0; k < ghosts.size(); ++k)
-      expect_same_particle(ghosts, k, whole(s), ghosts.global_slot[k]);
-    // Every listed partner of an owned particle is here.
-    const LocalView v = merge_local(owned, ghosts);
-    std::set<std::uint64_t> here(v.local.global_slot.begin(), v.local.global_slot.end());
-    std::size_t missing = 0;
-    for (const Pair& pr : s.neighbors.pairs) {
-      const bool own_i = g.owner(s.particles.position[pr.i]) == c.rank();
-      const bool own_j = g.owner(s.particles.position[pr.j]) == c.rank();
-      if ((own_i && !here.count(pr.j)) || (own_j && !here.count(pr.i))) ++missing;
-    }
-    EXPECT_EQ(missing, 0u);
-    EXPECT_EQ(c.sum(std::uint64_t{owned.size()}), s.particles.size());
+    const std::uint64_t per_particle = c.sum(std::uint64_t{expect_ghosts_within(c, g, s, w)});
+    const std::uint64_t one_width = c.sum(std::uint64_t{expect_ghosts_within(c, g, s, uniform)});
     if (c.size() > 1) {
-      EXPECT_GT(c.sum(std::uint64_t{ghosts.size()}), 0u);
+      EXPECT_GT(per_particle, 0u);
+      EXPECT_LT(per_particle, one_width);
     }
   }
 }
@@ -181,52 +221,71 @@ TEST(Migrate, TheLocalListIsTheOneProcessListForOwnedParticles) {
   dem::NeighborState serial_nb = s.neighbors;
   dem::NeighborList serial_list;
   ASSERT_EQ(serial_list.rebuild(serial_p, s.box, ref.params.skin, serial_nb, margins), "");
-  for (const GridDims d : grids(c, s.box)) {
-    const BrickGrid g(s.box, d);
-    const Bundle owned = scatter(c, g, s);
-    HaloPlan plan;
-    LocalView v = merge_local(owned, gather_ghosts(c, g, owned, shell(s, ref.params.skin), plan));
-    // The margins' reference speed from every rank's owned speeds.
-    std::vector<double> speeds;
-    for (std::size_t k = 0; k < owned.size(); ++k)
-      speeds.push_back(owned.particles.velocity[k].norm());
-    dem::NeighborList list;
-    list.set_reference_speed(global_kth_smallest(c, speeds, quantile_rank(margins.quantile, n)));
-    dem::NeighborState nb;
-    ASSERT_EQ(list.rebuild(v.local.particles, s.box, ref.params.skin, nb, margins), "");
-    apply_histories(v.local, nb);
-    const auto slot = [&](std::uint32_t k) { return v.local.global_slot[k]; };
-    std::vector<std::array<std::uint64_t, 2>> got;
-    for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
-      const Pair& pr = nb.pairs[q];
-      if (!v.is_owned[pr.i] && !v.is_owned[pr.j]) continue;
-      got.push_back({slot(pr.i), slot(pr.j)});
-    }
-    std::size_t expected = 0, wrong = 0;
-    std::map<std::array<std::uint64_t, 2>, std::size_t> at;
-    for (std::size_t q = 0; q < nb.pairs.size(); ++q) at[{slot(nb.pairs[q].i), slot(nb.pairs[q].j)}] = q;
-    for (std::size_t q = 0; q < serial_nb.pairs.size(); ++q) {
-      const Pair& pr = serial_nb.pairs[q];
-      if (g.owner(serial_p.position[pr.i]) != c.rank() &&
-          g.owner(serial_p.position[pr.j]) != c.rank())
-        continue;
-      ++expected;
-      const auto it = at.find({pr.i, pr.j});
-      if (it == at.end()) {
-        ++wrong;
-        continue;
+  for (const GridDims d : grids(c, s.box))
+    for (const bool per_particle : {false, true}) {
+      SCOPED_TRACE(per_particle ? "per-particle shells" : "one shell width");
+      const BrickGrid g(s.box, d);
+      const Bundle owned = scatter(c, g, s);
+      // The margins' reference speed from every rank's owned speeds.
+      std::vector<double> speeds;
+      for (std::size_t k = 0; k < owned.size(); ++k)
+        speeds.push_back(owned.particles.velocity[k].norm());
+      const double v_ref = global_kth_smallest(c, speeds, quantile_rank(margins.quantile, n));
+      // RankPartition::rebuild's shells: the listed radius this build gives, plus the largest one
+      // on any rank, plus the skin.
+      std::vector<double> w(owned.size(), shell(s, ref.params.skin));
+      if (per_particle) {
+        std::vector<double> listed;
+        for (std::size_t k = 0; k < owned.size(); ++k) {
+          const double r = owned.particles.radius[k];
+          listed.push_back(r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref,
+                                                 ref.params.skin, margins, s.box));
+        }
+        const double largest =
+            c.max(listed.empty() ? 0.0 : *std::max_element(listed.begin(), listed.end()));
+        for (std::size_t k = 0; k < owned.size(); ++k)
+          w[k] = (listed[k] + largest + ref.params.skin) * (1.0 + 1e-9);
       }
-      const Pair& lp = nb.pairs[it->second];
-      if (lp.shift != pr.shift || !same_bits(nb.history[it->second], serial_nb.history[q]) ||
-          !same_bits(nb.ref_radius[lp.i], serial_nb.ref_radius[pr.i]) ||
-          !same_bits(v.local.particles.position[lp.i], serial_p.position[pr.i]))
-        ++wrong;
+      HaloPlan plan;
+      LocalView v = merge_local(owned, gather_ghosts(c, g, owned, w, plan));
+      dem::NeighborList list;
+      list.set_reference_speed(v_ref);
+      dem::NeighborState nb;
+      ASSERT_EQ(list.rebuild(v.local.particles, s.box, ref.params.skin, nb, margins), "");
+      apply_histories(v.local, nb);
+      const auto slot = [&](std::uint32_t k) { return v.local.global_slot[k]; };
+      std::vector<std::array<std::uint64_t, 2>> got;
+      for (std::size_t q = 0; q < nb.pairs.size(); ++q) {
+        const Pair& pr = nb.pairs[q];
+        if (!v.is_owned[pr.i] && !v.is_owned[pr.j]) continue;
+        got.push_back({slot(pr.i), slot(pr.j)});
+      }
+      std::size_t expected = 0, wrong = 0;
+      std::map<std::array<std::uint64_t, 2>, std::size_t> at;
+      for (std::size_t q = 0; q < nb.pairs.size(); ++q)
+        at[{slot(nb.pairs[q].i), slot(nb.pairs[q].j)}] = q;
+      for (std::size_t q = 0; q < serial_nb.pairs.size(); ++q) {
+        const Pair& pr = serial_nb.pairs[q];
+        if (g.owner(serial_p.position[pr.i]) != c.rank() &&
+            g.owner(serial_p.position[pr.j]) != c.rank())
+          continue;
+        ++expected;
+        const auto it = at.find({pr.i, pr.j});
+        if (it == at.end()) {
+          ++wrong;
+          continue;
+        }
+        const Pair& lp = nb.pairs[it->second];
+        if (lp.shift != pr.shift || !same_bits(nb.history[it->second], serial_nb.history[q]) ||
+            !same_bits(nb.ref_radius[lp.i], serial_nb.ref_radius[pr.i]) ||
+            !same_bits(v.local.particles.position[lp.i], serial_p.position[pr.i]))
+          ++wrong;
+      }
+      EXPECT_EQ(got.size(), expected);
+      EXPECT_EQ(wrong, 0u);
+      EXPECT_TRUE(std::is_sorted(got.begin(), got.end()));
+      EXPECT_EQ(c.sum(std::uint64_t{expected}) >= serial_nb.pairs.size(), true);
     }
-    EXPECT_EQ(got.size(), expected);
-    EXPECT_EQ(wrong, 0u);
-    EXPECT_TRUE(std::is_sorted(got.begin(), got.end()));
-    EXPECT_EQ(c.sum(std::uint64_t{expected}) >= serial_nb.pairs.size(), true);
-  }
 }
 
 // The one-process list restricted to the particles of a rank, over its local slots.

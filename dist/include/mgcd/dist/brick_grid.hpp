@@ -5,10 +5,11 @@
 /// sides [0, lx) and [0, ly) and z evenly over [0, height); the bottom layer of bricks also
 /// holds the centres below 0 and the top layer those above the height (the box is open at the
 /// top). A particle belongs to the brick of its centre (x, y taken periodically), and is a ghost
-/// on every other rank whose brick lies within the shell width w of its centre (Euclidean
-/// distance, x and y as minimum images): with w = 2 max(R + m) + skin (the largest listed
-/// reach) a rank then holds every listed partner of every particle it owns. A big sphere's
-/// ghost reaches every rank within w, however many bricks that spans.
+/// on every other rank whose brick lies within its shell width w of its centre (Euclidean
+/// distance, x and y as minimum images). The caller picks w: a particle's listed reach plus the
+/// largest one plus the skin (dist::RankPartition) makes a rank hold every listed partner of
+/// every particle it owns. A big sphere's ghost reaches every rank within w, however many
+/// bricks that spans.
 ///
 /// Pure functions of their arguments: every rank computes the same owner and ghost ranks.
 

@@ -3,12 +3,13 @@
 ///
 /// At a build: migrate() sends every owned particle to the owner of its centre (with its wall
 /// history and filed pair histories); gather_ghosts() sends every owned particle to each rank
-/// whose brick lies within the shell width of it (BrickGrid::ghost_ranks) and returns the
+/// whose brick lies within its shell width (BrickGrid::ghost_ranks) and returns the
 /// ghosts, sorted by global slot, with the plan that later steps reuse: between builds the
 /// ghost set stays the same and update_ghosts() sends only what the pair forces read
 /// (position, velocity, angular velocity, radius), bit for bit.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "mgcd/dist/brick_grid.hpp"
@@ -33,7 +34,13 @@ struct HaloPlan {
   [[nodiscard]] std::uint64_t ghosts_sent() const noexcept;
 };
 
-/// The ghosts of this rank under shell width w (sorted by global slot), and the plan.
+/// The ghosts of this rank (sorted by global slot), and the plan: owned particle k goes to
+/// every other rank whose brick lies within widths[k] of its centre (BrickGrid::ghost_ranks).
+/// widths: one per owned particle. Throws std::invalid_argument on a size mismatch.
+[[nodiscard]] Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
+                                   std::span<const double> widths, HaloPlan& plan,
+                                   std::uint64_t* bytes_sent = nullptr);
+/// gather_ghosts() with one shell width w for every particle.
 [[nodiscard]] Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
                                    double w, HaloPlan& plan, std::uint64_t* bytes_sent = nullptr);
 
