@@ -10,17 +10,6 @@ namespace mgcd::dist {
 
 namespace {
 
-template <class T>
-void put(Bytes& out, const T& v) {
-  const std::size_t at = out.size();
-  out.resize(at + sizeof(T));
-  std::memcpy(out.data() + at, &v, sizeof(T));
-}
-
-void put3(Bytes& out, const dem::Vec3d& v) {
-  for (int a = 0; a < 3; ++a) put(out, v[a]);
-}
-
 struct Reader {
   std::span<const std::byte> bytes;
   std::size_t at = 0;
@@ -83,22 +72,89 @@ void append(Bundle& to, const Bundle& from, std::size_t k) {
   to.history_start.push_back(static_cast<std::uint32_t>(to.history.size()));
 }
 
+namespace {
+
+// Gathers from[ks[0]], from[ks[1]], ... onto the end of to.
+template <class T>
+void gather_into(std::vector<T>& to, const std::vector<T>& from,
+                 std::span<const std::uint32_t> ks) {
+  const std::size_t at = to.size();
+  to.resize(at + ks.size());
+  T* out = to.data() + at;
+  for (std::size_t q = 0; q < ks.size(); ++q) out[q] = from[ks[q]];
+}
+
+}  // namespace
+
+void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks) {
+  dem::ParticleStore& p = to.particles;
+  const dem::ParticleStore& f = from.particles;
+  for (auto m :
+       {&dem::ParticleStore::position, &dem::ParticleStore::velocity, &dem::ParticleStore::omega,
+        &dem::ParticleStore::force, &dem::ParticleStore::torque})
+    gather_into(p.*m, f.*m, ks);
+  for (auto m : {&dem::ParticleStore::radius, &dem::ParticleStore::inv_mass,
+                 &dem::ParticleStore::inv_inertia, &dem::ParticleStore::target_radius,
+                 &dem::ParticleStore::mass, &dem::ParticleStore::inertia})
+    gather_into(p.*m, f.*m, ks);
+  gather_into(p.id, f.id, ks);
+  gather_into(p.species, f.species, ks);
+  gather_into(to.wall_history, from.wall_history, ks);
+  gather_into(to.global_slot, from.global_slot, ks);
+  gather_into(to.ref_position, from.ref_position, ks);
+  gather_into(to.ref_radius, from.ref_radius, ks);
+  std::size_t histories = 0;
+  for (std::uint32_t k : ks) histories += from.history_start[k + 1] - from.history_start[k];
+  to.history_partner.reserve(to.history_partner.size() + histories);
+  to.history.reserve(to.history.size() + histories);
+  to.history_start.reserve(to.history_start.size() + ks.size());
+  for (std::uint32_t k : ks) {
+    const std::uint32_t h0 = from.history_start[k], h1 = from.history_start[k + 1];
+    to.history_partner.insert(to.history_partner.end(), from.history_partner.begin() + h0,
+                              from.history_partner.begin() + h1);
+    to.history.insert(to.history.end(), from.history.begin() + h0, from.history.begin() + h1);
+    to.history_start.push_back(static_cast<std::uint32_t>(to.history.size()));
+  }
+}
+
+namespace {
+
+// A record's bytes: the fixed part, then 4 bytes of history count and 32 per history.
+constexpr std::size_t kRecordFixed =
+    2 * sizeof(std::uint64_t) + sizeof(std::uint32_t) + 7 * 3 * sizeof(double) + 7 * sizeof(double);
+constexpr std::size_t kHistoryRecord = sizeof(std::uint64_t) + 3 * sizeof(double);
+
+template <class T>
+std::byte* write(std::byte* at, const T& v) {
+  std::memcpy(at, &v, sizeof(T));
+  return at + sizeof(T);
+}
+std::byte* write3(std::byte* at, const dem::Vec3d& v) {
+  std::memcpy(at, v.data(), 3 * sizeof(double));
+  return at + 3 * sizeof(double);
+}
+
+}  // namespace
+
 void pack(const Bundle& b, std::size_t k, Bytes& out) {
   const dem::ParticleStore& p = b.particles;
-  put(out, b.global_slot[k]);
-  put(out, p.id[k]);
-  put(out, p.species[k]);
-  for (const auto* v : {&p.position, &p.velocity, &p.omega, &p.force, &p.torque, &b.wall_history,
-                        &b.ref_position})
-    put3(out, (*v)[k]);
+  const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
+  const std::size_t start = out.size();
+  out.resize(start + kRecordFixed + sizeof(std::uint32_t) + (h1 - h0) * kHistoryRecord);
+  std::byte* at = out.data() + start;
+  at = write(at, b.global_slot[k]);
+  at = write(at, p.id[k]);
+  at = write(at, p.species[k]);
+  for (const auto* v :
+       {&p.position, &p.velocity, &p.omega, &p.force, &p.torque, &b.wall_history, &b.ref_position})
+    at = write3(at, (*v)[k]);
   for (const auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.target_radius, &p.mass,
                         &p.inertia, &b.ref_radius})
-    put(out, (*v)[k]);
-  const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
-  put(out, h1 - h0);
+    at = write(at, (*v)[k]);
+  at = write(at, h1 - h0);
   for (std::uint32_t h = h0; h < h1; ++h) {
-    put(out, b.history_partner[h]);
-    put3(out, b.history[h]);
+    at = write(at, b.history_partner[h]);
+    at = write3(at, b.history[h]);
   }
 }
 
@@ -112,8 +168,8 @@ void unpack(std::span<const std::byte> bytes, Bundle& out) {
     for (auto* v : {&p.position, &p.velocity, &p.omega, &p.force, &p.torque, &out.wall_history,
                     &out.ref_position})
       v->push_back(r.get3());
-    for (auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.target_radius, &p.mass,
-                    &p.inertia, &out.ref_radius})
+    for (auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.target_radius, &p.mass, &p.inertia,
+                    &out.ref_radius})
       v->push_back(r.get<double>());
     const auto count = r.get<std::uint32_t>();
     for (std::uint32_t h = 0; h < count; ++h) {
@@ -131,12 +187,13 @@ std::vector<std::uint32_t> sort_by_slot(Bundle& b) {
             [&](std::uint32_t x, std::uint32_t y) { return b.global_slot[x] < b.global_slot[y]; });
   if (std::is_sorted(order.begin(), order.end())) return order;
   Bundle sorted;
-  for (std::uint32_t k : order) append(sorted, b, k);
+  append(sorted, b, order);
   b = std::move(sorted);
   return order;
 }
 
-void file_histories(Bundle& b, const dem::NeighborState& list, std::span<const std::uint8_t> owned) {
+void file_histories(Bundle& b, const dem::NeighborState& list,
+                    std::span<const std::uint8_t> owned) {
   const std::size_t n = b.size();
   const dem::ParticleStore& p = b.particles;
   // (owner end, partner id, history oriented from the owner end), sorted by end then partner.

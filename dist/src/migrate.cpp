@@ -24,12 +24,22 @@ Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
   if (grid.ranks() != comm.size())
     throw std::invalid_argument("mgcd::dist: the grid has " + std::to_string(grid.ranks()) +
                                 " bricks for " + std::to_string(comm.size()) + " ranks");
+  // The particles that stay are copied array by array; only those that leave are packed (at a
+  // build most stay: at one rank all of them).
   std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
-  for (std::size_t k = 0; k < mine.size(); ++k)
-    pack(mine, k, to[static_cast<std::size_t>(grid.owner(mine.particles.position[k]))]);
+  std::vector<std::uint32_t> stay;
+  stay.reserve(mine.size());
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const int r = grid.owner(mine.particles.position[k]);
+    if (r == comm.rank())
+      stay.push_back(static_cast<std::uint32_t>(k));
+    else
+      pack(mine, k, to[static_cast<std::size_t>(r)]);
+  }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
   const Bytes got = comm.exchange(to);
   Bundle out;
+  append(out, mine, stay);
   unpack(got, out);
   (void)sort_by_slot(out);
   return out;

@@ -92,7 +92,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   local.ref_radius = std::move(s.neighbors.ref_radius);
   file_histories(local, s.neighbors, owned_);
   Bundle mine;
-  for (std::uint32_t k : owned_at_) append(mine, local, k);
+  append(mine, local, owned_at_);
   if (renumber) {
     std::vector<std::uint64_t> renumbered;
     global_renumber(comm_, s.box, mine.particles.position, mine.global_slot, renumbered);

@@ -42,6 +42,8 @@ struct Bundle {
 
 /// Appends particle k of `from` to `to` (with its histories).
 void append(Bundle& to, const Bundle& from, std::size_t k);
+/// Appends particles ks[0], ks[1], ... of `from` to `to`, each array gathered at once.
+void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks);
 /// Appends particle k's record to `out`.
 void pack(const Bundle& b, std::size_t k, Bytes& out);
 /// Appends every record in `bytes` to `out`. Throws std::runtime_error on a truncated record.
