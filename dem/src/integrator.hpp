@@ -15,6 +15,7 @@
 #include <limits>
 #include <vector>
 
+#include "fixed_point.hpp"
 #include "mgcd/dem/detail/top_two.hpp"
 #include "mgcd/dem/detail/v3.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
@@ -57,8 +58,6 @@ TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neigh
 /// bits: each piece's (a leaf's) double sum, made in a fixed order, is added as a fixed-point
 /// integer of 2^-64 J (a 128-bit word: sums up to 2^63 J). A value that does not fit (a blow-up:
 /// inf, NaN, or beyond 2^62 J per leaf) makes the total NaN.
-__extension__ using Int128 = __int128;  // (GCC and Clang; pedantic ISO C++ has no 128-bit type)
-
 struct ExactSum {
   Int128 fixed = 0;
   bool bad = false;
@@ -69,7 +68,7 @@ struct ExactSum {
       bad = true;
       return;
     }
-    fixed += static_cast<Int128>(leaf_sum * kScale);
+    fixed += to_int128(leaf_sum * kScale);
   }
   static ExactSum join(ExactSum a, const ExactSum& b) noexcept {
     a.fixed += b.fixed;
@@ -89,7 +88,7 @@ struct KickTally {
   double kinetic_rotational = 0.0;     ///< (J)
   ExactSum translational;              ///< Sealed leaves.
   ExactSum rotational;
-  double max_speed2 = 0.0;             ///< (m^2/s^2)
+  double max_speed2 = 0.0;  ///< (m^2/s^2)
   /// First particle (lowest slot) whose speed or spin surface speed is above the limit or not
   /// a number; all ones if none.
   std::uint64_t first_bad = ~std::uint64_t{0};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fixed_point.hpp"
 #include "integrator.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/detail/v3.hpp"
@@ -23,8 +24,8 @@ void add_particle(const ParticleStore& p, std::size_t k, std::uint64_t slot, dou
   const double v2 = dot(v, v), w2 = dot(w, w);
   const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
   if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
-    t.kinetic_translational += static_cast<RankTally::Int128>(et * kScale);
-    t.kinetic_rotational += static_cast<RankTally::Int128>(er * kScale);
+    t.kinetic_translational += to_int128(et * kScale);
+    t.kinetic_rotational += to_int128(er * kScale);
   } else {
     ++t.energy_bad;
   }
@@ -82,8 +83,8 @@ std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState&
       [&](std::size_t b, std::size_t e, Moved acc) {
         for (std::size_t k = b; k < e; ++k) {
           if (!owned[k]) continue;
-          add_distance(load(p.position[k]), load(nb.ref_position[k]), p.radius[k],
-                       nb.ref_radius[k], acc.squared, acc.linear);
+          add_distance(load(p.position[k]), load(nb.ref_position[k]), p.radius[k], nb.ref_radius[k],
+                       acc.squared, acc.linear);
         }
         return acc;
       },
