@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cut_choice.hpp"
 #include "forces.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
-#include "cut_choice.hpp"
 #include "owned_tally.hpp"
 #include "reorder.hpp"
 
@@ -49,13 +49,13 @@ std::string check_state(const SimulationState& s, double skin) {
   return {};
 }
 
-std::string overlap_message(std::uint64_t step, std::uint64_t slot, std::uint64_t id,
-                            double ratio, double limit) {
+std::string overlap_message(std::uint64_t step, std::uint64_t slot, std::uint64_t id, double ratio,
+                            double limit) {
   std::ostringstream s;
   s.precision(6);
   s << "overlap runaway at step " << step << ": particle slot " << slot << " (id " << id
-    << ") overlaps by " << ratio << " of the smaller target radius (max_overlap_ratio = "
-    << limit << "); reduce dt or check the initial state";
+    << ") overlaps by " << ratio << " of the smaller target radius (max_overlap_ratio = " << limit
+    << "); reduce dt or check the initial state";
   return s.str();
 }
 
@@ -94,7 +94,8 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()),
       pieces_(std::make_unique<detail::PieceScratch>()),
-      cut_(std::make_unique<detail::CutChooser>()) {
+      cut_(std::make_unique<detail::CutChooser>()),
+      ghost_pairs_(std::make_unique<detail::GhostPairs>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = validate(initial, params.skin); !e.empty()) throw std::invalid_argument(e);
   neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
@@ -131,7 +132,8 @@ Simulation::Simulation(const DemParams& params, SimulationState state,
       wall_(std::make_unique<detail::WallContacts>()),
       reorder_(std::make_unique<detail::ReorderScratch>()),
       pieces_(std::make_unique<detail::PieceScratch>()),
-      cut_(std::make_unique<detail::CutChooser>()) {
+      cut_(std::make_unique<detail::CutChooser>()),
+      ghost_pairs_(std::make_unique<detail::GhostPairs>()) {
   if (std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   if (std::string e = check_state(state_, params.skin); !e.empty()) throw std::invalid_argument(e);
   neighbors_.set_j_incidence(options_.force_stage == ForceStage::kGather);
@@ -248,10 +250,16 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
   // Fewer than a quarter of the listed pairs touched in the last step: the sparse touching test
   // (bitwise the same result, only faster there).
   const bool sparse = 4 * last_.contacts < state_.neighbors.pairs.size();
-  const detail::FinishArgs fa{law_,        params_.mu_wall,       grow_rate,
-                              growing ? 0.0 : params_.gravity,    kick,
-                              params_.dt,  params_.max_speed,     state_.particles,
-                              state_.wall_history,                *wall_};
+  const detail::FinishArgs fa{law_,
+                              params_.mu_wall,
+                              grow_rate,
+                              growing ? 0.0 : params_.gravity,
+                              kick,
+                              params_.dt,
+                              params_.max_speed,
+                              state_.particles,
+                              state_.wall_history,
+                              *wall_};
   Clock::time_point t = Clock::now();
   detail::ContactTally pairs;
   detail::GatherTally g;
@@ -264,9 +272,8 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
     seconds_.gather += seconds_since(t);
   } else {
     prepare_pieces();
-    const detail::StepTally st =
-        detail::piece_forces(fa, params_.mu_pp, state_.box, state_.neighbors, sparse, *pieces_,
-                             *pair_forces_);
+    const detail::StepTally st = detail::piece_forces(
+        fa, params_.mu_pp, state_.box, state_.neighbors, sparse, *pieces_, *pair_forces_);
     // One fused pass: its wall time is split in the proportion of its thread seconds.
     const double wall = seconds_since(t), rest = std::max(0.0, wall - st.cross_seconds);
     const double busy = st.pair_seconds + st.finish_seconds;
@@ -311,8 +318,8 @@ RunStatus Simulation::step() {
   // On the forces stage's pieces when there are several (the same particles on the same thread
   // as in the last forces stage), else in fixed parallel pieces; the same result either way.
   const detail::PieceLayout& layout = pieces_->layout;
-  const bool on_pieces = options_.force_stage == ForceStage::kPieces && layout.n == p.size() &&
-                         layout.pieces() > 0;
+  const bool on_pieces =
+      options_.force_stage == ForceStage::kPieces && layout.n == p.size() && layout.pieces() > 0;
   last_.rebuilt = detail::list_expired(
       on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first)
                 : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors),
@@ -323,8 +330,8 @@ RunStatus Simulation::step() {
     partition_->refresh_ghosts(p);
     const std::array<double, 2> d =
         partition_->top_two(detail::owned_top_two(p, state_.neighbors, partition_->owned()));
-    last_.rebuilt = detail::list_expired(detail::TopTwo{d[0], d[1]}, params_.skin,
-                                         options_.rebuild_test);
+    last_.rebuilt =
+        detail::list_expired(detail::TopTwo{d[0], d[1]}, params_.skin, options_.rebuild_test);
   }
   const double integrate_seconds = seconds_since(t);
   seconds_.integrate += integrate_seconds;
@@ -388,7 +395,10 @@ void Simulation::partitioned_figures() {
   const ParticleStore& p = state_.particles;
   // The forces stage's overlaps are exact maxima over real pairs (ghosts' too: their positions
   // and radii are their owners'), so the ranks' maxima are the one-process maximum.
-  RankTally mine = detail::owned_tally(p, state_.neighbors, pair_forces_->touched,
+  if (!ghost_pairs_->belong_to(state_.neighbors))
+    *ghost_pairs_ = detail::ghost_pairs(state_.neighbors, partition_->owned());
+  // (last_.contacts: the forces stage's count over every listed pair, ghosts' included.)
+  RankTally mine = detail::owned_tally(p, *ghost_pairs_, pair_forces_->touched, last_.contacts,
                                        partition_->owned(), partition_->global_slot(),
                                        params_.max_speed * params_.max_speed);
   if (last_.max_overlap_ratio > 0.0 || last_.max_overlap > 0.0) {
@@ -410,9 +420,9 @@ void Simulation::partitioned_figures() {
   const std::uint64_t k = state_.step - 1;
   // The one-process messages, particles named by global slot (the same on every rank).
   if (t.max_overlap_ratio > params_.max_overlap_ratio)
-    status_ = RunStatus{RunEnd::kError, overlap_message(k, t.worst_slot, t.worst_id,
-                                                        t.max_overlap_ratio,
-                                                        params_.max_overlap_ratio)};
+    status_ =
+        RunStatus{RunEnd::kError, overlap_message(k, t.worst_slot, t.worst_id, t.max_overlap_ratio,
+                                                  params_.max_overlap_ratio)};
   if (t.bad_slot != ~std::uint64_t{0})
     status_ = RunStatus{RunEnd::kError, speed_message(k, t.bad_slot, t.bad_id, t.bad_speed,
                                                       t.bad_spin_speed, params_.max_speed)};

@@ -3,6 +3,8 @@
 
 #include <mpi.h>
 
+#include <atomic>
+#include <chrono>
 #include <climits>
 #include <cstdlib>
 #include <stdexcept>
@@ -31,7 +33,31 @@ std::vector<int> displacements(const std::vector<int>& counts, const char* what)
   return d;
 }
 
+// Wall time inside this process's collectives (the outermost call of a nested one counts).
+std::atomic<std::int64_t> g_collective_ns{0};
+thread_local int t_depth = 0;
+
+class Timed {
+ public:
+  Timed() noexcept : start_(std::chrono::steady_clock::now()) { ++t_depth; }
+  ~Timed() {
+    if (--t_depth == 0)
+      g_collective_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now() - start_)
+                             .count();
+  }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
 }  // namespace
+
+double Comm::seconds_in_collectives() noexcept {
+  return 1e-9 * static_cast<double>(g_collective_ns.load());
+}
 
 bool launched_by_mpi() noexcept {
   // OpenMPI's mpirun, MPICH / Intel MPI (Hydra: PMI_RANK), PMIx launchers (srun --mpi=pmix,
@@ -65,38 +91,47 @@ Comm Comm::world() {
 }
 
 double Comm::max(double v) const {
+  const Timed timed;
   double out = v;
   MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   return out;
 }
 
 int Comm::max(int v) const {
+  const Timed timed;
   int out = v;
   MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return out;
 }
 
 double Comm::min(double v) const {
+  const Timed timed;
   double out = v;
   MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
   return out;
 }
 
 std::uint64_t Comm::sum(std::uint64_t v) const {
+  const Timed timed;
   std::uint64_t out = v;
   MPI_Allreduce(&v, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
   return out;
 }
 
 void Comm::sum(std::span<std::uint64_t> values) const {
+  const Timed timed;
   if (values.empty()) return;
   MPI_Allreduce(MPI_IN_PLACE, values.data(), count_of(values.size(), "a sum"), MPI_UINT64_T,
                 MPI_SUM, MPI_COMM_WORLD);
 }
 
-void Comm::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
+void Comm::barrier() const {
+  const Timed timed;
+  MPI_Barrier(MPI_COMM_WORLD);
+}
 
 Bytes Comm::allgather(std::span<const std::byte> mine, std::vector<std::size_t>* counts) const {
+  const Timed timed;
   int n = count_of(mine.size(), "a gather");
   std::vector<int> c(static_cast<std::size_t>(size_), 0);
   MPI_Allgather(&n, 1, MPI_INT, c.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -110,6 +145,7 @@ Bytes Comm::allgather(std::span<const std::byte> mine, std::vector<std::size_t>*
 
 Bytes Comm::gather(std::span<const std::byte> mine, int root,
                    std::vector<std::size_t>* counts) const {
+  const Timed timed;
   int n = count_of(mine.size(), "a gather");
   std::vector<int> c(static_cast<std::size_t>(size_), 0);
   MPI_Gather(&n, 1, MPI_INT, c.data(), 1, MPI_INT, root, MPI_COMM_WORLD);
@@ -126,6 +162,7 @@ Bytes Comm::gather(std::span<const std::byte> mine, int root,
 }
 
 void Comm::broadcast(Bytes& bytes, int root) const {
+  const Timed timed;
   // The size first, as a 64-bit count; the bytes in one message (countable: checked on root,
   // where the size is known, before anything is sent).
   std::uint64_t n = bytes.size();
@@ -136,6 +173,7 @@ void Comm::broadcast(Bytes& bytes, int root) const {
 }
 
 Comm::Agreement Comm::agree(const std::string& mine) const {
+  const Timed timed;
   std::vector<std::size_t> counts;
   const Bytes all = allgather(std::as_bytes(std::span(mine.data(), mine.size())), &counts);
   std::size_t at = 0;
@@ -149,6 +187,7 @@ Comm::Agreement Comm::agree(const std::string& mine) const {
 }
 
 Bytes Comm::allgather_same(std::span<const std::byte> mine) const {
+  const Timed timed;
   const int n = count_of(mine.size(), "a gather");
   Bytes out(mine.size() * static_cast<std::size_t>(size_));
   (void)count_of(out.size(), "a gather");
@@ -156,7 +195,9 @@ Bytes Comm::allgather_same(std::span<const std::byte> mine) const {
   return out;
 }
 
-Bytes Comm::exchange_known(const std::vector<Bytes>& to, const std::vector<std::size_t>& from) const {
+Bytes Comm::exchange_known(const std::vector<Bytes>& to,
+                           const std::vector<std::size_t>& from) const {
+  const Timed timed;
   if (to.size() != static_cast<std::size_t>(size_) || from.size() != to.size())
     throw std::invalid_argument("mgcd::dist: exchange needs one buffer and one count per rank");
   std::vector<int> sc(to.size()), rc(to.size());
@@ -168,6 +209,7 @@ Bytes Comm::exchange_known(const std::vector<Bytes>& to, const std::vector<std::
 }
 
 Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* counts) const {
+  const Timed timed;
   if (to.size() != static_cast<std::size_t>(size_))
     throw std::invalid_argument("mgcd::dist: exchange needs one buffer per rank");
   std::vector<int> sc(to.size()), rc(to.size(), 0);

@@ -7,8 +7,11 @@
 // timed (between barriers). Rank 0 prints one line of key=value: ranks, threads, grid, steps,
 // seconds, steps_per_s, ghost_fraction (ghosts held / particles owned, summed over ranks and
 // steps), ghost_bytes_per_step and migrate_bytes_per_step (sent to other ranks, all ranks),
-// builds, and the state_hash of the gathered state (the same for every rank count). --plain
+// builds, and the state_hash of the gathered state (the same for every rank count); then one
+// line per rank: the particles it owns at the end, its stage seconds and the
+// seconds it spent inside collectives (mostly waiting for the other ranks). --plain
 // runs the one-process dem::Simulation instead (no partition; one rank only).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -41,13 +44,20 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::runtime_error(k + " needs a value");
       return argv[++i];
     };
-    if (k == "--threads") a.threads = std::stoi(val());
-    else if (k == "--warm") a.warm = std::stoull(val());
-    else if (k == "--steps") a.steps = std::stoull(val());
-    else if (k == "--decomposition") a.decomposition = val();
-    else if (k == "--plain") a.plain = true;
-    else if (a.scenario.empty()) a.scenario = k;
-    else throw std::runtime_error("unknown argument " + k);
+    if (k == "--threads")
+      a.threads = std::stoi(val());
+    else if (k == "--warm")
+      a.warm = std::stoull(val());
+    else if (k == "--steps")
+      a.steps = std::stoull(val());
+    else if (k == "--decomposition")
+      a.decomposition = val();
+    else if (k == "--plain")
+      a.plain = true;
+    else if (a.scenario.empty())
+      a.scenario = k;
+    else
+      throw std::runtime_error("unknown argument " + k);
   }
   if (a.scenario.empty()) throw std::runtime_error("usage: mgcd_dist_throughput SCENARIO.toml ...");
   return a;
@@ -72,11 +82,12 @@ int run(int argc, char** argv) {
     const Clock::time_point t0 = Clock::now();
     (void)sim.run(a.steps);
     const double s = seconds(t0, Clock::now());
-    std::printf("ranks=1 threads=%d grid=plain steps=%llu seconds=%.4f steps_per_s=%.2f builds=%llu "
-                "state_hash=%016llx\n",
-                a.threads, static_cast<unsigned long long>(a.steps), s, a.steps / s,
-                static_cast<unsigned long long>(sim.rebuilds() - b0),
-                static_cast<unsigned long long>(dem::state_hash(sim.state())));
+    std::printf(
+        "ranks=1 threads=%d grid=plain steps=%llu seconds=%.4f steps_per_s=%.2f builds=%llu "
+        "state_hash=%016llx\n",
+        a.threads, static_cast<unsigned long long>(a.steps), s, a.steps / s,
+        static_cast<unsigned long long>(sim.rebuilds() - b0),
+        static_cast<unsigned long long>(dem::state_hash(sim.state())));
     return 0;
   }
   std::string error;
@@ -88,10 +99,22 @@ int run(int argc, char** argv) {
   const std::uint64_t b0 = sim.local().rebuilds();
   const_cast<dem::Simulation&>(sim.local()).reset_seconds();
   comm.barrier();
+  const double waited0 = dist::Comm::seconds_in_collectives();
   const Clock::time_point t0 = Clock::now();
   (void)sim.run(a.steps);
+  const double waited = dist::Comm::seconds_in_collectives() - waited0;
   comm.barrier();
   const double s = seconds(t0, Clock::now());
+  // Each rank's owned particles (at the end), stage seconds and seconds in collectives.
+  struct RankLine {
+    double owned, integrate, detect, forces, gather, collectives;
+  };
+  const dem::StageSeconds& st = sim.local().seconds();
+  const std::uint64_t owned_now = static_cast<std::uint64_t>(
+      std::count(sim.owned().begin(), sim.owned().end(), std::uint8_t{1}));
+  const RankLine mine{
+      static_cast<double>(owned_now), st.integrate, st.detect, st.forces, st.gather, waited};
+  const std::vector<RankLine> lines = comm.allgather_values(std::span<const RankLine>(&mine, 1));
   const dist::CommStats& c1 = sim.comm_stats();
   const std::uint64_t ghost_bytes = comm.sum(c1.ghost_bytes - c0.ghost_bytes);
   const std::uint64_t migrate_bytes = comm.sum(c1.migrate_bytes - c0.migrate_bytes);
@@ -100,18 +123,21 @@ int run(int argc, char** argv) {
   const std::uint64_t hash = dem::state_hash(sim.gather());
   if (comm.rank() == 0) {
     const auto& d = sim.grid().dims();
-    std::printf("ranks=%d threads=%d grid=%dx%dx%d steps=%llu seconds=%.4f steps_per_s=%.2f "
-                "ghost_fraction=%.4f ghost_bytes_per_step=%.0f migrate_bytes_per_step=%.0f "
-                "builds=%llu state_hash=%016llx\n",
-                comm.size(), a.threads, d[0], d[1], d[2], static_cast<unsigned long long>(a.steps),
-                s, a.steps / s, owned > 0 ? static_cast<double>(ghosts) / owned : 0.0,
-                static_cast<double>(ghost_bytes) / a.steps,
-                static_cast<double>(migrate_bytes) / a.steps,
-                static_cast<unsigned long long>(sim.local().rebuilds() - b0),
-                static_cast<unsigned long long>(hash));
-    const dem::StageSeconds& st = sim.local().seconds();
-    std::printf("rank0_seconds integrate+ghosts=%.4f detect=%.4f forces=%.4f gather+figures=%.4f\n",
-                st.integrate, st.detect, st.forces, st.gather);
+    std::printf(
+        "ranks=%d threads=%d grid=%dx%dx%d steps=%llu seconds=%.4f steps_per_s=%.2f "
+        "ghost_fraction=%.4f ghost_bytes_per_step=%.0f migrate_bytes_per_step=%.0f "
+        "builds=%llu state_hash=%016llx\n",
+        comm.size(), a.threads, d[0], d[1], d[2], static_cast<unsigned long long>(a.steps), s,
+        a.steps / s, owned > 0 ? static_cast<double>(ghosts) / owned : 0.0,
+        static_cast<double>(ghost_bytes) / a.steps, static_cast<double>(migrate_bytes) / a.steps,
+        static_cast<unsigned long long>(sim.local().rebuilds() - b0),
+        static_cast<unsigned long long>(hash));
+    for (std::size_t r = 0; r < lines.size(); ++r)
+      std::printf(
+          "rank=%zu owned=%.0f integrate+ghosts=%.4f detect=%.4f forces=%.4f "
+          "gather+figures=%.4f in_collectives=%.4f\n",
+          r, lines[r].owned, lines[r].integrate, lines[r].detect, lines[r].forces, lines[r].gather,
+          lines[r].collectives);
   }
   return 0;
 }

@@ -36,8 +36,8 @@
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/params.hpp"
-#include "mgcd/dem/partition.hpp"
 #include "mgcd/dem/particle_store.hpp"
+#include "mgcd/dem/partition.hpp"
 
 namespace mgcd::dem {
 
@@ -48,6 +48,7 @@ struct KickTally;
 struct ReorderScratch;
 struct PieceScratch;
 class CutChooser;
+struct GhostPairs;
 }  // namespace detail
 
 enum class Stage : std::uint8_t {
@@ -75,8 +76,8 @@ struct StepStats {
   double max_overlap_ratio = 0.0;      ///< Overlap / smaller target radius.
   double kinetic_translational = 0.0;  ///< (J)
   double kinetic_rotational = 0.0;     ///< (J)
-  double max_speed = 0.0;  ///< (m/s)
-  bool rebuilt = false;    ///< The neighbour list was rebuilt in this step.
+  double max_speed = 0.0;              ///< (m/s)
+  bool rebuilt = false;                ///< The neighbour list was rebuilt in this step.
 };
 
 /// Wall seconds per stage, summed over the steps since the last reset.
@@ -242,14 +243,15 @@ class Simulation {
   std::unique_ptr<detail::ReorderScratch> reorder_;
   std::unique_ptr<detail::PieceScratch> pieces_;
   std::unique_ptr<detail::CutChooser> cut_;  ///< One piece or all threads' (automatic pieces).
-  bool pair_forces_valid_ = false;  ///< pair_forces_ belong to the current list.
+  std::unique_ptr<detail::GhostPairs> ghost_pairs_;  ///< With a partition: this list's.
+  bool pair_forces_valid_ = false;                   ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;
   RunStatus status_;
   std::vector<std::string> warnings_;
   Partition* partition_ = nullptr;
   std::uint64_t particles_all_ = 0;  ///< With a partition: every rank's owned particles.
-  std::uint32_t worst_ = 0;  ///< Slot of the last forces stage's largest overlap ratio.
+  std::uint32_t worst_ = 0;          ///< Slot of the last forces stage's largest overlap ratio.
 };
 
 /// FNV-1a over the bytes of positions, velocities, angular velocities, radii, forces and torques:

@@ -96,6 +96,10 @@ class Comm {
   [[nodiscard]] Bytes exchange(const std::vector<Bytes>& to,
                                std::vector<std::size_t>* counts = nullptr) const;
 
+  /// Wall seconds this process has spent inside the collectives above (waiting for the other
+  /// ranks included): with a stage's seconds it tells work from waiting.
+  [[nodiscard]] static double seconds_in_collectives() noexcept;
+
   /// Ends every rank of the job with `code` (an error one rank found: the others must not wait
   /// for it in a collective).
   [[noreturn]] void abort(int code) const;
