@@ -7,7 +7,8 @@
 namespace mgcd::dem::detail {
 
 namespace {
-constexpr std::size_t kGrain = 2048;  // particles per piece: 8 pieces for 10^4 (two threads balance)
+constexpr std::size_t kGrain =
+    2048;  // particles per piece: 8 pieces for 10^4 (two threads balance)
 }  // namespace
 
 namespace {
@@ -24,8 +25,10 @@ struct Moved {
   }
 };
 
+// owned: nullptr, or the slots whose distances count (a rank's own: kMasked).
+template <bool kMasked>
 Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                       std::size_t b, std::size_t e, Moved acc) {
+                       const std::uint8_t* owned, std::size_t b, std::size_t e, Moved acc) {
   const double half = 0.5 * dt;
   const bool grow = grow_fraction >= 0.0;
   double* __restrict pos = raw(p.position);
@@ -46,6 +49,8 @@ Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const 
     const V3 x = load(pos, i) + dt * v;
     store(pos, i, x);
     if (grow) rad[i] = grow_fraction * target[i];
+    if constexpr (kMasked)
+      if (owned[i] == 0) continue;
     add_distance(x, load(ref_x, i), rad[i], ref_r[i], acc.squared, acc.linear);
   }
   return acc;
@@ -60,22 +65,29 @@ TopTwo largest(const Moved& moved) {
 
 }  // namespace
 
-TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb) {
+Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                       const std::uint8_t* owned, std::size_t b, std::size_t e, Moved acc) {
+  return owned != nullptr ? kick_drift_range<true>(p, dt, grow_fraction, nb, owned, b, e, acc)
+                          : kick_drift_range<false>(p, dt, grow_fraction, nb, owned, b, e, acc);
+}
+
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                  const std::uint8_t* owned) {
   return largest(par::reduce(
       std::size_t{0}, p.size(), kGrain, Moved{},
       [&](std::size_t b, std::size_t e, Moved acc) {
-        return kick_drift_range(p, dt, grow_fraction, nb, b, e, acc);
+        return kick_drift_range(p, dt, grow_fraction, nb, owned, b, e, acc);
       },
       Moved::join));
 }
 
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                  const std::vector<std::uint32_t>& first) {
+                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned) {
   // The top two are exact maxima: any cut, joined in any order, gives the same two numbers.
   const std::size_t pieces = first.size() - 1;
   std::vector<Moved> moved(pieces);  // (a few entries: one per piece)
   par::for_pieces(pieces, [&](std::size_t m) {
-    moved[m] = kick_drift_range(p, dt, grow_fraction, nb, first[m], first[m + 1], Moved{});
+    moved[m] = kick_drift_range(p, dt, grow_fraction, nb, owned, first[m], first[m + 1], Moved{});
   });
   Moved all;
   for (const Moved& m : moved) all = Moved::join(all, m);

@@ -42,12 +42,14 @@ namespace mgcd::dem::detail {
 /// First half step. `grow_fraction` < 0 leaves the radii alone; otherwise radius =
 /// fraction * target_radius. Returns the two largest d_k = |x_k - x_k(build)| + (R_k -
 /// R_k(build)) (displacement plus radius growth since the last neighbour build), for
-/// list_expired.
-TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb);
+/// list_expired. owned (optional): the two largest over the slots k with owned[k] != 0 only (a
+/// rank's own particles; every slot is still moved).
+TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
+                  const std::uint8_t* owned = nullptr);
 /// As kick_drift, over the given pieces of the slots (first: P + 1 boundaries, 0 .. n), piece m
 /// on the thread that runs piece m of the forces stage (par::for_pieces).
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                  const std::vector<std::uint32_t>& first);
+                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned = nullptr);
 
 /// Whether the neighbour list must be rebuilt, given the two largest d_k of kick_drift.
 [[nodiscard]] inline bool list_expired(const TopTwo& d, double skin, RebuildTest test) noexcept {

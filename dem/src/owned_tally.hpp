@@ -47,7 +47,8 @@ RankTally owned_tally(const ParticleStore& p, const GhostPairs& ghost,
     const NeighborState& nb, const std::vector<std::uint8_t>& touched,
     const std::vector<std::uint8_t>& owned);
 
-/// The two largest d_k (kick_drift's rebuild-test distances) over the owned slots.
+/// The two largest d_k (kick_drift's rebuild-test distances) over the owned slots, by a pass of
+/// their own: the brute-force twin of kick_drift's `owned` mask (which a step uses).
 std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState& nb,
                                     const std::vector<std::uint8_t>& owned);
 

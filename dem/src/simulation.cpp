@@ -320,16 +320,18 @@ RunStatus Simulation::step() {
   const detail::PieceLayout& layout = pieces_->layout;
   const bool on_pieces =
       options_.force_stage == ForceStage::kPieces && layout.n == p.size() && layout.pieces() > 0;
-  last_.rebuilt = detail::list_expired(
-      on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first)
-                : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors),
-      params_.skin, options_.rebuild_test);
+  // With a partition, the distances of the rank's own particles only.
+  const std::uint8_t* owned = partition_ != nullptr ? partition_->owned().data() : nullptr;
+  const detail::TopTwo moved =
+      on_pieces
+          ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first, owned)
+          : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, owned);
+  last_.rebuilt = detail::list_expired(moved, params_.skin, options_.rebuild_test);
   if (partition_ != nullptr) {
     // The ghosts drifted on partial forces: their owners' data replaces it, and the rebuild
-    // test is every rank's (the local one above saw ghosts too).
+    // test is every rank's.
     partition_->refresh_ghosts(p);
-    const std::array<double, 2> d =
-        partition_->top_two(detail::owned_top_two(p, state_.neighbors, partition_->owned()));
+    const std::array<double, 2> d = partition_->top_two({moved.first, moved.second});
     last_.rebuilt =
         detail::list_expired(detail::TopTwo{d[0], d[1]}, params_.skin, options_.rebuild_test);
   }
