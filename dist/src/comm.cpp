@@ -195,17 +195,25 @@ Bytes Comm::allgather_same(std::span<const std::byte> mine) const {
   return out;
 }
 
-Bytes Comm::exchange_known(const std::vector<Bytes>& to,
-                           const std::vector<std::size_t>& from) const {
+void Comm::exchange_known(std::span<const std::byte> send, const std::vector<std::size_t>& sent,
+                          const std::vector<std::size_t>& from, Bytes& into) const {
   const Timed timed;
-  if (to.size() != static_cast<std::size_t>(size_) || from.size() != to.size())
-    throw std::invalid_argument("mgcd::dist: exchange needs one buffer and one count per rank");
-  std::vector<int> sc(to.size()), rc(to.size());
-  for (std::size_t r = 0; r < to.size(); ++r) {
-    sc[r] = count_of(to[r].size(), "a message");
+  const auto ranks = static_cast<std::size_t>(size_);
+  if (sent.size() != ranks || from.size() != ranks)
+    throw std::invalid_argument("mgcd::dist: exchange needs one count per rank each way");
+  std::vector<int> sc(ranks), rc(ranks);
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    sc[r] = count_of(sent[r], "a message");
     rc[r] = count_of(from[r], "a message");
+    total += sent[r];
   }
-  return alltoallv(to, sc, rc);
+  if (total != send.size())
+    throw std::invalid_argument("mgcd::dist: an exchange's counts do not add up to its buffer");
+  const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
+  into.resize(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
+  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, into.data(), rc.data(), rd.data(),
+                MPI_BYTE, MPI_COMM_WORLD);
 }
 
 Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* counts) const {

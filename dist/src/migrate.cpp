@@ -89,14 +89,21 @@ Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owne
   return ghosts;
 }
 
-std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
+std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
                             const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local) {
-  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
-  for (std::size_t r = 0; r < to.size(); ++r) {
-    Bytes& b = to[r];
-    b.resize(plan.send[r].size() * kHaloBytes);
-    std::byte* at = b.data();
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  std::vector<std::size_t> sent(ranks), from(ranks);
+  std::uint64_t to_others = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    sent[r] = plan.send[r].size() * kHaloBytes;
+    from[r] = plan.from_count[r] * kHaloBytes;
+    if (static_cast<int>(r) != comm.rank()) to_others += sent[r];
+  }
+  Bytes& out = plan.send_buffer;
+  out.resize(plan.ghosts_sent() * kHaloBytes);
+  std::byte* at = out.data();
+  for (std::size_t r = 0; r < ranks; ++r)
     for (std::uint32_t k : plan.send[r]) {
       const std::uint32_t s = owned[k];
       for (const auto* v : {&local.position, &local.velocity, &local.omega}) {
@@ -106,11 +113,8 @@ std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
       std::memcpy(at, &local.radius[s], sizeof(double));
       at += sizeof(double);
     }
-  }
-  const std::uint64_t sent = sent_to_others(comm, to);
-  std::vector<std::size_t> from(plan.from_count.size());
-  for (std::size_t r = 0; r < from.size(); ++r) from[r] = plan.from_count[r] * kHaloBytes;
-  const Bytes got = comm.exchange_known(to, from);
+  comm.exchange_known(out, sent, from, plan.receive_buffer);
+  const Bytes& got = plan.receive_buffer;
   if (got.size() != plan.received_at.size() * kHaloBytes)
     throw std::runtime_error("mgcd::dist: a ghost update of the wrong size (the plans disagree)");
   for (std::size_t g = 0; g < ghost.size(); ++g) {
@@ -122,7 +126,7 @@ std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
     }
     std::memcpy(&local.radius[s], at, sizeof(double));
   }
-  return sent;
+  return to_others;
 }
 
 LocalView merge_local(const Bundle& owned, const Bundle& ghosts) {

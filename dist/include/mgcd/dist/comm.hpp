@@ -88,9 +88,11 @@ class Comm {
     return out;
   }
   /// As exchange when this rank knows how many bytes each rank sends it (from[r]): one
-  /// collective, not two (the ghost updates between builds).
-  [[nodiscard]] Bytes exchange_known(const std::vector<Bytes>& to,
-                                     const std::vector<std::size_t>& from) const;
+  /// collective, not two (the ghost updates between builds). `send` holds the messages in rank
+  /// order, sent[r] bytes for rank r; what arrives goes into `into` (resized, in rank order), so
+  /// buffers the caller keeps serve step after step without a new allocation.
+  void exchange_known(std::span<const std::byte> send, const std::vector<std::size_t>& sent,
+                      const std::vector<std::size_t>& from, Bytes& into) const;
   /// Sends to[r] to rank r (to.size() == size()); returns what every rank sent to this one,
   /// concatenated in rank order; counts[r]: the bytes from rank r.
   [[nodiscard]] Bytes exchange(const std::vector<Bytes>& to,

@@ -32,6 +32,8 @@ struct HaloPlan {
   /// Ghosts received from each rank (the updates' sizes are known from it).
   std::vector<std::size_t> from_count;
   [[nodiscard]] std::uint64_t ghosts_sent() const noexcept;
+  /// update_ghosts' buffers, kept between steps (no allocation per step).
+  Bytes send_buffer, receive_buffer;
 };
 
 /// The ghosts of this rank (sorted by global slot), and the plan: owned particle k goes to
@@ -51,7 +53,7 @@ inline constexpr std::size_t kHaloBytes = 10 * sizeof(double);
 /// Sends the owned particles' position, velocity, omega and radius along `plan` and writes
 /// them into the ghosts: owned[i] is owned particle i's place in `local`, ghost[g] ghost g's.
 /// Returns the bytes this rank sent.
-std::uint64_t update_ghosts(const Comm& comm, const HaloPlan& plan,
+std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
                             const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local);
 
