@@ -1,11 +1,12 @@
 #include "cut_choice.hpp"
 
+#include <algorithm>
+
 namespace mgcd::dem::detail {
 
 void CutChooser::start_probe() noexcept {
   phase_ = Phase::kSingle;
   seen_ = timed_ = 0;
-  sum_ = 0.0;
 }
 
 std::size_t CutChooser::pieces(std::size_t most) noexcept {
@@ -15,9 +16,12 @@ std::size_t CutChooser::pieces(std::size_t most) noexcept {
     start_probe();
   }
   switch (phase_) {
-    case Phase::kSingle: return 1;
-    case Phase::kSplit: return most_;
-    case Phase::kRun: break;
+    case Phase::kSingle:
+      return 1;
+    case Phase::kSplit:
+      return most_;
+    case Phase::kRun:
+      break;
   }
   return use_single_ ? 1 : most_;
 }
@@ -33,17 +37,20 @@ void CutChooser::record(std::size_t pieces, double seconds, bool rebuilt) noexce
   if (pieces != want) return;  // the switch takes effect from the next step on
   ++seen_;
   if (seen_ <= kWarm || rebuilt) return;
-  sum_ += seconds;
+  samples_[timed_] = seconds;
   if (++timed_ < kTimed) return;
-  const double mean = sum_ / static_cast<double>(timed_);
+  // The median (of an even count: the mean of the middle two): one step that the system stalled
+  // (a descheduled thread, a page fault storm) moves a mean of 24 by a twenty-fourth of its
+  // stall, and flipped the choice for the next kEvery steps.
+  std::sort(samples_.begin(), samples_.end());
+  const double median = 0.5 * (samples_[kTimed / 2 - 1] + samples_[kTimed / 2]);
   seen_ = timed_ = 0;
-  sum_ = 0.0;
   if (phase_ == Phase::kSingle) {
-    single_ = mean;
+    single_ = median;
     phase_ = Phase::kSplit;
     return;
   }
-  split_ = mean;
+  split_ = median;
   use_single_ = single_ < split_;
   phase_ = Phase::kRun;
   left_ = kEvery;

@@ -8,6 +8,7 @@
 // many steps a probe times a few steps on one piece and a few on T pieces, and the run goes on
 // with the faster until the next probe.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -28,7 +29,7 @@ class CutChooser {
   /// `rebuilt`: it had a neighbour build.
   void record(std::size_t pieces, double seconds, bool rebuilt) noexcept;
 
-  /// The last probe's mean seconds per step on one piece and on `most` (0 before the first).
+  /// The last probe's median seconds per step on one piece and on `most` (0 before the first).
   [[nodiscard]] double single_seconds() const noexcept { return single_; }
   [[nodiscard]] double split_seconds() const noexcept { return split_; }
   [[nodiscard]] bool probing() const noexcept { return phase_ != Phase::kRun; }
@@ -40,10 +41,10 @@ class CutChooser {
   Phase phase_ = Phase::kSingle;
   std::size_t most_ = 0;
   bool use_single_ = false;
-  std::uint32_t left_ = 0;   ///< kRun: steps until the next probe.
-  std::uint32_t seen_ = 0;   ///< Probe side: steps made on its piece count.
-  std::uint32_t timed_ = 0;  ///< Probe side: steps timed.
-  double sum_ = 0.0;
+  std::uint32_t left_ = 0;                ///< kRun: steps until the next probe.
+  std::uint32_t seen_ = 0;                ///< Probe side: steps made on its piece count.
+  std::uint32_t timed_ = 0;               ///< Probe side: steps timed.
+  std::array<double, kTimed> samples_{};  ///< Probe side: the timed steps' seconds.
   double single_ = 0.0, split_ = 0.0;
 };
 

@@ -1,12 +1,13 @@
 // The automatic cut's chooser (dem/src/cut_choice.hpp): it probes one piece and then all
 // threads' pieces, keeps the faster until the next probe, leaves build steps and the first
-// steps after a switch out of its timing, and probes again when the thread count changes.
-#include "cut_choice.hpp"
-
+// steps after a switch out of its timing, takes each side's median (one stalled step does not
+// flip it), and probes again when the thread count changes.
 #include <gtest/gtest.h>
 
 #include <cstddef>
 #include <functional>
+
+#include "cut_choice.hpp"
 
 namespace mgcd::dem {
 namespace {
@@ -74,6 +75,22 @@ TEST(CutChoice, BuildStepsAndWarmUpStepsAreNotTimed) {
   run(d, 2, CutChooser::kWarm + CutChooser::kTimed, [](std::size_t) { return 1.0; });
   EXPECT_FALSE(d.probing());
   EXPECT_DOUBLE_EQ(d.split_seconds(), 1.0);
+}
+
+TEST(CutChoice, OneStalledStepDoesNotFlipTheChoice) {
+  // Split is faster (1 against 2), but one timed split step stalls for 30: a mean of the 24
+  // timed steps would read 2.2 and pick one piece; the median keeps the split.
+  CutChooser c;
+  int split_seen = 0;
+  for (int s = 0; s < 200 && c.probing(); ++s) {
+    const std::size_t p = c.pieces(2);
+    double cost = p > 1 ? 1.0 : 2.0;
+    if (p > 1 && ++split_seen == CutChooser::kWarm + 5) cost = 30.0;
+    c.record(p, cost, false);
+  }
+  EXPECT_FALSE(c.probing());
+  EXPECT_DOUBLE_EQ(c.split_seconds(), 1.0);
+  EXPECT_EQ(c.pieces(2), 2u);
 }
 
 TEST(CutChoice, ANewThreadCountProbesAgain) {
