@@ -28,8 +28,12 @@ void add_pack_options(CLI::App& app, PackArgs& a) {
   app.add_option("--decomposition", a.decomposition,
                  "Under mpirun: the ranks' grid of bricks, PxQxR (P x Q x R = ranks) or auto "
                  "(the default: columns, z uncut); README \"On a cluster\"");
+  app.add_option("--until", a.until,
+                 "Stop at this step (before the scenario's end) with a checkpoint and exit 0: a "
+                 "batch job's share of a long run; --resume goes on, bitwise as one run");
   app.footer(
-      "Exit codes: 0 done (step limit or settled); 2 bad command line, scenario, checkpoint or "
+      "Exit codes: 0 done (step limit or settled, or --until reached); 2 bad command line, "
+      "scenario, checkpoint or "
       "output folder, or an I/O error; 3 the simulation blew up (outputs up to then are kept); "
       "130 / 143 stopped by SIGINT / SIGTERM after writing a checkpoint.");
 }
@@ -46,6 +50,10 @@ PackOptions check_pack_options(const CLI::App& app, const PackArgs& a) {
   o.tune_threads = a.tune_threads;
   o.tune_steps = a.tune_steps;
   o.decomposition = a.decomposition;
+  o.until = a.until;
+  if (app.count("--until") > 0 && o.until == 0) throw AppError("--until must be at least 1");
+  if (app.count("--until") > 0 && o.tune_threads)
+    throw AppError("--tune-threads writes nothing; it takes no --until");
   if (app.count("--decomposition") > 0 && o.decomposition.empty())
     throw AppError("--decomposition must not be empty (PxQxR or auto)");
   if (app.count("--decomposition") > 0 && o.tune_threads)

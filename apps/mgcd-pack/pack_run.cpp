@@ -139,8 +139,8 @@ class PackRun {
   /// Sets up the run folder and its outputs (from here on a signal stops the run cleanly) and
   /// writes what a run starts with: levels.json when the spheres have their full size, the
   /// first frame. Collective (pack_engine.hpp).
-  PackRun(const PackOptions& o, const io::Scenario& sc, const RunFolder& folder,
-          RunGroup& group, PackEngine& engine, bool resumed)
+  PackRun(const PackOptions& o, const io::Scenario& sc, const RunFolder& folder, RunGroup& group,
+          PackEngine& engine, bool resumed)
       : o_(o),
         sc_(sc),
         out_(folder.out),
@@ -156,8 +156,9 @@ class PackRun {
       if (group_.root()) open_folder(folder);
     });
     group_.together([&] {
-      series_.emplace(out_, sim_.box(),
-                      eng_.series_options(io::SeriesOptions{sc.output.contacts, folder.continue_here}));
+      series_.emplace(
+          out_, sim_.box(),
+          eng_.series_options(io::SeriesOptions{sc.output.contacts, folder.continue_here}));
       history_.emplace(out_ / kHistoryName, earlier_file(o, folder, resumed, kHistoryName),
                        start_step_);
     });
@@ -187,8 +188,8 @@ class PackRun {
     // after saving the checkpoint of a frame step and before that frame was listed (the frame is
     // written in the background, the checkpoint right after it is handed over): write it again.
     const std::uint64_t fi = sc.output.frame_interval;
-    if (fi > 0 && (!folder.continue_here ||
-                   (start_step_ % fi == 0 && !series_->lists_frame_at(sim_.time()))))
+    if (fi > 0 &&
+        (!folder.continue_here || (start_step_ % fi == 0 && !series_->lists_frame_at(sim_.time()))))
       frame();
   }
 
@@ -196,7 +197,8 @@ class PackRun {
   void loop() {
     eng_.reset_seconds();
     t0_ = Clock::now();
-    while (!sim_.status().finished() && (stop_ = group_.agree_stop(stop_signal())) == 0) {
+    while (!sim_.status().finished() && !until_reached() &&
+           (stop_ = group_.agree_stop(stop_signal())) == 0) {
       eng_.step();
       if (sim_.status().end == dem::RunEnd::kError) break;
       const Clock::time_point a = Clock::now();
@@ -228,6 +230,9 @@ class PackRun {
   }
 
  private:
+  // --until: the step it names is made (every rank sees the same step).
+  [[nodiscard]] bool until_reached() const { return o_.until > 0 && sim_.step_count() >= o_.until; }
+
   // Clears an earlier run's files (with --force), creates the folder.
   void open_folder(const RunFolder& folder) const {
     if (folder.used && !folder.continue_here) remove_previous_run(out_);
@@ -255,8 +260,7 @@ class PackRun {
     const fs::path file = out_ / kCheckpointName;
     const dem::SimulationState* whole = eng_.whole_state();
     group_.together([&] {
-      if (whole != nullptr)
-        io::save_checkpoint(file, *whole, sc_.physics_hash, /*overwrite=*/true);
+      if (whole != nullptr) io::save_checkpoint(file, *whole, sc_.physics_hash, /*overwrite=*/true);
     });
     rec_.checkpoint_step = sim_.step_count();
     rec_.checkpoint_file = file.string();
@@ -314,6 +318,9 @@ class PackRun {
     if (status.end == dem::RunEnd::kError) {
       rec_.end_message = status.message;
       code = kExitBlowUp;
+    } else if (!status.finished() && stop_ == 0) {  // --until (no frame off the schedule)
+      save();
+      rec_.end_message = fmt::format("stopped at step {} (--until)", sim_.step_count());
     } else if (!status.finished()) {
       save();
       rec_.end_message =
@@ -325,7 +332,9 @@ class PackRun {
       rec_.end_message = status.message;
     }
     group_.together([&] { series_->flush(); });
-    rec_.end = status.finished() ? std::string(dem::run_end_name(status.end)) : "interrupted";
+    rec_.end = status.finished() ? std::string(dem::run_end_name(status.end))
+               : stop_ == 0      ? "until"
+                                 : "interrupted";
     return code;
   }
 
@@ -339,10 +348,15 @@ class PackRun {
                                rec_.checkpoint_step ? fmt::format(" (last checkpoint: step {})",
                                                                   *rec_.checkpoint_step)
                                                     : std::string(" (no checkpoint was written)")));
-    } else if (code != 0) {
-      log_->warn("{}: checkpoint at step {} in '{}'; continue with: mgcd-pack {} --resume {}",
-                 rec_.end_message, sim_.step_count(), checkpoint_file.string(), o_.scenario,
-                 checkpoint_file.string());
+    } else if (code != 0 || !sim_.status().finished()) {
+      const std::string line =
+          fmt::format("{}: checkpoint at step {} in '{}'; continue with: mgcd-pack {} --resume {}",
+                      rec_.end_message, sim_.step_count(), checkpoint_file.string(), o_.scenario,
+                      checkpoint_file.string());
+      if (code != 0)
+        log_->warn("{}", line);
+      else
+        log_->info("{}", line);
     } else {
       const double pss = rec_.wall_seconds > 0.0
                              ? static_cast<double>(eng_.particles()) *
@@ -395,6 +409,12 @@ int run_pack_on(RunGroup& group, const PackOptions& o) {
     folder = check_run_folder(o, sc, !o.resume.empty());
   });
   const std::unique_ptr<PackEngine> engine = start_engine(group, o, sc, checkpoint);
+  group.together([&] {
+    const std::uint64_t at = engine->sim().step_count();
+    if (o.until > 0 && o.until <= at)
+      throw AppError(fmt::format("--until {} is not after the start, step {}{}", o.until, at,
+                                 o.resume.empty() ? "" : " of the checkpoint"));
+  });
   PackRun run(o, sc, folder, group, *engine, !o.resume.empty());
   run.loop();
   return run.finish();

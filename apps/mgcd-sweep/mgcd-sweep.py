@@ -258,7 +258,8 @@ def read_summary(run_dir: Path) -> dict | None:
 
 def point_state(run_dir: Path) -> str:
     s = read_summary(run_dir)
-    if s is not None and s.get("exit_code") == 0:
+    # (A run stopped by mgcd-pack --until exits 0 too, with end "until": it goes on.)
+    if s is not None and s.get("exit_code") == 0 and s.get("end") != "until":
         return "done"
     if s is not None and s.get("exit_code") == 3:
         return "failed"

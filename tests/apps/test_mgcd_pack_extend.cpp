@@ -1,5 +1,5 @@
 // mgcd-pack: extending a finished run (resumed with more steps or another settled criterion),
-// what may and may not change on a resume, and --tune-threads on a resumed state.
+// --until, what may and may not change on a resume, and --tune-threads on a resumed state.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -38,8 +38,8 @@ TEST(MgcdPackExtend, AFinishedRunGoesOnBitwiseAsIfItHadBeenLonger) {
   r = pack(dir, {(dir / "long.toml").string(), "--out", b.string(), "--threads", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Extend the finished run in its own folder, at another thread count.
-  r = pack(dir, {(dir / "long.toml").string(), "--resume", (a / "checkpoint.bin").string(),
-                 "--out", a.string(), "--threads", "2"});
+  r = pack(dir, {(dir / "long.toml").string(), "--resume", (a / "checkpoint.bin").string(), "--out",
+                 a.string(), "--threads", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json ext = mgcd::test::read_json(a / "summary.json");
   const nlohmann::json whole = mgcd::test::read_json(b / "summary.json");
@@ -55,10 +55,46 @@ TEST(MgcdPackExtend, AFinishedRunGoesOnBitwiseAsIfItHadBeenLonger) {
   mgcd::test::expect_complete_series(a);
 }
 
+// --until: a batch job's share of a run. It stops at that step with a checkpoint and exit 0; the
+// resumed run ends bitwise as the uninterrupted one, with the same frames and history; a step
+// not after the start is refused before anything is written.
+TEST(MgcdPackExtend, UntilStopsWithACheckpointAndTheResumeIsOneRun) {
+  ScratchDir dir;
+  mgcd::test::write_file(dir / "s.toml", mgcd::test::tiny_scenario());
+  const fs::path a = dir / "a", b = dir / "b";
+  auto r = pack(dir, {(dir / "s.toml").string(), "--out", a.string(), "--until", "2500"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find("stopped at step 2500 (--until)"), std::string::npos) << r.err;
+  const nlohmann::json part = mgcd::test::read_json(a / "summary.json");
+  EXPECT_EQ(part["end"], "until");
+  EXPECT_EQ(part["steps"], 2500);
+  EXPECT_EQ(mgcd::io::load_checkpoint(a / "checkpoint.bin").state.step, 2500u);
+  r = pack(dir, {(dir / "s.toml").string(), "--resume", (a / "checkpoint.bin").string(), "--out",
+                 a.string(), "--until", "2500"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--until 2500 is not after the start, step 2500"), std::string::npos)
+      << r.err;
+  r = pack(dir, {(dir / "s.toml").string(), "--resume", (a / "checkpoint.bin").string(), "--out",
+                 a.string(), "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = pack(dir, {(dir / "s.toml").string(), "--out", b.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json resumed = mgcd::test::read_json(a / "summary.json");
+  const nlohmann::json whole = mgcd::test::read_json(b / "summary.json");
+  EXPECT_EQ(resumed["end"], whole["end"]);
+  EXPECT_EQ(resumed["steps"], whole["steps"]);
+  EXPECT_EQ(resumed["state_hash"], whole["state_hash"]);
+  EXPECT_EQ(mgcd::test::read_csv_rows(a / "history.csv"),
+            mgcd::test::read_csv_rows(b / "history.csv"));
+  EXPECT_EQ(mgcd::test::read_file(a / "series.pvd"), mgcd::test::read_file(b / "series.pvd"));
+  mgcd::test::expect_complete_series(a);
+}
+
 TEST(MgcdPackExtend, ASettledCriterionMayChangeOnResume) {
   ScratchDir dir;
-  mgcd::test::write_file(dir / "quiet.toml",
-                         tiny_with_total("6000", "settled_ke_per_particle = 1e3\nsettle_min_steps = 10\n"));
+  mgcd::test::write_file(
+      dir / "quiet.toml",
+      tiny_with_total("6000", "settled_ke_per_particle = 1e3\nsettle_min_steps = 10\n"));
   mgcd::test::write_file(dir / "on.toml", tiny_with_total("6000"));
   const fs::path a = dir / "a";
   auto r = pack(dir, {(dir / "quiet.toml").string(), "--out", a.string()});
@@ -67,8 +103,8 @@ TEST(MgcdPackExtend, ASettledCriterionMayChangeOnResume) {
   ASSERT_EQ(settled["end"], "settled");
   ASSERT_LT(settled["steps"].get<int>(), 6000);
   // The same bed, criterion off: it goes on to total_steps.
-  r = pack(dir, {(dir / "on.toml").string(), "--resume", (a / "checkpoint.bin").string(),
-                 "--out", a.string()});
+  r = pack(dir, {(dir / "on.toml").string(), "--resume", (a / "checkpoint.bin").string(), "--out",
+                 a.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json on = mgcd::test::read_json(a / "summary.json");
   EXPECT_EQ(on["end"], "step limit");
@@ -81,8 +117,8 @@ TEST(MgcdPackExtend, AChangedStepKeyIsStillRefused) {
   mgcd::test::write_file(dir / "short.toml", mgcd::test::tiny_scenario());
   const fs::path a = dir / "a";
   ASSERT_EQ(pack(dir, {(dir / "short.toml").string(), "--out", a.string()}).exit_code, 0);
-  for (const std::string& changed :
-       {std::string("dt = 2e-5\n"), std::string("skin = 0.004\n"), std::string("gravity = 5.0\n")}) {
+  for (const std::string& changed : {std::string("dt = 2e-5\n"), std::string("skin = 0.004\n"),
+                                     std::string("gravity = 5.0\n")}) {
     mgcd::test::write_file(dir / "other.toml", tiny_with_total("8000", changed));
     const auto r = pack(dir, {(dir / "other.toml").string(), "--resume",
                               (a / "checkpoint.bin").string(), "--out", (dir / "x").string()});
