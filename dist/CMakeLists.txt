@@ -3,6 +3,7 @@
 # exchange. Above dem, below io (docs/architecture.md "dist/: the MPI decomposition"); built when
 # MGCD_MPI is on.
 add_library(mgcd_dist
+  src/balance.cpp
   src/brick_grid.cpp
   src/bundle.cpp
   src/comm.cpp

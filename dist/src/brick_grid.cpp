@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace mgcd::dist {
 
@@ -53,7 +54,44 @@ GridDims auto_dims(const PackingBox& box, int ranks) {
 BrickGrid::BrickGrid(const PackingBox& box, GridDims dims) : box_(box), dims_(dims) {
   for (int d : dims)
     if (d < 1) throw std::invalid_argument("BrickGrid: every axis needs at least one brick");
-  side_ = {box.lx / dims[0], box.ly / dims[1], box.height / dims[2]};
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    const double l = length(a);
+    std::vector<double>& c = cuts_[k];
+    c.resize(static_cast<std::size_t>(dims[k]) + 1);
+    for (int i = 0; i <= dims[k]; ++i) c[static_cast<std::size_t>(i)] = l * i / dims[k];
+    c.back() = l;
+  }
+  update_widths();
+}
+
+double BrickGrid::length(int a) const noexcept {
+  return a == 0 ? box_.lx : a == 1 ? box_.ly : box_.height;
+}
+
+void BrickGrid::update_widths() noexcept {
+  for (std::size_t k = 0; k < 3; ++k) {
+    double w = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < cuts_[k].size(); ++i)
+      w = std::min(w, cuts_[k][i + 1] - cuts_[k][i]);
+    min_width_[k] = w;
+  }
+}
+
+void BrickGrid::set_cuts(int axis, std::vector<double> cuts) {
+  if (axis < 0 || axis > 2)
+    throw std::invalid_argument("BrickGrid: no axis " + std::to_string(axis));
+  const std::size_t k = static_cast<std::size_t>(axis);
+  const std::size_t n = static_cast<std::size_t>(dims_[k]);
+  if (cuts.size() != n + 1 || cuts.front() != 0.0 || cuts.back() != length(axis))
+    throw std::invalid_argument("BrickGrid: axis " + std::to_string(axis) + " needs " +
+                                std::to_string(n + 1) + " cuts from 0 to the box's side");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(cuts[i] < cuts[i + 1]))
+      throw std::invalid_argument("BrickGrid: the cuts of axis " + std::to_string(axis) +
+                                  " must increase");
+  cuts_[k] = std::move(cuts);
+  update_widths();
 }
 
 std::array<int, 3> BrickGrid::brick_of_rank(int rank) const noexcept {
@@ -72,10 +110,14 @@ double BrickGrid::wrapped(int a, double u) const noexcept {
 std::array<int, 3> BrickGrid::brick_of(const Vec3d& x) const noexcept {
   std::array<int, 3> b{};
   for (int a = 0; a < 3; ++a) {
-    const double c = std::floor(wrapped(a, x[a]) / side_[static_cast<std::size_t>(a)]);
-    const int hi = dims_[static_cast<std::size_t>(a)] - 1;
-    // (a NaN centre goes to brick 0: the stability guard reports it)
-    b[static_cast<std::size_t>(a)] = !(c > 0.0) ? 0 : c >= hi ? hi : static_cast<int>(c);
+    const std::size_t k = static_cast<std::size_t>(a);
+    const double u = wrapped(a, x[a]);
+    // (a NaN centre goes to brick 0: the stability guard reports it.) Brick c holds
+    // [cuts[c], cuts[c + 1]); z below 0 is the bottom layer's, above the height the top's.
+    const std::vector<double>& c = cuts_[k];
+    if (!(u == u)) continue;
+    const auto inner_end = c.end() - 1;
+    b[k] = static_cast<int>(std::upper_bound(c.begin() + 1, inner_end, u) - (c.begin() + 1));
   }
   return b;
 }
@@ -84,14 +126,14 @@ double BrickGrid::axis_distance(int a, double u, int c) const noexcept {
   const std::size_t k = static_cast<std::size_t>(a);
   const int n = dims_[k];
   // The bottom and top layers reach to -inf and +inf in z.
-  double lo = c * side_[k], hi = (c + 1) * side_[k];
+  double lo = cuts_[k][static_cast<std::size_t>(c)], hi = cuts_[k][static_cast<std::size_t>(c) + 1];
   if (a == 2) {
     if (c == 0) lo = -std::numeric_limits<double>::infinity();
     if (c == n - 1) hi = std::numeric_limits<double>::infinity();
     return u < lo ? lo - u : u > hi ? u - hi : 0.0;
   }
   if (n == 1) return 0.0;
-  const double l = a == 0 ? box_.lx : box_.ly;
+  const double l = length(a);
   const double w = wrapped(a, u);
   if (w >= lo && w < hi) return 0.0;
   // Up to lo (through the seam when w > lo) and down to hi (likewise when w < hi).
@@ -128,8 +170,8 @@ void BrickGrid::ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) con
     const int n = dims_[k];
     auto& v = near[k];
     v.emplace_back(own[k], axis_distance(a, x[a], own[k]));
-    // Bricks reachable: at most ceil(w / side) + 1 steps each way, and no brick twice.
-    const double steps = std::ceil(w / side_[k]) + 1.0;
+    // Bricks reachable: at most ceil(w / narrowest) + 1 steps each way, and no brick twice.
+    const double steps = std::ceil(w / min_width_[k]) + 1.0;
     const int reach = steps >= n ? n : static_cast<int>(steps);
     for (int s = 1; s <= reach; ++s) {
       for (int dir : {-1, 1}) {
@@ -139,7 +181,8 @@ void BrickGrid::ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) con
         } else {
           c = ((c % n) + n) % n;
         }
-        const bool seen = std::any_of(v.begin(), v.end(), [&](const auto& e) { return e.first == c; });
+        const bool seen =
+            std::any_of(v.begin(), v.end(), [&](const auto& e) { return e.first == c; });
         if (seen) continue;
         const double d = axis_distance(a, x[a], c);
         if (d <= w) v.emplace_back(c, d);

@@ -14,8 +14,8 @@ BrickGrid make_grid(const Comm& comm, const dem::SimulationState& whole, GridDim
   const BrickGrid grid(head.box, dims);
   if (grid.ranks() != comm.size())
     throw std::invalid_argument("decomposition " + std::to_string(dims[0]) + "x" +
-                                std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
-                                " has " + std::to_string(grid.ranks()) + " bricks for " +
+                                std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " has " +
+                                std::to_string(grid.ranks()) + " bricks for " +
                                 std::to_string(comm.size()) + " ranks");
   return grid;
 }
@@ -56,5 +56,9 @@ const std::vector<std::uint64_t>& DistributedSimulation::global_slot() const noe
 }
 
 const CommStats& DistributedSimulation::comm_stats() const noexcept { return partition_->stats; }
+
+const BrickGrid& DistributedSimulation::grid() const noexcept { return partition_->grid(); }
+
+void DistributedSimulation::set_balance(const BalanceOptions& o) { partition_->set_balance(o); }
 
 }  // namespace mgcd::dist

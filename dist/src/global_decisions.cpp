@@ -1,8 +1,8 @@
 #include "mgcd/dist/global_decisions.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <array>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 

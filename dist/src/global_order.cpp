@@ -31,8 +31,8 @@ void global_renumber(const Comm& comm, const dem::PackingBox& box,
   std::vector<std::uint64_t> all = comm.allgather_values(std::span<const std::uint64_t>(mine));
   std::sort(all.begin(), all.end());
   for (std::size_t k = 0; k < n; ++k)
-    new_slot[k] = static_cast<std::uint64_t>(
-        std::lower_bound(all.begin(), all.end(), mine[k]) - all.begin());
+    new_slot[k] =
+        static_cast<std::uint64_t>(std::lower_bound(all.begin(), all.end(), mine[k]) - all.begin());
 }
 
 }  // namespace mgcd::dist

@@ -81,6 +81,46 @@ dem::RankTally RankPartition::reduce(const dem::RankTally& mine) {
   return t;
 }
 
+void RankPartition::balance() {
+  if (!balance_.enabled || comm_.size() == 1) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double in_collectives = Comm::seconds_in_collectives();
+  double busy = 0.0;
+  if (timed_)
+    busy =
+        std::chrono::duration<double>(now - since_).count() - (in_collectives - collectives_since_);
+  const auto r = static_cast<std::size_t>(comm_.rank());
+  if (r < balance_.test_seconds_per_particle.size())
+    busy = balance_.test_seconds_per_particle[r] * static_cast<double>(owned_at_.size());
+  busy = std::max(0.0, busy);
+  const std::vector<double> all = comm_.allgather_values(std::span<const double>(&busy, 1));
+  const bool first = !timed_;
+  timed_ = true;
+  since_ = std::chrono::steady_clock::now();
+  collectives_since_ = Comm::seconds_in_collectives();
+  if (first) return;  // (from the start to the first build: the start-up, not the steps)
+  double sum = 0.0, most = 0.0;
+  for (double b : all) {
+    sum += b;
+    most = std::max(most, b);
+  }
+  const double mean = sum / static_cast<double>(all.size());
+  if (!(mean > 0.0) || most <= balance_.threshold * mean) return;
+  // Each axis with several slabs: its slabs' seconds (every rank of a slab summed). Every
+  // rank computes the same cuts from the same gathered seconds.
+  const GridDims& d = grid_.dims();
+  for (int a = 0; a < 3; ++a) {
+    const auto n = static_cast<std::size_t>(d[static_cast<std::size_t>(a)]);
+    if (n < 2) continue;
+    std::vector<double> slab(n, 0.0);
+    for (int q = 0; q < comm_.size(); ++q)
+      slab[static_cast<std::size_t>(grid_.brick_of_rank(q)[static_cast<std::size_t>(a)])] +=
+          all[static_cast<std::size_t>(q)];
+    grid_.set_cuts(a, balanced_cuts(grid_.cuts(a), slab, balance_.step, balance_.min_share));
+  }
+  ++stats.balances;
+}
+
 std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& list, double skin,
                                    const dem::SpeedMargins& margins, bool renumber) {
   // The owned particles, each with the springs of its pairs.
@@ -98,6 +138,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
     global_renumber(comm_, s.box, mine.particles.position, mine.global_slot, renumbered);
     mine.global_slot = std::move(renumbered);
   }
+  balance();
   const Bundle owned = migrate(comm_, grid_, mine, &stats.migrate_bytes);
 
   // The margins' reference speed over all ranks (NeighborList::reference_speed's rules).

@@ -3,11 +3,13 @@
 // rank's view of the decomposition between builds (which local slots it owns, their global
 // slots, the ghost plan) and does the builds' migrations (docs/distributed.md "Determinism").
 
+#include <chrono>
 #include <string>
 #include <vector>
 
 #include "mgcd/dem/partition.hpp"
 #include "mgcd/dem/simulation.hpp"
+#include "mgcd/dist/balance.hpp"
 #include "mgcd/dist/brick_grid.hpp"
 #include "mgcd/dist/comm.hpp"
 #include "mgcd/dist/distributed_simulation.hpp"
@@ -44,9 +46,15 @@ class RankPartition final : public dem::Partition {
   /// only; the other ranks get an empty state).
   [[nodiscard]] dem::SimulationState gather(const dem::SimulationState& s, bool to_root) const;
 
+  [[nodiscard]] const BrickGrid& grid() const noexcept { return grid_; }
+  void set_balance(BalanceOptions o) { balance_ = std::move(o); }
+
   CommStats stats;
 
  private:
+  /// At a build, before the migration: every rank's seconds of work since the last build, and
+  /// the cuts moved by them when the busiest rank is over the threshold (balance.hpp).
+  void balance();
   /// Takes the merged view's bookkeeping (owned flags, global slots, places).
   void adopt(const LocalView& v);
 
@@ -56,6 +64,10 @@ class RankPartition final : public dem::Partition {
   std::vector<std::uint8_t> owned_;
   std::vector<std::uint64_t> slot_;
   std::vector<std::uint32_t> owned_at_, ghost_at_;
+  BalanceOptions balance_;
+  bool timed_ = false;  ///< An interval since the last build is being timed.
+  std::chrono::steady_clock::time_point since_;
+  double collectives_since_ = 0.0;
 };
 
 }  // namespace mgcd::dist

@@ -2,6 +2,7 @@
 # (--oversubscribe: more ranks than cores). OpenMPI refuses to run as root unless told.
 add_executable(mgcd_dist_tests
   main.cpp
+  test_balance.cpp
   test_brick_grid.cpp
   test_distributed_simulation.cpp
   test_global.cpp

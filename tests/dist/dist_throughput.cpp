@@ -1,7 +1,7 @@
 // Development benchmark (not a test): steps per second of a distributed run and what it
 // communicates. Run under mpirun:
 //   mpirun -np R mgcd_dist_throughput SCENARIO.toml [--threads T] [--warm W] [--steps K]
-//          [--decomposition PxQxR|auto] [--plain]
+//          [--decomposition PxQxR|auto] [--plain] [--no-balance]
 // Every rank reads the scenario; rank 0 makes the start (the scenario's initial state, primed
 // by a one-process Simulation), the run is spread over the ranks, W steps are run untimed and K
 // timed (between barriers). Rank 0 prints one line of key=value: ranks, threads, grid, steps,
@@ -34,6 +34,7 @@ struct Args {
   std::uint64_t warm = 20, steps = 200;
   std::string decomposition = "auto";
   bool plain = false;
+  bool balance = true;
 };
 
 Args parse(int argc, char** argv) {
@@ -94,6 +95,9 @@ int run(int argc, char** argv) {
   const dist::GridDims dims = dist::parse_decomposition(a.decomposition, error);
   if (!error.empty()) throw std::runtime_error(error);
   dist::DistributedSimulation sim(comm, sc.params, start, dims);
+  dist::BalanceOptions balance;
+  balance.enabled = a.balance;
+  sim.set_balance(balance);
   (void)sim.run(a.warm);
   const dist::CommStats c0 = sim.comm_stats();
   const std::uint64_t b0 = sim.local().rebuilds();
@@ -126,11 +130,12 @@ int run(int argc, char** argv) {
     std::printf(
         "ranks=%d threads=%d grid=%dx%dx%d steps=%llu seconds=%.4f steps_per_s=%.2f "
         "ghost_fraction=%.4f ghost_bytes_per_step=%.0f migrate_bytes_per_step=%.0f "
-        "builds=%llu state_hash=%016llx\n",
+        "builds=%llu balances=%llu state_hash=%016llx\n",
         comm.size(), a.threads, d[0], d[1], d[2], static_cast<unsigned long long>(a.steps), s,
         a.steps / s, owned > 0 ? static_cast<double>(ghosts) / owned : 0.0,
         static_cast<double>(ghost_bytes) / a.steps, static_cast<double>(migrate_bytes) / a.steps,
         static_cast<unsigned long long>(sim.local().rebuilds() - b0),
+        static_cast<unsigned long long>(sim.comm_stats().balances - c0.balances),
         static_cast<unsigned long long>(hash));
     for (std::size_t r = 0; r < lines.size(); ++r)
       std::printf(

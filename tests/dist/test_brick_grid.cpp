@@ -85,5 +85,35 @@ TEST(BrickGrid, GhostRanksEqualTheBruteForceTwin) {
   }
 }
 
+// Moved cuts (a balancer's): ownership follows them, the distance to the own brick is 0, and
+// ghost_ranks equals its brute-force twin on uneven bricks; bad cuts are refused.
+TEST(BrickGrid, MovedCutsKeepOwnershipAndGhostsExact) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-0.2, 1.2);
+  const PackingBox box{1.0, 1.5, 2.0};
+  BrickGrid g(box, {3, 2, 2});
+  g.set_cuts(0, {0.0, 0.1, 0.75, 1.0});
+  g.set_cuts(1, {0.0, 1.2, 1.5});
+  g.set_cuts(2, {0.0, 0.3, 2.0});
+  EXPECT_EQ(g.owner({0.05, 0.5, 0.1}), 0);
+  EXPECT_EQ(g.owner({0.5, 0.5, 0.1}), 1);
+  EXPECT_EQ(g.owner({0.8, 1.3, 0.1}), 2 + 3);
+  EXPECT_EQ(g.owner({0.5, 0.5, 0.31}), 1 + 6);
+  EXPECT_EQ(g.owner({1.05, 0.5, -1.0}), 0);  // wraps to x = 0.05; below the floor
+  std::vector<int> fast, brute;
+  for (const double w : {0.01, 0.05, 0.3, 0.9}) {
+    for (int t = 0; t < 3000; ++t) {
+      const Vec3d x{u(rng) * box.lx, u(rng) * box.ly, u(rng) * box.height};
+      EXPECT_EQ(g.distance(x, g.owner(x)), 0.0);
+      g.ghost_ranks(x, w, fast);
+      g.ghost_ranks_brute(x, w, brute);
+      ASSERT_EQ(fast, brute) << "w " << w << " at " << x.transpose();
+    }
+  }
+  EXPECT_THROW(g.set_cuts(0, {0.0, 0.5, 1.0}), std::invalid_argument);       // one too few
+  EXPECT_THROW(g.set_cuts(0, {0.0, 0.6, 0.5, 1.0}), std::invalid_argument);  // not increasing
+  EXPECT_THROW(g.set_cuts(1, {0.1, 0.7, 1.5}), std::invalid_argument);       // not from 0
+}
+
 }  // namespace
 }  // namespace mgcd::dist

@@ -10,17 +10,17 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "../common/dem_scenes.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/dist/distributed_simulation.hpp"
-#include "../common/dem_scenes.hpp"
 
 namespace mgcd::dist {
 namespace {
 
 struct Case {
   dem::DemParams params;
-  dem::SimulationState start;  // primed, step 0
+  dem::SimulationState start;   // primed, step 0
   dem::SimulationState middle;  // one process at kMiddle
   dem::SimulationState end;     // one process at kEnd
   dem::StepStats last;
@@ -51,13 +51,11 @@ const Case& reference() {
   return c;
 }
 
-std::vector<GridDims> grids(const Comm& c) {
-  return {GridDims{0, 0, 0}, GridDims{1, 1, c.size()}};
-}
+std::vector<GridDims> grids(const Comm& c) { return {GridDims{0, 0, 0}, GridDims{1, 1, c.size()}}; }
 
 std::string name(GridDims d, int threads) {
-  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) +
-         ", " + std::to_string(threads) + " thread(s)";
+  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) + ", " +
+         std::to_string(threads) + " thread(s)";
 }
 
 TEST(DistributedSimulation, IsTheOneProcessRunBitForBit) {
@@ -70,7 +68,8 @@ TEST(DistributedSimulation, IsTheOneProcessRunBitForBit) {
       DistributedSimulation run(c, ref.params, ref.start, d);
       EXPECT_TRUE(run.run(kEnd).ok()) << run.local().status().message;
       const dem::SimulationState whole = run.gather();
-      EXPECT_EQ(dem::state_hash(whole), dem::state_hash(ref.end)) << name(run.grid().dims(), threads);
+      EXPECT_EQ(dem::state_hash(whole), dem::state_hash(ref.end))
+          << name(run.grid().dims(), threads);
       EXPECT_EQ(dem::state_hash(whole.particles), dem::state_hash(ref.end.particles));
       EXPECT_EQ(run.local().rebuilds(), ref.rebuilds);
       const dem::StepStats& s = run.local().last_step();
@@ -91,6 +90,33 @@ TEST(DistributedSimulation, IsTheOneProcessRunBitForBit) {
         EXPECT_GT(c.sum(cs.ghost_bytes), 0u);
       }
     }
+  }
+}
+
+// The load balancer moving the cuts at builds (rank 0's particles made to cost three times the
+// others', in place of the clock): the same state as one process bit for bit, with rank 0's
+// brick narrowed.
+TEST(DistributedSimulation, ABalancedRunIsTheOneProcessRunBitForBit) {
+  const Comm c = Comm::world();
+  if (c.size() < 2) GTEST_SKIP() << "one rank has nothing to balance";
+  const Case& ref = reference();
+  for (const GridDims d : grids(c)) {
+    DistributedSimulation run(c, ref.params, ref.start, d);
+    BalanceOptions b;
+    b.test_seconds_per_particle.assign(static_cast<std::size_t>(c.size()), 1.0);
+    b.test_seconds_per_particle[0] = 3.0;
+    run.set_balance(b);
+    EXPECT_TRUE(run.run(kEnd).ok()) << run.local().status().message;
+    EXPECT_EQ(dem::state_hash(run.gather()), dem::state_hash(ref.end))
+        << name(run.grid().dims(), 1);
+    EXPECT_GT(run.comm_stats().balances, 0u);
+    // Rank 0's brick: narrower than the even one along an axis that is cut.
+    const BrickGrid even(ref.end.box, run.grid().dims());
+    bool narrower = false;
+    for (int a = 0; a < 3; ++a)
+      if (run.grid().dims()[static_cast<std::size_t>(a)] > 1)
+        narrower = narrower || run.grid().cuts(a)[1] < even.cuts(a)[1];
+    EXPECT_TRUE(narrower) << name(run.grid().dims(), 1);
   }
 }
 

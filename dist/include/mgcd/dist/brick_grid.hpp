@@ -1,8 +1,9 @@
 #pragma once
 /// The spatial decomposition of a packing box over ranks: a P x Q x R grid of bricks.
 ///
-/// Rank of brick (a, b, c): a + P (b + Q c). Bricks split x and y evenly over the periodic
-/// sides [0, lx) and [0, ly) and z evenly over [0, height); the bottom layer of bricks also
+/// Rank of brick (a, b, c): a + P (b + Q c). Bricks split x and y over the periodic sides
+/// [0, lx) and [0, ly) and z over [0, height), evenly unless a balancer moved the cuts
+/// (BrickGrid::set_cuts); the bottom layer of bricks also
 /// holds the centres below 0 and the top layer those above the height (the box is open at the
 /// top). A particle belongs to the brick of its centre (x, y taken periodically), and is a ghost
 /// on every other rank whose brick lies within its shell width w of its centre (Euclidean
@@ -41,8 +42,17 @@ using GridDims = std::array<int, 3>;
 
 class BrickGrid {
  public:
-  /// dims: each >= 1. Throws std::invalid_argument otherwise.
+  /// dims: each >= 1, the bricks of equal size. Throws std::invalid_argument otherwise.
   BrickGrid(const PackingBox& box, GridDims dims);
+
+  /// The brick boundaries along an axis (0 x, 1 y, 2 z): dims[axis] + 1 increasing values from
+  /// 0 to the box's side (lx, ly, height); brick c spans [cuts[c], cuts[c + 1]). A load balancer
+  /// moves them (balance.hpp); the state never depends on where they are.
+  [[nodiscard]] const std::vector<double>& cuts(int axis) const noexcept {
+    return cuts_[static_cast<std::size_t>(axis)];
+  }
+  /// Throws std::invalid_argument unless `cuts` is as cuts() describes.
+  void set_cuts(int axis, std::vector<double> cuts);
 
   [[nodiscard]] const GridDims& dims() const noexcept { return dims_; }
   [[nodiscard]] int ranks() const noexcept { return dims_[0] * dims_[1] * dims_[2]; }
@@ -65,10 +75,13 @@ class BrickGrid {
   /// Distance along axis a from coordinate u to brick index c of that axis.
   [[nodiscard]] double axis_distance(int a, double u, int c) const noexcept;
   [[nodiscard]] double wrapped(int a, double u) const noexcept;
+  [[nodiscard]] double length(int a) const noexcept;
+  void update_widths() noexcept;
 
   PackingBox box_;
   GridDims dims_;
-  std::array<double, 3> side_{};  ///< Brick side per axis.
+  std::array<std::vector<double>, 3> cuts_;  ///< Per axis: dims + 1 boundaries.
+  std::array<double, 3> min_width_{};        ///< Per axis: the narrowest brick.
 };
 
 }  // namespace mgcd::dist

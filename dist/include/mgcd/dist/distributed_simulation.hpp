@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mgcd/dem/simulation.hpp"
+#include "mgcd/dist/balance.hpp"
 #include "mgcd/dist/brick_grid.hpp"
 #include "mgcd/dist/comm.hpp"
 
@@ -21,10 +22,11 @@ class RankPartition;
 /// What a rank sent and held, summed since the start (or the last reset).
 struct CommStats {
   std::uint64_t steps = 0;
-  std::uint64_t ghost_bytes = 0;      ///< Bytes of the per-step ghost updates this rank sent.
-  std::uint64_t migrate_bytes = 0;    ///< Bytes of migrations and ghost gathers it sent.
-  std::uint64_t ghost_steps = 0;      ///< Sum over steps of the ghosts this rank held.
-  std::uint64_t owned_steps = 0;      ///< Sum over steps of the particles it owned.
+  std::uint64_t ghost_bytes = 0;    ///< Bytes of the per-step ghost updates this rank sent.
+  std::uint64_t migrate_bytes = 0;  ///< Bytes of migrations and ghost gathers it sent.
+  std::uint64_t ghost_steps = 0;    ///< Sum over steps of the ghosts this rank held.
+  std::uint64_t owned_steps = 0;    ///< Sum over steps of the particles it owned.
+  std::uint64_t balances = 0;       ///< Builds at which the balancer moved the cuts.
 };
 
 class DistributedSimulation {
@@ -63,7 +65,10 @@ class DistributedSimulation {
   /// (a criterion judged on data every rank has, or rank 0's decision broadcast).
   void end_settled(std::string message) { sim_->end_settled(std::move(message)); }
   [[nodiscard]] const Comm& comm() const noexcept { return comm_; }
-  [[nodiscard]] const BrickGrid& grid() const noexcept { return grid_; }
+  /// The decomposition now (its cuts move when the balancer moves them).
+  [[nodiscard]] const BrickGrid& grid() const noexcept;
+  /// The load balancer's settings (balance.hpp; on by default). Call on every rank alike.
+  void set_balance(const BalanceOptions& o);
   [[nodiscard]] const CommStats& comm_stats() const noexcept;
   [[nodiscard]] std::uint64_t step_count() const noexcept { return sim_->step_count(); }
 
