@@ -38,6 +38,7 @@ EXTERNAL = {
     "--mca": "mpirun (Open MPI), README.md, docs/distributed.md",
     # A script of the repository without a --help: its usage is its header comment.
     "--merge": "tests/fuzz/run_fuzzers.sh, docs/reliability.md",
+    "--no-balance": "tests/dist/dist_throughput.cpp (usage in its header), docs/distributed.md",
 }
 SKIP_DIRS = {".git", "build", "runs", "results", "__pycache__", "node_modules"}
 
