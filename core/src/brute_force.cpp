@@ -25,7 +25,7 @@ bool axis_shift(const Aabb& a, const Aabb& b, int k, double period, int& s) {
   const int s0 = static_cast<int>(std::lround(d));
   for (int c : {s0, s0 - 1, s0 + 1}) {
     const double off = static_cast<double>(c) * period;
-    if (a.lo[k] <= b.hi[k] + off && b.lo[k] + off <= a.hi[k]) {
+    if (detail::axis_overlap(a.lo[k], a.hi[k], b.lo[k], b.hi[k], off)) {
       s = c;
       return true;
     }

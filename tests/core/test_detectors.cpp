@@ -170,7 +170,8 @@ TEST(DetectorsMatchBruteForce, SparseHugeDomain) {
   for (int c = 0; c < 300; ++c) {
     const Vec3 p{rng.uniform(0, 1e7), rng.uniform(0, 1e7), rng.uniform(0, 1e7)};
     for (int k = 0; k < 5; ++k) {
-      const Vec3 q{p[0] + rng.uniform(0, 1.5), p[1] + rng.uniform(0, 1.5), p[2] + rng.uniform(0, 1.5)};
+      const Vec3 q{p[0] + rng.uniform(0, 1.5), p[1] + rng.uniform(0, 1.5),
+                   p[2] + rng.uniform(0, 1.5)};
       boxes.push_back(Aabb{q, {q[0] + 1, q[1] + 1, q[2] + 1}});
     }
   }
@@ -196,8 +197,8 @@ TEST(DetectorsMatchBruteForce, FewBigAmongManySmall) {
   for (auto seed : kSeeds)
     for (double ratio : {10.0, 1000.0})
       for (const auto& per : axes) {
-        auto w = wl::scatter(wl::bimodal(6, ratio, 3000, 1.0), ratio > 100.0 ? 0.02 : 0.4, seed,
-                             per);
+        auto w =
+            wl::scatter(wl::bimodal(6, ratio, 3000, 1.0), ratio > 100.0 ? 0.02 : 0.4, seed, per);
         std::string what = "few big ratio=" + std::to_string(ratio) + " ";
         for (int k = 0; k < 3; ++k) what += per[k] ? "xyz"[k] : '-';
         expect_all_match(w.boxes, w.domain, what);
@@ -215,10 +216,10 @@ TEST(DetectorsMatchBruteForce, TwoLevelsOnFewPeriodicCells) {
     int n_big, n_small;
   };
   // Coarse cells per axis: floor(1 / big); finer: floor(1 / small).
-  const Case cases[] = {{0.45, 0.05, 0.2, 4, 1500},   // 2 coarse cells, 20 finer
-                        {0.3, 0.05, 0.2, 5, 1500},    // 3 coarse cells
-                        {0.45, 0.3, 0.4, 4, 60},      // 2 coarse, 3 finer cells
-                        {0.48, 0.36, 0.42, 3, 40}};   // 2 and 2
+  const Case cases[] = {{0.45, 0.05, 0.2, 4, 1500},  // 2 coarse cells, 20 finer
+                        {0.3, 0.05, 0.2, 5, 1500},   // 3 coarse cells
+                        {0.45, 0.3, 0.4, 4, 60},     // 2 coarse, 3 finer cells
+                        {0.48, 0.36, 0.42, 3, 40}};  // 2 and 2
   const std::array<std::array<bool, 3>, 3> axes = {
       {{true, true, false}, {true, true, true}, {true, false, true}}};
   for (auto seed : kSeeds)
@@ -256,6 +257,50 @@ TEST(DetectorsMatchBruteForce, TwoLevelsOnFewPeriodicCells) {
               EXPECT_EQ(sum, want.size()) << what << " / " << method_name(m);
             }
         }
+}
+
+// Boxes that touch exactly across a periodic seam, up to a rounding of the translated face (the
+// fuzz target detect's find, tests/fuzz/corpus/detect): a box A at x [3.84, 4.09] of a period
+// of 4 and 24 identical boxes B at [-0.41, -0.16]. The oracle met the pairs as (A, B) and
+// tested A.lo <= B.hi + 4; the multigrid met them as (B, A) and tested A.lo - 4 <= B.hi, which
+// rounded the other way: 24 pairs lost. The one box test (core/src/grid/overlap.hpp) is now the
+// same whichever way a pair is met.
+TEST(DetectorsMatchBruteForce, TouchingAcrossAPeriodicSeamInEitherOrder) {
+  const double len[3] = {4.0, 1.0, 23.0};
+  // The fuzz target's decoding: centre byte c -> (c - 16) L / 224; size byte s -> a cube of
+  // side (1 + (s & 7)) / 2^(2 + (s >> 3 & 15)) (the shortest period is 1).
+  const auto box = [&](int cx, int cy, int cz, int s) {
+    const double side = (1.0 + (s & 7)) / std::ldexp(1.0, 2 + (s >> 3 & 15));
+    Aabb b;
+    const int c[3] = {cx, cy, cz};
+    for (int k = 0; k < 3; ++k) {
+      const double m = (static_cast<double>(c[k]) - 16.0) * len[k] / 224.0;
+      b.lo[k] = m - 0.5 * side;
+      b.hi[k] = m + 0.5 * side;
+    }
+    return b;
+  };
+  std::vector<Aabb> boxes{box(0xee, 0xff, 0x00, 0x00)};
+  for (int i = 0; i < 24; ++i) boxes.push_back(box(0, 0, 0, 0));
+  boxes.push_back(box(0x00, 0x00, 0x7d, 0xd8));
+  boxes.push_back(box(0x71, 0xc7, 0x62, 0xf2));
+  const Domain d{{0, 0, 0}, {len[0], len[1], len[2]}, {true, true, true}};
+  const PairList want = testing::oracle(boxes, d);
+  EXPECT_EQ(want.size(), 24u * 23u / 2u + 24u);  // the Bs among themselves, and each with A
+  DetectorOptions o;
+  o.plan.cost_model = false;
+  o.plan.ratio = 1.5;
+  o.concurrent_levels = true;
+  for (const bool concurrent : {false, true}) {
+    o.concurrent_levels = concurrent;
+    for (Method m : {Method::kMultigrid, Method::kMultigridSingleInsert, Method::kSingleGrid}) {
+      PairList got;
+      ASSERT_TRUE(make_detector(m, o)->detect(boxes, d, got).ok());
+      EXPECT_TRUE(testing::first_difference(got, want).empty())
+          << method_name(m) << ": " << got.size() << " pairs, the oracle " << want.size();
+    }
+  }
+  expect_all_match(boxes, d, "touching across the seam");
 }
 
 TEST(DetectorsDeterminism, SameOutputFor1248Threads) {

@@ -84,8 +84,8 @@ struct CoverBatch {
   // entries are stale slots of the same grid (or 0).
   static constexpr unsigned kAhead = 32;
   struct Run {
-    double lo[3], hi[3];  // the coarse box's faces, shifted: b.lo + off, b.hi + off
-    int sh[3];            // the cell shift seen from the finer object (the pair shift less wraps)
+    double off[3];  // the coarse box's translation, shift * period
+    int sh[3];      // the cell shift seen from the finer object (the pair shift less wraps)
   };
   std::uint64_t at[kCap + kAhead] = {};  // run << 32 | finer slot
   Run runs[kRuns];
@@ -93,8 +93,8 @@ struct CoverBatch {
 };
 
 // Tests the gathered candidates against the coarse slot cs and empties the batch. Unwrapped
-// finer members (F.wrapped() false): the pair shift is the run's for every candidate and the
-// shifted faces are precomputed, by overlap_shifted_flat's expressions.
+// finer members (F.wrapped() false): the pair shift is the run's for every candidate and its
+// translation is precomputed, tested by overlap_shifted_flat's expressions (axis_overlap).
 template <bool Periodic>
 void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapped,
                 const double* period, WorkerPairs& out) {
@@ -122,9 +122,10 @@ void test_cover(CoverBatch& cb, const Slot* fs, const Slot& cs, bool finer_wrapp
       __builtin_prefetch(&fs[e[i + CoverBatch::kAhead] & 0xffffffffu]);
       const CoverBatch::Run& r = runs[e[i] >> 32];
       const Slot& f = fs[e[i] & 0xffffffffu];
-      const bool keep = (f.box.lo[0] <= r.hi[0]) & (r.lo[0] <= f.box.hi[0]) &
-                        (f.box.lo[1] <= r.hi[1]) & (r.lo[1] <= f.box.hi[1]) &
-                        (f.box.lo[2] <= r.hi[2]) & (r.lo[2] <= f.box.hi[2]);
+      const bool keep =
+          axis_overlap(f.box.lo[0], f.box.hi[0], cs.box.lo[0], cs.box.hi[0], r.off[0]) &
+          axis_overlap(f.box.lo[1], f.box.hi[1], cs.box.lo[1], cs.box.hi[1], r.off[1]) &
+          axis_overlap(f.box.lo[2], f.box.hi[2], cs.box.lo[2], cs.box.hi[2], r.off[2]);
       w.put(keep, f.id, cid, r.sh);
     }
   }
@@ -199,11 +200,7 @@ void scan_covers(const GridGeometry& gf, const CellGrid& F, const std::uint32_t*
           r.sh[0] = static_cast<int>(-sx) - (finer_wrapped ? 0 : cs.wrap[0]);
           r.sh[1] = static_cast<int>(-sy) - (finer_wrapped ? 0 : cs.wrap[1]);
           r.sh[2] = static_cast<int>(-sz) - (finer_wrapped ? 0 : cs.wrap[2]);
-          for (int k = 0; k < 3; ++k) {
-            const double off = static_cast<double>(r.sh[k]) * period[k];
-            r.lo[k] = cs.box.lo[k] + off;
-            r.hi[k] = cs.box.hi[k] + off;
-          }
+          for (int k = 0; k < 3; ++k) r.off[k] = static_cast<double>(r.sh[k]) * period[k];
           // kStore entries stored unconditionally (counted by the run's length), the rest of a
           // long run in a loop.
           const std::uint32_t count = e1 - e0;
