@@ -155,8 +155,8 @@ class RankEngine final : public PackEngine {
   [[nodiscard]] std::optional<RanksRecord> ranks_record() override {
     const dist::CommStats& c = run_.comm_stats();
     const std::optional<std::uint64_t> rss = peak_rss_bytes();
-    std::array<std::uint64_t, 6> v{c.ghost_steps, c.owned_steps, c.ghost_bytes, c.migrate_bytes,
-                                   rss.value_or(0), rss ? 0u : 1u};
+    std::array<std::uint64_t, 6> v{c.ghost_steps,   c.owned_steps,   c.ghost_bytes,
+                                   c.migrate_bytes, rss.value_or(0), rss ? 0u : 1u};
     comm_.sum(v);
     RanksRecord r;
     r.ranks = comm_.size();
@@ -166,6 +166,8 @@ class RankEngine final : public PackEngine {
     r.ghost_bytes_per_step = steps > 0 ? static_cast<double>(v[2]) / steps : 0.0;
     r.migrate_bytes_per_step = steps > 0 ? static_cast<double>(v[3]) / steps : 0.0;
     if (v[5] == 0) r.peak_rss_bytes_all_ranks = v[4];
+    r.balances = c.balances;  // (every rank moves the cuts together)
+    for (int a = 0; a < 3; ++a) r.cuts[static_cast<std::size_t>(a)] = run_.grid().cuts(a);
     return r;
   }
 

@@ -1,14 +1,14 @@
 #include "summary.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include <sys/resource.h>
-
-#include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/bed_density.hpp"
+#include "mgcd/dem/measures.hpp"
 #include "mgcd/io/atomic_file.hpp"
 
 namespace mgcd::apps {
@@ -28,7 +28,9 @@ json decomposition(const std::optional<RanksRecord>& r) {
           {"ghost_fraction", r->ghost_fraction},
           {"ghost_bytes_per_step", r->ghost_bytes_per_step},
           {"migrate_bytes_per_step", r->migrate_bytes_per_step},
-          {"peak_rss_bytes_all_ranks", optional(r->peak_rss_bytes_all_ranks)}};
+          {"peak_rss_bytes_all_ranks", optional(r->peak_rss_bytes_all_ranks)},
+          {"balances", r->balances},
+          {"cuts", json::array({r->cuts[0], r->cuts[1], r->cuts[2]})}};
 }
 
 }  // namespace

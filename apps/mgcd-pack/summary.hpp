@@ -11,15 +11,15 @@
 // steps_per_second, particle_steps_per_second (both over this process's steps), peak_rss_bytes
 // and peak_rss_bytes_per_particle (the process's peak resident memory, getrusage), stage_seconds
 // {detect, forces, gather, integrate, output, other}, packing_density {value, top, plane,
-// below_top, highest_top, airborne} (Eq. 17 under the bed's top: dem/bed_density.hpp), profile {dz, z_lo[], phi[]} (phi(z) in bins from the wall to the
-// highest particle top), kinetic_energy (= _translational + _rotational), contacts, wall_contacts, max_overlap,
-// max_overlap_ratio, neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[],
-// ranks (1 for one process), decomposition (null for one process; a run over MPI ranks: grid
-// [P, Q, R], ghost_fraction (ghosts held per particle owned, over ranks and steps),
-// ghost_bytes_per_step and migrate_bytes_per_step (sent between ranks, all ranks, averaged over
-// this process's steps), peak_rss_bytes_all_ranks). In a run over ranks the figures are those
-// of all ranks (the whole bed); wall_seconds, stage_seconds, threads and peak_rss_bytes are
-// rank 0's.
+// below_top, highest_top, airborne} (Eq. 17 under the bed's top: dem/bed_density.hpp), profile {dz,
+// z_lo[], phi[]} (phi(z) in bins from the wall to the highest particle top), kinetic_energy (=
+// _translational + _rotational), contacts, wall_contacts, max_overlap, max_overlap_ratio,
+// neighbor_builds, frames, checkpoint {file, step} (null if none), warnings[], ranks (1 for one
+// process), decomposition (null for one process; a run over MPI ranks: grid [P, Q, R],
+// ghost_fraction (ghosts held per particle owned, over ranks and steps), ghost_bytes_per_step and
+// migrate_bytes_per_step (sent between ranks, all ranks, averaged over this process's steps),
+// peak_rss_bytes_all_ranks). In a run over ranks the figures are those of all ranks (the whole
+// bed); wall_seconds, stage_seconds, threads and peak_rss_bytes are rank 0's.
 
 #include <array>
 #include <cstdint>
@@ -42,18 +42,20 @@ struct RanksRecord {
   double ghost_bytes_per_step = 0.0;
   double migrate_bytes_per_step = 0.0;
   std::optional<std::uint64_t> peak_rss_bytes_all_ranks;
+  std::uint64_t balances = 0;               ///< Builds at which the load balancer moved cuts.
+  std::array<std::vector<double>, 3> cuts;  ///< The bricks' boundaries per axis at the end.
 };
 
 struct RunRecord {
-  std::string end;          ///< run_end_name, or "interrupted".
+  std::string end;  ///< run_end_name, "interrupted" (a signal) or "until" (--until).
   std::string end_message;
   int exit_code = 0;
   std::optional<std::uint64_t> resumed_from;
   int threads = 1;
-  double wall_seconds = 0.0;     ///< This process's step loop, output included.
+  double wall_seconds = 0.0;          ///< This process's step loop, output included.
   double earlier_wall_seconds = 0.0;  ///< The processes this one continues (run_wall_seconds).
-  std::uint64_t steps_run = 0;   ///< Steps this process made.
-  double output_seconds = 0.0;   ///< Frame snapshots, checkpoints, levels (step loop's thread).
+  std::uint64_t steps_run = 0;        ///< Steps this process made.
+  double output_seconds = 0.0;  ///< Frame snapshots, checkpoints, levels (step loop's thread).
   dem::StageSeconds stages;
   std::size_t frames = 0;
   std::optional<std::uint64_t> checkpoint_step;
@@ -71,7 +73,8 @@ struct RunRecord {
 
 /// `sim`: the run's figures (status, step, last step); `whole`: the whole state (one process:
 /// sim.state(); a run over ranks: gathered) and `bed` its Eq. 17 density.
-[[nodiscard]] std::string summary_json(const dem::Simulation& sim, const dem::SimulationState& whole,
+[[nodiscard]] std::string summary_json(const dem::Simulation& sim,
+                                       const dem::SimulationState& whole,
                                        const dem::BedDensity& bed, const io::Scenario& sc,
                                        const RunRecord& run);
 /// The run_wall_seconds of the summary `file` when it ended at `resume_step` (the run this one

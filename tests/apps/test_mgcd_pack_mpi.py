@@ -276,6 +276,11 @@ def test_equal(t):
             check(grid == [1, 2, 1], f"{what}: grid {grid}, asked 1x2x1")
         check(0 < d.get("ghost_fraction", 0) < 5 and d.get("ghost_bytes_per_step", 0) > 0,
               f"{what}: ghost fraction {d.get('ghost_fraction')}, bytes {d.get('ghost_bytes_per_step')}")
+        cuts = d.get("cuts", [])
+        check(len(cuts) == 3 and all(len(c) == g + 1 and c[0] == 0 and c == sorted(c)
+                                     for c, g in zip(cuts, grid)),
+              f"{what}: cuts {cuts} for grid {grid}")
+        check(isinstance(d.get("balances"), int), f"{what}: balances {d.get('balances')}")
         check(read(t.path(out, "history.csv")) == ref_history, f"{what}: history.csv differs")
         check(got["frames"] == ref["frames"], f"{what}: {got['frames']} frames, one process {ref['frames']}")
         check_series(t.path(out), {ranks}, ref["particles"], what, ref_frame)
