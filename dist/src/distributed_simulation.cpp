@@ -26,8 +26,7 @@ DistributedSimulation::DistributedSimulation(const Comm& comm, const dem::DemPar
                                              const dem::SimulationState& whole, GridDims dims,
                                              const dem::SimulationOptions& options)
     : comm_(comm),
-      grid_(make_grid(comm, whole, dims)),
-      partition_(std::make_unique<RankPartition>(comm, grid_)) {
+      partition_(std::make_unique<RankPartition>(comm, make_grid(comm, whole, dims))) {
   sim_ = std::make_unique<dem::Simulation>(params, partition_->distribute(whole, params.skin),
                                            options);
   sim_->set_partition(partition_.get());

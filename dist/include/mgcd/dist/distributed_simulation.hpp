@@ -74,7 +74,6 @@ class DistributedSimulation {
 
  private:
   Comm comm_;
-  BrickGrid grid_;
   std::unique_ptr<RankPartition> partition_;
   std::unique_ptr<dem::Simulation> sim_;
 };
