@@ -210,10 +210,7 @@ void Comm::exchange_known(std::span<const std::byte> send, const std::vector<std
   }
   if (total != send.size())
     throw std::invalid_argument("mgcd::dist: an exchange's counts do not add up to its buffer");
-  const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
-  into.resize(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
-  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, into.data(), rc.data(), rd.data(),
-                MPI_BYTE, MPI_COMM_WORLD);
+  alltoallv_into(send, sc, rc, into);
 }
 
 Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* counts) const {
@@ -229,14 +226,21 @@ Bytes Comm::exchange(const std::vector<Bytes>& to, std::vector<std::size_t>* cou
 
 Bytes Comm::alltoallv(const std::vector<Bytes>& to, const std::vector<int>& sc,
                       const std::vector<int>& rc) const {
-  const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
+  const std::vector<int> sd = displacements(sc, "a send");
   Bytes send(static_cast<std::size_t>(sd.back()) + static_cast<std::size_t>(sc.back()));
   for (std::size_t r = 0; r < to.size(); ++r)
     if (!to[r].empty()) std::memcpy(send.data() + sd[r], to[r].data(), to[r].size());
-  Bytes out(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
-  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(),
-                MPI_BYTE, MPI_COMM_WORLD);
+  Bytes out;
+  alltoallv_into(send, sc, rc, out);
   return out;
+}
+
+void Comm::alltoallv_into(std::span<const std::byte> send, const std::vector<int>& sc,
+                          const std::vector<int>& rc, Bytes& into) const {
+  const std::vector<int> sd = displacements(sc, "a send"), rd = displacements(rc, "a receive");
+  into.resize(static_cast<std::size_t>(rd.back()) + static_cast<std::size_t>(rc.back()));
+  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, into.data(), rc.data(), rd.data(),
+                MPI_BYTE, MPI_COMM_WORLD);
 }
 
 void Comm::abort(int code) const {

@@ -110,6 +110,9 @@ class Comm {
   Comm(int rank, int size) : rank_(rank), size_(size) {}
   [[nodiscard]] Bytes alltoallv(const std::vector<Bytes>& to, const std::vector<int>& sc,
                                 const std::vector<int>& rc) const;
+  /// The all-to-all of `send` (sc[r] bytes for rank r, in rank order) into `into` (resized).
+  void alltoallv_into(std::span<const std::byte> send, const std::vector<int>& sc,
+                      const std::vector<int>& rc, Bytes& into) const;
   int rank_ = 0;
   int size_ = 1;
 };
