@@ -79,9 +79,9 @@ namespace {
 /// (both sides of a pair get the torque -R (n x F_t): the sums hold n x F_t, scaled here once);
 /// then the wall, gravity and the closing half kick. x and y in one D2 lane pair, z alone: the
 /// same additions per component, in the same order, as a scalar loop.
-template <class Sums>
-[[gnu::always_inline]] inline void finish(const FinishArgs& a, std::size_t b, std::size_t e,
-                                          Sums&& sums, GatherTally& acc) {
+template <bool kMasked, class Sums>
+[[gnu::always_inline]] inline void finish_range(const FinishArgs& a, std::size_t b, std::size_t e,
+                                                Sums&& sums, GatherTally& acc) {
   const KickArrays ka = KickArrays::of(a.p);
   const double* __restrict x = raw(a.p.position);
   const double* __restrict rad = a.p.radius.data();
@@ -89,10 +89,13 @@ template <class Sums>
   const std::uint8_t* __restrict wall_touching = a.wall.touching.data();
   const double grav = a.gravity, hdt = 0.5 * a.dt, lim2 = a.max_speed * a.max_speed;
   const bool do_kick = a.kick;
+  [[maybe_unused]] const std::uint8_t* __restrict owned = a.owned;
   for (std::size_t k = b; k < e; ++k) {
     D2 fxy = splat(0.0), txy = splat(0.0);
     double fz = 0.0, tz = 0.0;
     sums(k, fxy, fz, txy, tz);
+    if constexpr (kMasked)
+      if (owned[k] == 0) continue;
     V3 f{fxy[0], fxy[1], fz}, t{txy[0], txy[1], tz};
     const double r = rad[k];
     t = -r * t;
@@ -109,6 +112,16 @@ template <class Sums>
       store(ka.torque, k, t);
     }
   }
+}
+
+// finish_range, without the mask's test where there is no partition.
+template <class Sums>
+[[gnu::always_inline]] inline void finish(const FinishArgs& a, std::size_t b, std::size_t e,
+                                          Sums&& sums, GatherTally& acc) {
+  if (a.owned != nullptr)
+    finish_range<true>(a, b, e, sums, acc);
+  else
+    finish_range<false>(a, b, e, sums, acc);
 }
 
 }  // namespace

@@ -165,6 +165,9 @@ struct FinishArgs {
   ParticleStore& p;
   std::vector<Vec3d>& wall_history;
   WallContacts& wall;
+  /// With a partition: the rank's owned slots. A ghost's sums are cleared and nothing else
+  /// (its wall, gravity, kick) is done: the ghost update replaces its state before it is read.
+  const std::uint8_t* owned = nullptr;
 };
 
 /// Reference gather: per particle, the sum of its pair forces through the incidence (j-pairs,

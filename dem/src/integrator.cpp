@@ -25,7 +25,7 @@ struct Moved {
   }
 };
 
-// owned: nullptr, or the slots whose distances count (a rank's own: kMasked).
+// owned: nullptr, or the slots that move and whose distances count (a rank's own: kMasked).
 template <bool kMasked>
 Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
                        const std::uint8_t* owned, std::size_t b, std::size_t e, Moved acc) {
@@ -43,14 +43,15 @@ Moved kick_drift_range(ParticleStore& p, double dt, double grow_fraction, const 
   const double* __restrict ref_x = raw(nb.ref_position);
   const double* __restrict ref_r = nb.ref_radius.data();
   for (std::size_t i = b; i < e; ++i) {
+    // (A ghost's state is replaced by its owner's after the drift: not moved here.)
+    if constexpr (kMasked)
+      if (owned[i] == 0) continue;
     const V3 v = load(vel, i) + (half * inv_m[i]) * load(force, i);
     store(vel, i, v);
     store(om, i, load(om, i) + (half * inv_i[i]) * load(torque, i));
     const V3 x = load(pos, i) + dt * v;
     store(pos, i, x);
     if (grow) rad[i] = grow_fraction * target[i];
-    if constexpr (kMasked)
-      if (owned[i] == 0) continue;
     add_distance(x, load(ref_x, i), rad[i], ref_r[i], acc.squared, acc.linear);
   }
   return acc;

@@ -42,8 +42,8 @@ namespace mgcd::dem::detail {
 /// First half step. `grow_fraction` < 0 leaves the radii alone; otherwise radius =
 /// fraction * target_radius. Returns the two largest d_k = |x_k - x_k(build)| + (R_k -
 /// R_k(build)) (displacement plus radius growth since the last neighbour build), for
-/// list_expired. owned (optional): the two largest over the slots k with owned[k] != 0 only (a
-/// rank's own particles; every slot is still moved).
+/// list_expired. owned (optional): only the slots k with owned[k] != 0 move and count (a rank's
+/// own particles; its ghosts are left as they are, their owners' data replaces them).
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
                   const std::uint8_t* owned = nullptr);
 /// As kick_drift, over the given pieces of the slots (first: P + 1 boundaries, 0 .. n), piece m

@@ -153,7 +153,12 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   const std::size_t c = candidates_.size();
   const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
   block_count_.assign(blocks + 1, 0);
-  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+  // With a pair mask, a pair with neither end kept is dropped as well.
+  const std::uint8_t* const mask = pair_mask_.empty() ? nullptr : pair_mask_.data();
+  if (mask != nullptr && pair_mask_.size() != n)
+    return "neighbour list: a pair mask of " + std::to_string(pair_mask_.size()) +
+           " entries for " + std::to_string(n) + " particles";
+  auto compact = [&]<bool kMasked>(std::size_t b0, std::size_t b1) {
     Pair* __restrict cand = candidates_.data();
     const double* __restrict x = p.position.data()->data();
     const double* __restrict rad = new_ref_radius_.data();  // R_k + m_k
@@ -167,10 +172,18 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
         const double dz = x[3 * pr.i + 2] - x[3 * pr.j + 2];
         const double reach = rad[pr.i] + rad[pr.j] + skin;
         cand[kept] = pr;
-        kept += (dx * dx + dy * dy + dz * dz <= reach * reach) ? 1 : 0;
+        bool keep = dx * dx + dy * dy + dz * dz <= reach * reach;
+        if constexpr (kMasked) keep = keep && (mask[pr.i] | mask[pr.j]) != 0;
+        kept += keep ? 1 : 0;
       }
       block_count_[b] = static_cast<std::uint32_t>(kept - s);
     }
+  };
+  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
+    if (mask != nullptr)
+      compact.template operator()<true>(b0, b1);
+    else
+      compact.template operator()<false>(b0, b1);
   });
   const std::uint32_t total = par::exclusive_scan(block_count_);
   if (total > (std::numeric_limits<std::uint32_t>::max() >> 1))

@@ -259,7 +259,8 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
                               params_.max_speed,
                               state_.particles,
                               state_.wall_history,
-                              *wall_};
+                              *wall_,
+                              partition_ != nullptr ? partition_->owned().data() : nullptr};
   Clock::time_point t = Clock::now();
   detail::ContactTally pairs;
   detail::GatherTally g;

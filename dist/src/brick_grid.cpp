@@ -164,11 +164,14 @@ void BrickGrid::ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) con
   const std::array<int, 3> own = brick_of(x);
   // Per axis, the brick indices within w: a run around the own brick (wrapping on x and y),
   // each with its axis distance; then the Euclidean test on the product.
-  std::array<std::vector<std::pair<int, double>>, 3> near;
+  // (Kept per thread: a build asks once per owned particle, and a fresh vector per axis each
+  // time cost more than the test.)
+  thread_local std::array<std::vector<std::pair<int, double>>, 3> near;
   for (int a = 0; a < 3; ++a) {
     const std::size_t k = static_cast<std::size_t>(a);
     const int n = dims_[k];
     auto& v = near[k];
+    v.clear();
     v.emplace_back(own[k], axis_distance(a, x[a], own[k]));
     // Bricks reachable: at most ceil(w / narrowest) + 1 steps each way, and no brick twice.
     const double steps = std::ceil(w / min_width_[k]) + 1.0;

@@ -5,8 +5,12 @@
 #include <cstring>
 #include <numeric>
 #include <stdexcept>
+#include <type_traits>
 
 namespace mgcd::dist {
+
+static_assert(sizeof(dem::ParticleStore) == 13 * sizeof(std::vector<double>),
+              "a ParticleStore array is missing from for_each_array (bundle.hpp)");
 
 namespace {
 
@@ -33,21 +37,50 @@ bool all_zero_bits(const dem::Vec3d& h) {
   return (b(h.x()) | b(h.y()) | b(h.z())) == 0;
 }
 
-void push_particle(dem::ParticleStore& p, const dem::ParticleStore& from, std::size_t k) {
-  p.position.push_back(from.position[k]);
-  p.velocity.push_back(from.velocity[k]);
-  p.omega.push_back(from.omega[k]);
-  p.force.push_back(from.force[k]);
-  p.torque.push_back(from.torque[k]);
-  p.radius.push_back(from.radius[k]);
-  p.inv_mass.push_back(from.inv_mass[k]);
-  p.inv_inertia.push_back(from.inv_inertia[k]);
-  p.target_radius.push_back(from.target_radius[k]);
-  p.mass.push_back(from.mass[k]);
-  p.inertia.push_back(from.inertia[k]);
-  p.id.push_back(from.id[k]);
-  p.species.push_back(from.species[k]);
+// Gathers from[ks[0]], from[ks[1]], ... onto the end of to.
+template <class T>
+void gather_into(std::vector<T>& to, const std::vector<T>& from,
+                 std::span<const std::uint32_t> ks) {
+  const std::size_t at = to.size();
+  to.resize(at + ks.size());
+  T* out = to.data() + at;
+  for (std::size_t q = 0; q < ks.size(); ++q) out[q] = from[ks[q]];
 }
+
+template <class T>
+std::byte* write(std::byte* at, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  std::memcpy(at, &v, sizeof(T));
+  return at + sizeof(T);
+}
+std::byte* write(std::byte* at, const dem::Vec3d& v) {
+  std::memcpy(at, v.data(), 3 * sizeof(double));
+  return at + 3 * sizeof(double);
+}
+
+// Bytes of one element of a per-particle array in a record.
+template <class T>
+constexpr std::size_t record_bytes() {
+  if constexpr (std::is_same_v<T, dem::Vec3d>)
+    return 3 * sizeof(double);
+  else
+    return sizeof(T);
+}
+
+// A record's bytes: every per-particle array's element, then 4 bytes of history count and 32
+// per history.
+std::size_t record_fixed() {
+  static const std::size_t bytes = [] {
+    std::size_t n = 0;
+    const Bundle empty;
+    for_each_array(
+        [&](const auto& v) { n += record_bytes<typename std::decay_t<decltype(v)>::value_type>(); },
+        empty);
+    return n;
+  }();
+  return bytes;
+}
+constexpr std::size_t kHistoryRecord = sizeof(std::uint64_t) + 3 * sizeof(double);
 
 }  // namespace
 
@@ -60,11 +93,7 @@ const dem::Vec3d* Bundle::find_history(std::size_t k, std::uint64_t partner) con
 }
 
 void append(Bundle& to, const Bundle& from, std::size_t k) {
-  push_particle(to.particles, from.particles, k);
-  to.wall_history.push_back(from.wall_history[k]);
-  to.global_slot.push_back(from.global_slot[k]);
-  to.ref_position.push_back(from.ref_position[k]);
-  to.ref_radius.push_back(from.ref_radius[k]);
+  for_each_array([k](auto& t, const auto& f) { t.push_back(f[k]); }, to, from);
   for (std::uint32_t h = from.history_start[k]; h < from.history_start[k + 1]; ++h) {
     to.history_partner.push_back(from.history_partner[h]);
     to.history.push_back(from.history[h]);
@@ -72,37 +101,8 @@ void append(Bundle& to, const Bundle& from, std::size_t k) {
   to.history_start.push_back(static_cast<std::uint32_t>(to.history.size()));
 }
 
-namespace {
-
-// Gathers from[ks[0]], from[ks[1]], ... onto the end of to.
-template <class T>
-void gather_into(std::vector<T>& to, const std::vector<T>& from,
-                 std::span<const std::uint32_t> ks) {
-  const std::size_t at = to.size();
-  to.resize(at + ks.size());
-  T* out = to.data() + at;
-  for (std::size_t q = 0; q < ks.size(); ++q) out[q] = from[ks[q]];
-}
-
-}  // namespace
-
 void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks) {
-  dem::ParticleStore& p = to.particles;
-  const dem::ParticleStore& f = from.particles;
-  for (auto m :
-       {&dem::ParticleStore::position, &dem::ParticleStore::velocity, &dem::ParticleStore::omega,
-        &dem::ParticleStore::force, &dem::ParticleStore::torque})
-    gather_into(p.*m, f.*m, ks);
-  for (auto m : {&dem::ParticleStore::radius, &dem::ParticleStore::inv_mass,
-                 &dem::ParticleStore::inv_inertia, &dem::ParticleStore::target_radius,
-                 &dem::ParticleStore::mass, &dem::ParticleStore::inertia})
-    gather_into(p.*m, f.*m, ks);
-  gather_into(p.id, f.id, ks);
-  gather_into(p.species, f.species, ks);
-  gather_into(to.wall_history, from.wall_history, ks);
-  gather_into(to.global_slot, from.global_slot, ks);
-  gather_into(to.ref_position, from.ref_position, ks);
-  gather_into(to.ref_radius, from.ref_radius, ks);
+  for_each_array([ks](auto& t, const auto& f) { gather_into(t, f, ks); }, to, from);
   std::size_t histories = 0;
   for (std::uint32_t k : ks) histories += from.history_start[k + 1] - from.history_start[k];
   to.history_partner.reserve(to.history_partner.size() + histories);
@@ -117,60 +117,31 @@ void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks) {
   }
 }
 
-namespace {
-
-// A record's bytes: the fixed part, then 4 bytes of history count and 32 per history.
-constexpr std::size_t kRecordFixed =
-    2 * sizeof(std::uint64_t) + sizeof(std::uint32_t) + 7 * 3 * sizeof(double) + 7 * sizeof(double);
-constexpr std::size_t kHistoryRecord = sizeof(std::uint64_t) + 3 * sizeof(double);
-
-template <class T>
-std::byte* write(std::byte* at, const T& v) {
-  std::memcpy(at, &v, sizeof(T));
-  return at + sizeof(T);
-}
-std::byte* write3(std::byte* at, const dem::Vec3d& v) {
-  std::memcpy(at, v.data(), 3 * sizeof(double));
-  return at + 3 * sizeof(double);
-}
-
-}  // namespace
-
 void pack(const Bundle& b, std::size_t k, Bytes& out) {
-  const dem::ParticleStore& p = b.particles;
   const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
   const std::size_t start = out.size();
-  out.resize(start + kRecordFixed + sizeof(std::uint32_t) + (h1 - h0) * kHistoryRecord);
+  out.resize(start + record_fixed() + sizeof(std::uint32_t) + (h1 - h0) * kHistoryRecord);
   std::byte* at = out.data() + start;
-  at = write(at, b.global_slot[k]);
-  at = write(at, p.id[k]);
-  at = write(at, p.species[k]);
-  for (const auto* v :
-       {&p.position, &p.velocity, &p.omega, &p.force, &p.torque, &b.wall_history, &b.ref_position})
-    at = write3(at, (*v)[k]);
-  for (const auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.target_radius, &p.mass,
-                        &p.inertia, &b.ref_radius})
-    at = write(at, (*v)[k]);
+  for_each_array([&](const auto& v) { at = write(at, v[k]); }, b);
   at = write(at, h1 - h0);
   for (std::uint32_t h = h0; h < h1; ++h) {
     at = write(at, b.history_partner[h]);
-    at = write3(at, b.history[h]);
+    at = write(at, b.history[h]);
   }
 }
 
 void unpack(std::span<const std::byte> bytes, Bundle& out) {
   Reader r{bytes};
-  dem::ParticleStore& p = out.particles;
   while (r.at < bytes.size()) {
-    out.global_slot.push_back(r.get<std::uint64_t>());
-    p.id.push_back(r.get<std::uint64_t>());
-    p.species.push_back(r.get<std::uint32_t>());
-    for (auto* v : {&p.position, &p.velocity, &p.omega, &p.force, &p.torque, &out.wall_history,
-                    &out.ref_position})
-      v->push_back(r.get3());
-    for (auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.target_radius, &p.mass, &p.inertia,
-                    &out.ref_radius})
-      v->push_back(r.get<double>());
+    for_each_array(
+        [&](auto& v) {
+          using T = typename std::decay_t<decltype(v)>::value_type;
+          if constexpr (std::is_same_v<T, dem::Vec3d>)
+            v.push_back(r.get3());
+          else
+            v.push_back(r.get<T>());
+        },
+        out);
     const auto count = r.get<std::uint32_t>();
     for (std::uint32_t h = 0; h < count; ++h) {
       out.history_partner.push_back(r.get<std::uint64_t>());
@@ -225,13 +196,17 @@ void file_histories(Bundle& b, const dem::NeighborState& list,
 }
 
 void apply_histories(const Bundle& b, dem::NeighborState& list) {
-  const dem::ParticleStore& p = b.particles;
+  apply_histories(b, b.particles.id, list);
+}
+
+void apply_histories(const Bundle& b, std::span<const std::uint64_t> id,
+                     dem::NeighborState& list) {
   list.history.resize(list.pairs.size());
   for (std::size_t q = 0; q < list.pairs.size(); ++q) {
     const Pair& pr = list.pairs[q];
-    if (const dem::Vec3d* h = b.find_history(pr.i, p.id[pr.j])) {
+    if (const dem::Vec3d* h = b.find_history(pr.i, id[pr.j])) {
       list.history[q] = *h;
-    } else if (const dem::Vec3d* g = b.find_history(pr.j, p.id[pr.i])) {
+    } else if (const dem::Vec3d* g = b.find_history(pr.j, id[pr.i])) {
       list.history[q] = -*g;
     } else {
       list.history[q] = dem::Vec3d::Zero();

@@ -130,23 +130,55 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
 }
 
 LocalView merge_local(const Bundle& owned, const Bundle& ghosts) {
+  // The places first (a merge of the two slot sequences), then each array scattered at once.
   LocalView v;
+  const std::size_t n = owned.size() + ghosts.size();
+  v.owned_at.reserve(owned.size());
+  v.ghost_at.reserve(ghosts.size());
+  v.is_owned.resize(n);
   std::size_t a = 0, b = 0;
-  while (a < owned.size() || b < ghosts.size()) {
+  for (std::uint32_t at = 0; at < n; ++at) {
     const bool take_owned =
         b == ghosts.size() || (a < owned.size() && owned.global_slot[a] < ghosts.global_slot[b]);
-    const auto at = static_cast<std::uint32_t>(v.local.size());
     if (take_owned) {
-      append(v.local, owned, a++);
       v.owned_at.push_back(at);
+      ++a;
     } else {
       if (a < owned.size() && owned.global_slot[a] == ghosts.global_slot[b])
         throw std::runtime_error("mgcd::dist: a particle is both owned and a ghost here");
-      append(v.local, ghosts, b++);
       v.ghost_at.push_back(at);
+      ++b;
     }
-    v.is_owned.push_back(take_owned ? 1 : 0);
+    v.is_owned[at] = take_owned ? 1 : 0;
   }
+  for_each_array(
+      [&](auto& to, const auto& from_owned, const auto& from_ghosts) {
+        to.resize(n);
+        for (std::size_t k = 0; k < from_owned.size(); ++k) to[v.owned_at[k]] = from_owned[k];
+        for (std::size_t k = 0; k < from_ghosts.size(); ++k) to[v.ghost_at[k]] = from_ghosts[k];
+      },
+      v.local, owned, ghosts);
+  // The filed histories, run by run in the merged order.
+  Bundle& l = v.local;
+  l.history_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    l.history_start[v.owned_at[k] + 1] = owned.history_start[k + 1] - owned.history_start[k];
+  for (std::size_t k = 0; k < ghosts.size(); ++k)
+    l.history_start[v.ghost_at[k] + 1] = ghosts.history_start[k + 1] - ghosts.history_start[k];
+  std::partial_sum(l.history_start.begin(), l.history_start.end(), l.history_start.begin());
+  l.history_partner.resize(l.history_start.back());
+  l.history.resize(l.history_start.back());
+  auto copy_runs = [&l](const Bundle& from, const std::vector<std::uint32_t>& at) {
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      const std::uint32_t h0 = from.history_start[k], h1 = from.history_start[k + 1];
+      std::copy(from.history_partner.begin() + h0, from.history_partner.begin() + h1,
+                l.history_partner.begin() + l.history_start[at[k]]);
+      std::copy(from.history.begin() + h0, from.history.begin() + h1,
+                l.history.begin() + l.history_start[at[k]]);
+    }
+  };
+  copy_runs(owned, v.owned_at);
+  copy_runs(ghosts, v.ghost_at);
   return v;
 }
 

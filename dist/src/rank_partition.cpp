@@ -123,6 +123,12 @@ void RankPartition::balance() {
 
 std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& list, double skin,
                                    const dem::SpeedMargins& margins, bool renumber) {
+  auto t = std::chrono::steady_clock::now();
+  auto lap = [&t](double& into) {
+    const auto now = std::chrono::steady_clock::now();
+    into += std::chrono::duration<double>(now - t).count();
+    t = now;
+  };
   // The owned particles, each with the springs of its pairs.
   Bundle local;
   local.particles = std::move(s.particles);
@@ -133,6 +139,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   file_histories(local, s.neighbors, owned_);
   Bundle mine;
   append(mine, local, owned_at_);
+  lap(stats.build.file);
   if (renumber) {
     std::vector<std::uint64_t> renumbered;
     global_renumber(comm_, s.box, mine.particles.position, mine.global_slot, renumbered);
@@ -140,6 +147,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   }
   balance();
   const Bundle owned = migrate(comm_, grid_, mine, &stats.migrate_bytes);
+  lap(stats.build.migrate);
 
   // The margins' reference speed over all ranks (NeighborList::reference_speed's rules).
   const std::uint64_t n = comm_.sum(std::uint64_t{owned.size()});
@@ -160,16 +168,22 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   }
   const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_widths(comm_, listed, skin), plan_,
                                       &stats.migrate_bytes);
-  const LocalView v = merge_local(owned, ghosts);
+  lap(stats.build.ghosts);
+  LocalView v = merge_local(owned, ghosts);
   adopt(v);
-  s.particles = v.local.particles;
-  s.wall_history = v.local.wall_history;
+  s.particles = std::move(v.local.particles);
+  s.wall_history = std::move(v.local.wall_history);
+  lap(stats.build.merge);
   s.neighbors.pairs.clear();
   s.neighbors.history.clear();
   list.set_reference_speed(v_ref);
+  list.set_pair_mask(owned_);  // (a pair of two ghosts gives no force this rank keeps)
   std::string e = list.rebuild(s.particles, s.box, skin, s.neighbors, margins);
-  if (e.empty()) apply_histories(v.local, s.neighbors);
-  return agree(comm_, e);
+  lap(stats.build.list);
+  if (e.empty()) apply_histories(v.local, s.particles.id, s.neighbors);
+  e = agree(comm_, e);
+  lap(stats.build.apply);
+  return e;
 }
 
 dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole, double skin) {
@@ -221,6 +235,7 @@ dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole
   boxes.radius = v.local.ref_radius;
   dem::NeighborList relist;
   relist.set_reference_speed(-1.0);
+  relist.set_pair_mask(owned_);
   if (std::string e = agree(comm_, relist.rebuild(boxes, s.box, skin, s.neighbors)); !e.empty())
     throw std::invalid_argument(e);
   s.neighbors.ref_position = v.local.ref_position;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "../common/dem_scenes.hpp"
 #include "fixtures.hpp"
@@ -96,6 +97,53 @@ TEST(NeighborList, EqualsBruteForceAfterBuild) {
       ASSERT_NEAR((d - mi).norm(), 0.0, 1e-12) << "pair " << q << " has a wrong image shift";
     }
   }
+}
+
+// A pair mask (a distributed rank's owned slots) lists exactly the unmasked list's pairs with
+// a kept end, each with the history the unmasked build carried; a wrong-sized mask is refused.
+TEST(NeighborList, PairMaskKeepsThePairsWithAKeptEnd) {
+  Simulation sim(mixed_params(), mixed_state());
+  testing::expect_ok(sim.run(7500));
+  const SimulationState s0 = sim.state();
+  std::mt19937_64 rng(3);
+  for (int share : {0, 1, 3, 4}) {
+    SCOPED_TRACE(::testing::Message() << "kept share " << share << "/4");
+    std::vector<std::uint8_t> keep(s0.particles.size());
+    for (auto& k : keep) k = static_cast<int>(rng() % 4) < share ? 1 : 0;
+    ParticleStore pa = s0.particles, pb = s0.particles;
+    NeighborState a = s0.neighbors, b = s0.neighbors;
+    NeighborList all, masked;
+    masked.set_pair_mask(keep);
+    ASSERT_TRUE(all.rebuild(pa, s0.box, sim.params().skin, a).empty());
+    ASSERT_TRUE(masked.rebuild(pb, s0.box, sim.params().skin, b).empty());
+    std::vector<Pair> want;
+    std::vector<Vec3d> want_history;
+    for (std::size_t q = 0; q < a.pairs.size(); ++q)
+      if (keep[a.pairs[q].i] || keep[a.pairs[q].j]) {
+        want.push_back(a.pairs[q]);
+        want_history.push_back(a.history[q]);
+      }
+    ASSERT_EQ(b.pairs.size(), want.size());
+    for (std::size_t q = 0; q < want.size(); ++q) {
+      ASSERT_EQ(pair_key(b.pairs[q]), pair_key(want[q])) << "pair " << q;
+      ASSERT_EQ(b.pairs[q].shift, want[q].shift) << "pair " << q;
+      ASSERT_EQ(b.history[q], want_history[q]) << "pair " << q;
+    }
+    if (share == 4) {
+      EXPECT_EQ(b.pairs.size(), a.pairs.size());
+    }
+    if (share == 0) {
+      EXPECT_TRUE(b.pairs.empty());
+    }
+    EXPECT_EQ(masked.incidence().i_start.back(), b.pairs.size());
+  }
+  std::vector<std::uint8_t> short_mask(s0.particles.size() - 1, 1);
+  NeighborList bad;
+  bad.set_pair_mask(short_mask);
+  ParticleStore p = s0.particles;
+  NeighborState n = s0.neighbors;
+  const std::string e = bad.rebuild(p, s0.box, sim.params().skin, n);
+  EXPECT_NE(e.find("pair mask"), std::string::npos) << e;
 }
 
 TEST(NeighborList, EveryTouchingPairIsListedBetweenBuilds) {

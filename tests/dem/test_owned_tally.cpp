@@ -49,7 +49,7 @@ TEST(OwnedTally, GhostPairCountsAreThoseOfEveryListedPair) {
   }
 }
 
-TEST(OwnedTally, KickDriftsOwnedMaskIsTheOwnedTopTwo) {
+TEST(OwnedTally, KickDriftWithAnOwnedMaskMovesTheOwnedAndGivesTheirTopTwo) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 100; ++trial) {
@@ -77,6 +77,11 @@ TEST(OwnedTally, KickDriftsOwnedMaskIsTheOwnedTopTwo) {
     const TopTwo masked = kick_drift(a, 1e-3, grow, nb, owned.data());
     (void)kick_drift(b, 1e-3, grow, nb);
     const std::array<double, 2> twin = owned_top_two(b, nb, owned);
+    for (std::size_t k = 0; k < n; ++k) {  // the owned moved as without a mask, the rest not
+      const ParticleStore& want = owned[k] ? b : p;
+      ASSERT_EQ(a.position[k], want.position[k]) << "trial " << trial << " slot " << k;
+      ASSERT_EQ(a.velocity[k], want.velocity[k]) << "trial " << trial << " slot " << k;
+    }
     ASSERT_EQ(masked.first, twin[0]) << "trial " << trial;
     ASSERT_EQ(masked.second, twin[1]) << "trial " << trial;
     std::vector<std::uint32_t> first{0, static_cast<std::uint32_t>(n / 3),

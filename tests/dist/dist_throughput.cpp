@@ -68,6 +68,15 @@ double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// A window that ends early (total_steps reached, settled, an error) would divide fewer steps'
+// seconds by the steps asked for: refused, with the run's own message.
+void require_all_steps(const Args& a, std::uint64_t ran, const dem::RunStatus& st) {
+  if (ran != a.steps)
+    throw std::runtime_error("the run ended after " + std::to_string(ran) + " of the " +
+                             std::to_string(a.steps) + " timed steps (" + st.message +
+                             "): raise the scenario's [run] total_steps or ask for fewer steps");
+}
+
 int run(int argc, char** argv) {
   const dist::Comm comm = dist::Comm::world();
   const Args a = parse(argc, argv);
@@ -80,15 +89,21 @@ int run(int argc, char** argv) {
     dem::Simulation sim(sc.params, std::move(start));
     (void)sim.run(a.warm);
     const std::uint64_t b0 = sim.rebuilds();
+    sim.reset_seconds();
     const Clock::time_point t0 = Clock::now();
-    (void)sim.run(a.steps);
+    const std::uint64_t k0 = sim.state().step;
+    const dem::RunStatus st = sim.run(a.steps);
     const double s = seconds(t0, Clock::now());
+    require_all_steps(a, sim.state().step - k0, st);
     std::printf(
         "ranks=1 threads=%d grid=plain steps=%llu seconds=%.4f steps_per_s=%.2f builds=%llu "
         "state_hash=%016llx\n",
         a.threads, static_cast<unsigned long long>(a.steps), s, a.steps / s,
         static_cast<unsigned long long>(sim.rebuilds() - b0),
         static_cast<unsigned long long>(dem::state_hash(sim.state())));
+    const dem::StageSeconds& ss = sim.seconds();
+    std::printf("rank=0 integrate=%.4f detect=%.4f forces=%.4f gather=%.4f\n", ss.integrate,
+                ss.detect, ss.forces, ss.gather);
     return 0;
   }
   std::string error;
@@ -105,19 +120,26 @@ int run(int argc, char** argv) {
   comm.barrier();
   const double waited0 = dist::Comm::seconds_in_collectives();
   const Clock::time_point t0 = Clock::now();
-  (void)sim.run(a.steps);
+  const std::uint64_t k0 = sim.local().state().step;
+  const dem::RunStatus run_status = sim.run(a.steps);
+  require_all_steps(a, sim.local().state().step - k0, run_status);
   const double waited = dist::Comm::seconds_in_collectives() - waited0;
   comm.barrier();
   const double s = seconds(t0, Clock::now());
   // Each rank's owned particles (at the end), stage seconds and seconds in collectives.
   struct RankLine {
     double owned, integrate, detect, forces, gather, collectives;
+    dist::CommStats::BuildSeconds build;
   };
   const dem::StageSeconds& st = sim.local().seconds();
   const std::uint64_t owned_now = static_cast<std::uint64_t>(
       std::count(sim.owned().begin(), sim.owned().end(), std::uint8_t{1}));
-  const RankLine mine{
-      static_cast<double>(owned_now), st.integrate, st.detect, st.forces, st.gather, waited};
+  const dist::CommStats::BuildSeconds& b1 = sim.comm_stats().build;
+  const dist::CommStats::BuildSeconds build{
+      b1.file - c0.build.file,   b1.migrate - c0.build.migrate, b1.ghosts - c0.build.ghosts,
+      b1.merge - c0.build.merge, b1.list - c0.build.list,       b1.apply - c0.build.apply};
+  const RankLine mine{static_cast<double>(owned_now), st.integrate, st.detect, st.forces,
+                      st.gather, waited, build};
   const std::vector<RankLine> lines = comm.allgather_values(std::span<const RankLine>(&mine, 1));
   const dist::CommStats& c1 = sim.comm_stats();
   const std::uint64_t ghost_bytes = comm.sum(c1.ghost_bytes - c0.ghost_bytes);
@@ -140,9 +162,11 @@ int run(int argc, char** argv) {
     for (std::size_t r = 0; r < lines.size(); ++r)
       std::printf(
           "rank=%zu owned=%.0f integrate+ghosts=%.4f detect=%.4f forces=%.4f "
-          "gather+figures=%.4f in_collectives=%.4f\n",
+          "gather+figures=%.4f in_collectives=%.4f build: file=%.4f migrate=%.4f "
+          "ghosts=%.4f merge=%.4f list=%.4f apply=%.4f\n",
           r, lines[r].owned, lines[r].integrate, lines[r].detect, lines[r].forces, lines[r].gather,
-          lines[r].collectives);
+          lines[r].collectives, lines[r].build.file, lines[r].build.migrate, lines[r].build.ghosts,
+          lines[r].build.merge, lines[r].build.list, lines[r].build.apply);
   }
   return 0;
 }

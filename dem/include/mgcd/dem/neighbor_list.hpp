@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,11 @@ class NeighborList {
   /// own particles (a distributed run passes the quantile of all ranks' particles); a negative
   /// value: no margins; nullopt (the default): the list's own quantile.
   void set_reference_speed(std::optional<double> v_ref) noexcept { v_ref_override_ = v_ref; }
+  /// The next builds list only pairs with an end k where keep[k] != 0 (a distributed rank's
+  /// owned particles: a pair of two ghosts gives no force the rank keeps); empty (the default):
+  /// every pair. The mask has one entry per particle of the build, and stays the caller's: it
+  /// must live until the build that reads it.
+  void set_pair_mask(std::span<const std::uint8_t> keep) noexcept { pair_mask_ = keep; }
   /// After a checkpoint is loaded: the incidence, and the detector run again on the last
   /// build's boxes (from ref_position and ref_radius), so that detect_stats() and
   /// native_levels() describe the list from the first step on. The list itself is not touched.
@@ -134,6 +140,7 @@ class NeighborList {
   Incidence incidence_;
   bool j_incidence_ = false;
   std::optional<double> v_ref_override_;
+  std::span<const std::uint8_t> pair_mask_;
 };
 
 }  // namespace mgcd::dem

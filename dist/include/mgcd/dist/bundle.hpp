@@ -40,6 +40,31 @@ struct Bundle {
   [[nodiscard]] const dem::Vec3d* find_history(std::size_t k, std::uint64_t partner) const;
 };
 
+/// Calls f(b.array...) for every per-particle array of the bundles (the same array of each, in
+/// one fixed order: dem's ParticleStore's, the wall history, the global slot, the reference
+/// position and radius; not the filed histories). The one list of a particle's fields: every
+/// copy, record and merge of particles walks it, so a field added here travels everywhere.
+template <class F, class... B>
+void for_each_array(F&& f, B&... b) {
+  f(b.global_slot...);
+  f(b.particles.id...);
+  f(b.particles.species...);
+  f(b.particles.position...);
+  f(b.particles.velocity...);
+  f(b.particles.omega...);
+  f(b.particles.force...);
+  f(b.particles.torque...);
+  f(b.wall_history...);
+  f(b.ref_position...);
+  f(b.particles.radius...);
+  f(b.particles.inv_mass...);
+  f(b.particles.inv_inertia...);
+  f(b.particles.target_radius...);
+  f(b.particles.mass...);
+  f(b.particles.inertia...);
+  f(b.ref_radius...);
+}
+
 /// Appends particle k of `from` to `to` (with its histories).
 void append(Bundle& to, const Bundle& from, std::size_t k);
 /// Appends particles ks[0], ks[1], ... of `from` to `to`, each array gathered at once.
@@ -58,5 +83,7 @@ void file_histories(Bundle& b, const dem::NeighborState& list, std::span<const s
 /// For each pair of `list` (over the slots of b), the history filed under either end (negated
 /// when found under j), else zero: list.history is rewritten to match list.pairs.
 void apply_histories(const Bundle& b, dem::NeighborState& list);
+/// apply_histories() with the particles' ids given apart (b's own ids moved elsewhere).
+void apply_histories(const Bundle& b, std::span<const std::uint64_t> id, dem::NeighborState& list);
 
 }  // namespace mgcd::dist

@@ -27,6 +27,13 @@ struct CommStats {
   std::uint64_t ghost_steps = 0;    ///< Sum over steps of the ghosts this rank held.
   std::uint64_t owned_steps = 0;    ///< Sum over steps of the particles it owned.
   std::uint64_t balances = 0;       ///< Builds at which the balancer moved the cuts.
+  /// Seconds of this rank's builds by phase (waits for the other ranks included): the pair
+  /// histories filed by id, the migration (balancer and renumbering included), the margins'
+  /// reference speed and the ghost gather, the merged local store, the list over it, and the
+  /// histories applied to the new pairs.
+  struct BuildSeconds {
+    double file = 0.0, migrate = 0.0, ghosts = 0.0, merge = 0.0, list = 0.0, apply = 0.0;
+  } build;
 };
 
 class DistributedSimulation {
