@@ -8,6 +8,7 @@ add_library(mgcd_dist
   src/bundle.cpp
   src/comm.cpp
   src/distributed_simulation.cpp
+  src/ghost_rule.cpp
   src/global_decisions.cpp
   src/global_order.cpp
   src/migrate.cpp

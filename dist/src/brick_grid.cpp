@@ -162,6 +162,18 @@ void BrickGrid::ghost_ranks_brute(const Vec3d& x, double w, std::vector<int>& ou
 void BrickGrid::ghost_ranks(const Vec3d& x, double w, std::vector<int>& out) const {
   out.clear();
   const std::array<int, 3> own = brick_of(x);
+  // Most centres lie deeper than w inside their brick on every cut axis: no ghost anywhere.
+  bool deep = true;
+  for (int a = 0; a < 3 && deep; ++a) {
+    const std::size_t k = static_cast<std::size_t>(a);
+    if (dims_[k] == 1) continue;
+    const double u = wrapped(a, x[a]);
+    const std::vector<double>& c = cuts_[k];
+    const auto b = static_cast<std::size_t>(own[k]);
+    const bool open_below = a == 2 && b == 0, open_above = a == 2 && b + 1 == c.size() - 1;
+    if ((!open_below && u - c[b] <= w) || (!open_above && c[b + 1] - u <= w)) deep = false;
+  }
+  if (deep) return;
   // Per axis, the brick indices within w: a run around the own brick (wrapping on x and y),
   // each with its axis distance; then the Euclidean test on the product.
   // (Kept per thread: a build asks once per owned particle, and a fresh vector per axis each

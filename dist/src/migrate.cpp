@@ -63,16 +63,30 @@ Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owne
     throw std::invalid_argument("mgcd::dist: " + std::to_string(widths.size()) +
                                 " shell widths for " + std::to_string(owned.size()) +
                                 " owned particles");
-  plan.send.assign(static_cast<std::size_t>(comm.size()), {});
+  GhostTargets t;
   std::vector<int> ranks;
-  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
   for (std::size_t k = 0; k < owned.size(); ++k) {
     grid.ghost_ranks(owned.particles.position[k], widths[k], ranks);
-    for (int r : ranks) {
-      plan.send[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(k));
-      pack(owned, k, to[static_cast<std::size_t>(r)]);
-    }
+    t.ranks.insert(t.ranks.end(), ranks.begin(), ranks.end());
+    t.start.push_back(static_cast<std::uint32_t>(t.ranks.size()));
   }
+  return gather_ghosts(comm, owned, t, plan, bytes_sent);
+}
+
+Bundle gather_ghosts(const Comm& comm, const Bundle& owned, const GhostTargets& targets,
+                     HaloPlan& plan, std::uint64_t* bytes_sent) {
+  if (targets.start.size() != owned.size() + 1)
+    throw std::invalid_argument("mgcd::dist: ghost targets for " +
+                                std::to_string(targets.start.size() - 1) + " particles, " +
+                                std::to_string(owned.size()) + " owned");
+  plan.send.assign(static_cast<std::size_t>(comm.size()), {});
+  std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    for (std::uint32_t q = targets.start[k]; q < targets.start[k + 1]; ++q) {
+      const auto r = static_cast<std::size_t>(targets.ranks[q]);
+      plan.send[r].push_back(static_cast<std::uint32_t>(k));
+      pack(owned, k, to[r]);
+    }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
   std::vector<std::size_t> counts;
   const Bytes got = comm.exchange(to, &counts);

@@ -12,23 +12,16 @@ namespace mgcd::dist {
 
 namespace {
 
-// Slack on the shell widths: the grid's distance to a brick and the list's reach are computed
-// differently, so a pair exactly at its reach must not fall outside the shell by a rounding.
-constexpr double kShellSlack = 1.0 + 1e-9;
-
-// The shell width of each owned particle k: reach[k] + (the largest reach on any rank) + skin.
-// A pair (k, j) is listed within R_k + m_k + R_j + m_j + skin of centre distance, so with
-// reach = R + m (and j's owner's brick holding j's centre) the owner of every listed partner of
-// k lies within k's width: every rank holds every listed partner of the particles it owns. One
-// width for all, 2 max(R + m) + skin, would do too, but with a size ratio of 10 it sends a small
-// sphere as far as a big one's reach (B late: 78 % ghosts against 2 ranks' owned spheres).
-std::vector<double> shell_widths(const Comm& comm, const std::vector<double>& reach, double skin) {
-  double largest = 0.0;
-  for (double r : reach) largest = std::max(largest, r);
-  largest = comm.max(largest);
-  std::vector<double> w(reach.size());
-  for (std::size_t k = 0; k < reach.size(); ++k) w[k] = (reach[k] + largest + skin) * kShellSlack;
-  return w;
+// The ghosts of a build: the rule from every rank's reaches (ghost_rule.hpp), the owned
+// particles' targets under it, and the gather.
+Bundle ghosts_of(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
+                 const std::vector<double>& reach, double skin, HaloPlan& plan,
+                 std::uint64_t* bytes_sent) {
+  const std::span<const dem::Vec3d> x(owned.particles.position);
+  const GhostRule rule = make_ghost_rule(comm, x, reach, skin);
+  GhostTargets targets;
+  ghost_targets(comm, grid, rule, x, reach, targets);
+  return gather_ghosts(comm, owned, targets, plan, bytes_sent);
 }
 
 // A pair of the whole list, as gathered.
@@ -166,8 +159,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
     listed[k] =
         r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref, skin, margins, s.box);
   }
-  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_widths(comm_, listed, skin), plan_,
-                                      &stats.migrate_bytes);
+  const Bundle ghosts = ghosts_of(comm_, grid_, owned, listed, skin, plan_, &stats.migrate_bytes);
   lap(stats.build.ghosts);
   LocalView v = merge_local(owned, ghosts);
   adopt(v);
@@ -217,8 +209,7 @@ dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole
   std::vector<double> reach(owned.size());
   for (std::size_t k = 0; k < owned.size(); ++k)
     reach[k] = owned.ref_radius[k] + (owned.particles.position[k] - owned.ref_position[k]).norm();
-  const Bundle ghosts = gather_ghosts(comm_, grid_, owned, shell_widths(comm_, reach, skin), plan_,
-                                      &stats.migrate_bytes);
+  const Bundle ghosts = ghosts_of(comm_, grid_, owned, reach, skin, plan_, &stats.migrate_bytes);
   const LocalView v = merge_local(owned, ghosts);
   adopt(v);
 

@@ -5,6 +5,7 @@ add_executable(mgcd_dist_tests
   test_balance.cpp
   test_brick_grid.cpp
   test_distributed_simulation.cpp
+  test_ghost_rule.cpp
   test_global.cpp
   test_migrate.cpp
 )

@@ -188,10 +188,12 @@ TEST(DistributedSimulation, FastAndBigSpheresCrossRanksAndTheSeam) {
   ASSERT_LT(fast, whole.particles.size());
   EXPECT_GT(whole.particles.velocity[fast].x(), 35.0);
   EXPECT_GT(one.rebuilds(), 10u);
-  // Ranks that hold the big sphere (id 625).
+  // Ranks that hold the big sphere (id 625): its owner and, as a ghost, every rank that owns a
+  // particle within its reach (ghost_rule.hpp); resting on the layer across a column boundary,
+  // that is more than one.
   const dem::ParticleStore& lp = run.local().particles();
   const bool holds = std::find(lp.id.begin(), lp.id.end(), 625u) != lp.id.end();
-  EXPECT_GE(c.sum(std::uint64_t{holds ? 1u : 0u}), std::uint64_t(std::min(c.size(), 3)));
+  EXPECT_GE(c.sum(std::uint64_t{holds ? 1u : 0u}), std::uint64_t(std::min(c.size(), 2)));
   EXPECT_GT(contacts, 100u);
 }
 

@@ -222,8 +222,11 @@ TEST(Migrate, TheLocalListIsTheOneProcessListForOwnedParticles) {
   dem::NeighborList serial_list;
   ASSERT_EQ(serial_list.rebuild(serial_p, s.box, ref.params.skin, serial_nb, margins), "");
   for (const GridDims d : grids(c, s.box))
-    for (const bool per_particle : {false, true}) {
-      SCOPED_TRACE(per_particle ? "per-particle shells" : "one shell width");
+    for (const int shells : {0, 1, 2}) {
+      const bool per_particle = shells > 0;
+      SCOPED_TRACE(shells == 0   ? "one shell width"
+                   : shells == 1 ? "per-particle shells"
+                                 : "the ghost rule (brick shell to the cut, big spheres apart)");
       const BrickGrid g(s.box, d);
       const Bundle owned = scatter(c, g, s);
       // The margins' reference speed from every rank's owned speeds.
@@ -234,8 +237,8 @@ TEST(Migrate, TheLocalListIsTheOneProcessListForOwnedParticles) {
       // RankPartition::rebuild's shells: the listed radius this build gives, plus the largest one
       // on any rank, plus the skin.
       std::vector<double> w(owned.size(), shell(s, ref.params.skin));
+      std::vector<double> listed;
       if (per_particle) {
-        std::vector<double> listed;
         for (std::size_t k = 0; k < owned.size(); ++k) {
           const double r = owned.particles.radius[k];
           listed.push_back(r + dem::speed_margin(owned.particles.velocity[k].norm(), r, v_ref,
@@ -247,7 +250,13 @@ TEST(Migrate, TheLocalListIsTheOneProcessListForOwnedParticles) {
           w[k] = (listed[k] + largest + ref.params.skin) * (1.0 + 1e-9);
       }
       HaloPlan plan;
-      LocalView v = merge_local(owned, gather_ghosts(c, g, owned, w, plan));
+      GhostTargets targets;
+      if (shells == 2) {
+        const std::span<const Vec3d> x(owned.particles.position);
+        ghost_targets(c, g, make_ghost_rule(c, x, listed, ref.params.skin), x, listed, targets);
+      }
+      LocalView v = merge_local(owned, shells == 2 ? gather_ghosts(c, owned, targets, plan)
+                                                   : gather_ghosts(c, g, owned, w, plan));
       dem::NeighborList list;
       list.set_reference_speed(v_ref);
       dem::NeighborState nb;

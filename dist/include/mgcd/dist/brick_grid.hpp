@@ -7,10 +7,9 @@
 /// holds the centres below 0 and the top layer those above the height (the box is open at the
 /// top). A particle belongs to the brick of its centre (x, y taken periodically), and is a ghost
 /// on every other rank whose brick lies within its shell width w of its centre (Euclidean
-/// distance, x and y as minimum images). The caller picks w: a particle's listed reach plus the
-/// largest one plus the skin (dist::RankPartition) makes a rank hold every listed partner of
-/// every particle it owns. A big sphere's ghost reaches every rank within w, however many
-/// bricks that spans.
+/// distance, x and y as minimum images). The caller picks w (ghost_rule.hpp: a particle's listed
+/// reach plus the largest partner reach the brick shell covers plus the skin). A ghost reaches
+/// every rank within w, however many bricks that spans.
 ///
 /// Pure functions of their arguments: every rank computes the same owner and ghost ranks.
 
@@ -54,6 +53,7 @@ class BrickGrid {
   /// Throws std::invalid_argument unless `cuts` is as cuts() describes.
   void set_cuts(int axis, std::vector<double> cuts);
 
+  [[nodiscard]] const PackingBox& box() const noexcept { return box_; }
   [[nodiscard]] const GridDims& dims() const noexcept { return dims_; }
   [[nodiscard]] int ranks() const noexcept { return dims_[0] * dims_[1] * dims_[2]; }
   [[nodiscard]] int rank_of(const std::array<int, 3>& brick) const noexcept {

@@ -15,6 +15,7 @@
 #include "mgcd/dist/brick_grid.hpp"
 #include "mgcd/dist/bundle.hpp"
 #include "mgcd/dist/comm.hpp"
+#include "mgcd/dist/ghost_rule.hpp"
 
 namespace mgcd::dist {
 
@@ -41,6 +42,12 @@ struct HaloPlan {
 /// widths: one per owned particle. Throws std::invalid_argument on a size mismatch.
 [[nodiscard]] Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
                                    std::span<const double> widths, HaloPlan& plan,
+                                   std::uint64_t* bytes_sent = nullptr);
+/// The ghosts of this rank (sorted by global slot), and the plan: owned particle k goes to the
+/// ranks targets.ranks[targets.start[k] .. targets.start[k + 1]) (ghost_rule.hpp). Throws
+/// std::invalid_argument when the targets do not cover the owned particles.
+[[nodiscard]] Bundle gather_ghosts(const Comm& comm, const Bundle& owned,
+                                   const GhostTargets& targets, HaloPlan& plan,
                                    std::uint64_t* bytes_sent = nullptr);
 /// gather_ghosts() with one shell width w for every particle.
 [[nodiscard]] Bundle gather_ghosts(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
