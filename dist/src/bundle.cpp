@@ -154,9 +154,12 @@ void unpack(std::span<const std::byte> bytes, Bundle& out) {
 std::vector<std::uint32_t> sort_by_slot(Bundle& b) {
   std::vector<std::uint32_t> order(b.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t x, std::uint32_t y) { return b.global_slot[x] < b.global_slot[y]; });
-  if (std::is_sorted(order.begin(), order.end())) return order;
+  // Mostly sorted already (a rank's staying particles, then each sender's, in slot order).
+  if (std::is_sorted(b.global_slot.begin(), b.global_slot.end())) return order;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(b.size());
+  for (std::size_t k = 0; k < b.size(); ++k) keyed[k] = {b.global_slot[k], order[k]};
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t k = 0; k < b.size(); ++k) order[k] = keyed[k].second;
   Bundle sorted;
   append(sorted, b, order);
   b = std::move(sorted);
@@ -167,32 +170,48 @@ void file_histories(Bundle& b, const dem::NeighborState& list,
                     std::span<const std::uint8_t> owned) {
   const std::size_t n = b.size();
   const dem::ParticleStore& p = b.particles;
-  // (owner end, partner id, history oriented from the owner end), sorted by end then partner.
-  struct Filed {
-    std::uint32_t k;
-    std::uint64_t partner;
-    dem::Vec3d h;
-  };
-  std::vector<Filed> filed;
-  for (std::size_t q = 0; q < list.pairs.size(); ++q) {
-    const Pair& pr = list.pairs[q];
-    const dem::Vec3d& h = list.history[q];
-    if (all_zero_bits(h)) continue;
-    if (owned[pr.i]) filed.push_back({pr.i, p.id[pr.j], h});
-    if (owned[pr.j]) filed.push_back({pr.j, p.id[pr.i], -h});
-  }
-  std::sort(filed.begin(), filed.end(), [](const Filed& a, const Filed& c) {
-    return a.k != c.k ? a.k < c.k : a.partner < c.partner;
-  });
+  // A counting sort by owner end (two passes over the pairs), then each end's short run sorted
+  // by partner id.
   b.history_start.assign(n + 1, 0);
-  b.history_partner.resize(filed.size());
-  b.history.resize(filed.size());
-  for (std::size_t f = 0; f < filed.size(); ++f) {
-    ++b.history_start[filed[f].k + 1];
-    b.history_partner[f] = filed[f].partner;
-    b.history[f] = filed[f].h;
+  const auto filed = [&](std::size_t q) { return !all_zero_bits(list.history[q]); };
+  for (std::size_t q = 0; q < list.pairs.size(); ++q) {
+    if (!filed(q)) continue;
+    const Pair& pr = list.pairs[q];
+    if (owned[pr.i]) ++b.history_start[pr.i + 1];
+    if (owned[pr.j]) ++b.history_start[pr.j + 1];
   }
   std::partial_sum(b.history_start.begin(), b.history_start.end(), b.history_start.begin());
+  b.history_partner.resize(b.history_start.back());
+  b.history.resize(b.history_start.back());
+  std::vector<std::uint32_t> at(b.history_start.begin(), b.history_start.end() - 1);
+  for (std::size_t q = 0; q < list.pairs.size(); ++q) {
+    if (!filed(q)) continue;
+    const Pair& pr = list.pairs[q];
+    const dem::Vec3d& h = list.history[q];
+    if (owned[pr.i]) {
+      b.history_partner[at[pr.i]] = p.id[pr.j];
+      b.history[at[pr.i]++] = h;
+    }
+    if (owned[pr.j]) {
+      b.history_partner[at[pr.j]] = p.id[pr.i];
+      b.history[at[pr.j]++] = -h;
+    }
+  }
+  std::vector<std::pair<std::uint64_t, dem::Vec3d>> run;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
+    if (h1 - h0 < 2 ||
+        std::is_sorted(b.history_partner.begin() + h0, b.history_partner.begin() + h1))
+      continue;
+    run.clear();
+    for (std::uint32_t h = h0; h < h1; ++h) run.emplace_back(b.history_partner[h], b.history[h]);
+    std::sort(run.begin(), run.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::uint32_t h = h0; h < h1; ++h) {
+      b.history_partner[h] = run[h - h0].first;
+      b.history[h] = run[h - h0].second;
+    }
+  }
 }
 
 void apply_histories(const Bundle& b, dem::NeighborState& list) {

@@ -10,6 +10,9 @@ namespace mgcd::dist {
 
 namespace {
 
+Bundle merge_sorted(const Bundle& a, std::span<const std::uint32_t> a_ks, const Bundle& b,
+                    std::vector<std::uint32_t>& a_at, std::vector<std::uint32_t>& b_at);
+
 std::uint64_t sent_to_others(const Comm& comm, const std::vector<Bytes>& to) {
   std::uint64_t s = 0;
   for (std::size_t r = 0; r < to.size(); ++r)
@@ -21,6 +24,13 @@ std::uint64_t sent_to_others(const Comm& comm, const std::vector<Bytes>& to) {
 
 Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
                std::uint64_t* bytes_sent) {
+  std::vector<std::uint32_t> all(mine.size());
+  std::iota(all.begin(), all.end(), 0u);
+  return migrate(comm, grid, mine, all, bytes_sent);
+}
+
+Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& from,
+               std::span<const std::uint32_t> ks, std::uint64_t* bytes_sent) {
   if (grid.ranks() != comm.size())
     throw std::invalid_argument("mgcd::dist: the grid has " + std::to_string(grid.ranks()) +
                                 " bricks for " + std::to_string(comm.size()) + " ranks");
@@ -28,18 +38,30 @@ Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
   // build most stay: at one rank all of them).
   std::vector<Bytes> to(static_cast<std::size_t>(comm.size()));
   std::vector<std::uint32_t> stay;
-  stay.reserve(mine.size());
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const int r = grid.owner(mine.particles.position[k]);
+  stay.reserve(ks.size());
+  for (std::uint32_t k : ks) {
+    const int r = grid.owner(from.particles.position[k]);
     if (r == comm.rank())
-      stay.push_back(static_cast<std::uint32_t>(k));
+      stay.push_back(k);
     else
-      pack(mine, k, to[static_cast<std::size_t>(r)]);
+      pack(from, k, to[static_cast<std::size_t>(r)]);
   }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
   const Bytes got = comm.exchange(to);
+  // The arrivals (a few) sorted, then merged with the staying ones when those are in slot
+  // order (between renumberings they are); else all sorted together.
+  Bundle arrived;
+  unpack(got, arrived);
+  const bool stay_sorted = std::is_sorted(
+      stay.begin(), stay.end(),
+      [&](std::uint32_t x, std::uint32_t y) { return from.global_slot[x] < from.global_slot[y]; });
+  if (stay_sorted) {
+    (void)sort_by_slot(arrived);
+    std::vector<std::uint32_t> stay_at, arrived_at;
+    return merge_sorted(from, stay, arrived, stay_at, arrived_at);
+  }
   Bundle out;
-  append(out, mine, stay);
+  append(out, from, stay);
   unpack(got, out);
   (void)sort_by_slot(out);
   return out;
@@ -143,56 +165,65 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
   return to_others;
 }
 
-LocalView merge_local(const Bundle& owned, const Bundle& ghosts) {
-  // The places first (a merge of the two slot sequences), then each array scattered at once.
-  LocalView v;
-  const std::size_t n = owned.size() + ghosts.size();
-  v.owned_at.reserve(owned.size());
-  v.ghost_at.reserve(ghosts.size());
-  v.is_owned.resize(n);
-  std::size_t a = 0, b = 0;
+namespace {
+
+// The records a[a_ks[0]], a[a_ks[1]], ... and all of b, each in increasing global slot, merged
+// in increasing global slot: the places first (a_at[q], b_at[q]: where a_ks[q] and b's q-th
+// went), then each array scattered at once, then the filed histories run by run.
+Bundle merge_sorted(const Bundle& a, std::span<const std::uint32_t> a_ks, const Bundle& b,
+                    std::vector<std::uint32_t>& a_at, std::vector<std::uint32_t>& b_at) {
+  const std::size_t na = a_ks.size(), nb = b.size(), n = na + nb;
+  a_at.clear();
+  b_at.clear();
+  a_at.reserve(na);
+  b_at.reserve(nb);
+  std::size_t p = 0, q = 0;
   for (std::uint32_t at = 0; at < n; ++at) {
-    const bool take_owned =
-        b == ghosts.size() || (a < owned.size() && owned.global_slot[a] < ghosts.global_slot[b]);
-    if (take_owned) {
-      v.owned_at.push_back(at);
-      ++a;
-    } else {
-      if (a < owned.size() && owned.global_slot[a] == ghosts.global_slot[b])
-        throw std::runtime_error("mgcd::dist: a particle is both owned and a ghost here");
-      v.ghost_at.push_back(at);
-      ++b;
-    }
-    v.is_owned[at] = take_owned ? 1 : 0;
+    const bool take_a = q == nb || (p < na && a.global_slot[a_ks[p]] < b.global_slot[q]);
+    if (!take_a && p < na && a.global_slot[a_ks[p]] == b.global_slot[q])
+      throw std::runtime_error("mgcd::dist: two records of the particle of global slot " +
+                               std::to_string(b.global_slot[q]) +
+                               " on one rank (owned and a ghost, or sent twice)");
+    (take_a ? a_at : b_at).push_back(at);
+    (take_a ? p : q) += 1;
   }
+  Bundle out;
   for_each_array(
-      [&](auto& to, const auto& from_owned, const auto& from_ghosts) {
+      [&](auto& to, const auto& from_a, const auto& from_b) {
         to.resize(n);
-        for (std::size_t k = 0; k < from_owned.size(); ++k) to[v.owned_at[k]] = from_owned[k];
-        for (std::size_t k = 0; k < from_ghosts.size(); ++k) to[v.ghost_at[k]] = from_ghosts[k];
+        for (std::size_t k = 0; k < na; ++k) to[a_at[k]] = from_a[a_ks[k]];
+        for (std::size_t k = 0; k < nb; ++k) to[b_at[k]] = from_b[k];
       },
-      v.local, owned, ghosts);
-  // The filed histories, run by run in the merged order.
-  Bundle& l = v.local;
-  l.history_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < owned.size(); ++k)
-    l.history_start[v.owned_at[k] + 1] = owned.history_start[k + 1] - owned.history_start[k];
-  for (std::size_t k = 0; k < ghosts.size(); ++k)
-    l.history_start[v.ghost_at[k] + 1] = ghosts.history_start[k + 1] - ghosts.history_start[k];
-  std::partial_sum(l.history_start.begin(), l.history_start.end(), l.history_start.begin());
-  l.history_partner.resize(l.history_start.back());
-  l.history.resize(l.history_start.back());
-  auto copy_runs = [&l](const Bundle& from, const std::vector<std::uint32_t>& at) {
-    for (std::size_t k = 0; k < from.size(); ++k) {
-      const std::uint32_t h0 = from.history_start[k], h1 = from.history_start[k + 1];
-      std::copy(from.history_partner.begin() + h0, from.history_partner.begin() + h1,
-                l.history_partner.begin() + l.history_start[at[k]]);
-      std::copy(from.history.begin() + h0, from.history.begin() + h1,
-                l.history.begin() + l.history_start[at[k]]);
-    }
+      out, a, b);
+  out.history_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < na; ++k)
+    out.history_start[a_at[k] + 1] = a.history_start[a_ks[k] + 1] - a.history_start[a_ks[k]];
+  for (std::size_t k = 0; k < nb; ++k)
+    out.history_start[b_at[k] + 1] = b.history_start[k + 1] - b.history_start[k];
+  std::partial_sum(out.history_start.begin(), out.history_start.end(), out.history_start.begin());
+  out.history_partner.resize(out.history_start.back());
+  out.history.resize(out.history_start.back());
+  auto copy_run = [&out](const Bundle& from, std::uint32_t k, std::uint32_t at) {
+    const std::uint32_t h0 = from.history_start[k], h1 = from.history_start[k + 1];
+    std::copy(from.history_partner.begin() + h0, from.history_partner.begin() + h1,
+              out.history_partner.begin() + out.history_start[at]);
+    std::copy(from.history.begin() + h0, from.history.begin() + h1,
+              out.history.begin() + out.history_start[at]);
   };
-  copy_runs(owned, v.owned_at);
-  copy_runs(ghosts, v.ghost_at);
+  for (std::size_t k = 0; k < na; ++k) copy_run(a, a_ks[k], a_at[k]);
+  for (std::size_t k = 0; k < nb; ++k) copy_run(b, static_cast<std::uint32_t>(k), b_at[k]);
+  return out;
+}
+
+}  // namespace
+
+LocalView merge_local(const Bundle& owned, const Bundle& ghosts) {
+  LocalView v;
+  std::vector<std::uint32_t> all(owned.size());
+  std::iota(all.begin(), all.end(), 0u);
+  v.local = merge_sorted(owned, all, ghosts, v.owned_at, v.ghost_at);
+  v.is_owned.assign(v.local.size(), 0);
+  for (std::uint32_t at : v.owned_at) v.is_owned[at] = 1;
   return v;
 }
 

@@ -130,16 +130,21 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   local.ref_position = std::move(s.neighbors.ref_position);
   local.ref_radius = std::move(s.neighbors.ref_radius);
   file_histories(local, s.neighbors, owned_);
-  Bundle mine;
-  append(mine, local, owned_at_);
   lap(stats.build.file);
   if (renumber) {
-    std::vector<std::uint64_t> renumbered;
-    global_renumber(comm_, s.box, mine.particles.position, mine.global_slot, renumbered);
-    mine.global_slot = std::move(renumbered);
+    std::vector<dem::Vec3d> x(owned_at_.size());
+    std::vector<std::uint64_t> slot(owned_at_.size()), renumbered;
+    for (std::size_t q = 0; q < owned_at_.size(); ++q) {
+      x[q] = local.particles.position[owned_at_[q]];
+      slot[q] = local.global_slot[owned_at_[q]];
+    }
+    global_renumber(comm_, s.box, x, slot, renumbered);
+    for (std::size_t q = 0; q < owned_at_.size(); ++q)
+      local.global_slot[owned_at_[q]] = renumbered[q];
   }
   balance();
-  const Bundle owned = migrate(comm_, grid_, mine, &stats.migrate_bytes);
+  // (The owned particles go from the local store itself; its ghosts stay behind.)
+  const Bundle owned = migrate(comm_, grid_, local, owned_at_, &stats.migrate_bytes);
   lap(stats.build.migrate);
 
   // The margins' reference speed over all ranks (NeighborList::reference_speed's rules).

@@ -23,6 +23,9 @@ namespace mgcd::dist {
 /// sorted by global slot. bytes_sent (optional) adds the bytes this rank sent to others.
 [[nodiscard]] Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& mine,
                              std::uint64_t* bytes_sent = nullptr);
+/// migrate() of the particles ks of `from` (the others, a rank's ghosts, stay behind).
+[[nodiscard]] Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& from,
+                             std::span<const std::uint32_t> ks, std::uint64_t* bytes_sent = nullptr);
 
 /// The ghost traffic of one build: which owned particles go to which rank, and where the
 /// received ones sit among the ghosts.
