@@ -96,6 +96,7 @@ std::string summary_json(const dem::Simulation& sim, const dem::SimulationState&
       {"peak_rss_bytes", rss},
       {"peak_rss_bytes_per_particle",
        n > 0.0 && !rss_all.is_null() ? json(rss_all.get<double>() / n) : json(nullptr)},
+      {"split_steps", run.stages.split_steps},
       {"stage_seconds",
        {{"detect", run.stages.detect},
         {"forces", run.stages.forces},

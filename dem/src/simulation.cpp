@@ -354,6 +354,8 @@ RunStatus Simulation::step() {
   if (options_.pieces == 0 && options_.force_stage == ForceStage::kPieces)
     cut_->record(pieces_->layout.pieces(), integrate_seconds + seconds_since(t), last_.rebuilt);
   ++seconds_.steps;
+  if (options_.force_stage == ForceStage::kPieces && pieces_->layout.pieces() > 1)
+    ++seconds_.split_steps;
   ++state_.step;
 
   last_.kinetic_translational = kt.translational_energy();

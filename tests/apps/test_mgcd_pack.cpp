@@ -31,7 +31,7 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
        {"version", "scenario", "scenario_hash", "state_hash", "end", "end_message", "exit_code",
         "particles", "steps", "total_steps", "growing_steps", "simulated_time",
         "resumed_from_step", "threads", "wall_seconds", "steps_per_second",
-        "particle_steps_per_second", "stage_seconds", "packing_density", "profile",
+        "particle_steps_per_second", "split_steps", "stage_seconds", "packing_density", "profile",
         "kinetic_energy", "kinetic_energy_translational", "kinetic_energy_rotational", "contacts", "max_overlap", "neighbor_builds", "frames", "checkpoint",
         "warnings"})
     EXPECT_TRUE(s.contains(key)) << key;
@@ -41,6 +41,7 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
   EXPECT_EQ(s["particles"], 300);
   EXPECT_EQ(s["steps"], 6000);
   EXPECT_EQ(s["threads"], 2);
+  EXPECT_EQ(s["split_steps"], 0) << "300 spheres on 2 threads: too small a step to split";
   EXPECT_TRUE(s["resumed_from_step"].is_null());
   EXPECT_NEAR(s["simulated_time"].get<double>(), 0.06, 1e-12);
   EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);

@@ -52,6 +52,7 @@ struct Outcome {
   StepStats last;
   std::size_t pieces = 0;
   std::uint64_t rebuilds = 0;
+  std::uint64_t split_steps = 0;
 };
 
 Outcome run(const Scene& s, ForceStage stage, std::uint32_t pieces, int threads) {
@@ -62,7 +63,7 @@ Outcome run(const Scene& s, ForceStage stage, std::uint32_t pieces, int threads)
   Simulation sim(s.params, s.initial, o);
   EXPECT_TRUE(sim.run(s.steps).ok());
   return {state_hash(sim.state()), sim.contacts(), sim.last_step(), sim.force_pieces(),
-          sim.rebuilds()};
+          sim.rebuilds(), sim.seconds().split_steps};
 }
 
 void expect_same(const Outcome& ref, const Outcome& got, const std::string& what) {
@@ -88,6 +89,7 @@ void check_every_cut(const Scene& s) {
     for (std::uint32_t pieces : {1u, 2u, 3u, 7u}) {
       const Outcome o = run(s, ForceStage::kPieces, pieces, threads);
       EXPECT_EQ(o.pieces, pieces);  // 750 spheres: 8 leaves
+      EXPECT_EQ(o.split_steps, pieces > 1 ? s.steps : 0u) << "steps counted as split";
       expect_same(ref, o,
                   std::to_string(pieces) + " pieces, " + std::to_string(threads) + " threads");
     }

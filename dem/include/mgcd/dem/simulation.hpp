@@ -87,6 +87,7 @@ struct StageSeconds {
   double gather = 0.0;     ///< Per-particle sums, wall, gravity, closing half kick.
   double integrate = 0.0;  ///< First half kick and drift (the closing kick is in gather).
   std::uint64_t steps = 0;
+  std::uint64_t split_steps = 0;  ///< Steps whose forces stage ran on more than one piece.
   [[nodiscard]] double total() const noexcept { return detect + forces + gather + integrate; }
 };
 
