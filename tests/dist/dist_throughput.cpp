@@ -55,6 +55,8 @@ Args parse(int argc, char** argv) {
       a.decomposition = val();
     else if (k == "--plain")
       a.plain = true;
+    else if (k == "--no-balance")
+      a.balance = false;
     else if (a.scenario.empty())
       a.scenario = k;
     else
