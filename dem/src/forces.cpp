@@ -4,6 +4,7 @@
 #include <bit>
 
 #include "lanes.hpp"
+#include "owned_tally.hpp"
 #include "pieces.hpp"
 #include "mgcd/core/parallel.hpp"
 
@@ -90,6 +91,7 @@ template <bool kMasked, class Sums>
   const double grav = a.gravity, hdt = 0.5 * a.dt, lim2 = a.max_speed * a.max_speed;
   const bool do_kick = a.kick;
   [[maybe_unused]] const std::uint8_t* __restrict owned = a.owned;
+  [[maybe_unused]] OwnedSums owned_sums;
   for (std::size_t k = b; k < e; ++k) {
     D2 fxy = splat(0.0), txy = splat(0.0);
     double fz = 0.0, tz = 0.0;
@@ -107,11 +109,14 @@ template <bool kMasked, class Sums>
     f.z -= grav * mass[k];
     if (do_kick) {
       close_kick(ka, k, f, t, hdt, lim2, acc.kick);
+      if constexpr (kMasked) owned_sums.add(a.p, k, lim2);
     } else {
       store(ka.force, k, f);
       store(ka.torque, k, t);
     }
   }
+  if constexpr (kMasked)
+    if (do_kick) owned_sums.into(acc.owned, a.p, a.global_slot);
 }
 
 // finish_range, without the mask's test where there is no partition.

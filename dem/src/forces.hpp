@@ -17,6 +17,7 @@
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
+#include "mgcd/dem/partition.hpp"
 #include "pieces.hpp"
 
 namespace mgcd::dem::detail {
@@ -149,9 +150,11 @@ struct WallContacts {
 struct GatherTally {
   ContactTally wall;
   KickTally kick;
+  RankTally owned;  ///< With a partition: the owned particles' figures (OwnedSums).
   static GatherTally join(GatherTally a, const GatherTally& b) noexcept {
     a.wall = ContactTally::join(a.wall, b.wall);
     a.kick = KickTally::join(a.kick, b.kick);
+    a.owned = RankTally::join(a.owned, b.owned);
     return a;
   }
 };
@@ -168,6 +171,9 @@ struct FinishArgs {
   /// With a partition: the rank's owned slots. A ghost's sums are cleared and nothing else
   /// (its wall, gravity, kick) is done: the ghost update replaces its state before it is read.
   const std::uint8_t* owned = nullptr;
+  /// With a partition: the global slot of every local slot. The closing kick then also makes
+  /// the owned particles' figures (GatherTally::owned), in the same pass.
+  const std::uint64_t* global_slot = nullptr;
 };
 
 /// Reference gather: per particle, the sum of its pair forces through the incidence (j-pairs,

@@ -12,49 +12,16 @@ namespace mgcd::dem::detail {
 
 namespace {
 
-constexpr double kScale = 0x1p64, kLimit = 0x1p62;
 constexpr std::size_t kParticleGrain = 4096;
 
-// Owned particles [b, e)'s wall contacts, kinetic energies (close_kick's v . v) and speed guard
-// into t, accumulated in locals (through t's fields in memory the loop stored and reloaded every
-// sum per particle). The first particle over the limit in slot order is named: slots ascend.
+// Owned particles [b, e)'s share into t, summed in locals (OwnedSums).
 void add_particles(const ParticleStore& p, const std::vector<std::uint8_t>& owned,
                    const std::vector<std::uint64_t>& global_slot, std::size_t b, std::size_t e,
                    double limit2, RankTally& t) {
-  std::uint64_t particles = 0, wall = 0, energy_bad = 0;
-  RankTally::Int128 kt = 0, kr = 0;
-  double max_v2 = t.max_speed2;
-  std::size_t bad = e;
-  for (std::size_t k = b; k < e; ++k) {
-    if (!owned[k]) continue;
-    ++particles;
-    wall += p.position[k].z() < p.radius[k] ? 1 : 0;
-    const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
-    const double v2 = dot(v, v), w2 = dot(w, w);
-    const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
-    if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
-      kt += to_int128(et * kScale);
-      kr += to_int128(er * kScale);
-    } else {
-      ++energy_bad;
-    }
-    if (v2 > max_v2) max_v2 = v2;
-    const double rt = p.target_radius[k];
-    if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && bad == e) bad = k;
-  }
-  t.particles += particles;
-  t.wall_contacts += wall;
-  t.energy_bad += energy_bad;
-  t.kinetic_translational += kt;
-  t.kinetic_rotational += kr;
-  t.max_speed2 = max_v2;
-  if (bad != e && global_slot[bad] < t.bad_slot) {
-    const double rt = p.target_radius[bad];
-    t.bad_slot = global_slot[bad];
-    t.bad_id = p.id[bad];
-    t.bad_speed = p.velocity[bad].norm();
-    t.bad_spin_speed = p.omega[bad].norm() * rt;
-  }
+  OwnedSums s;
+  for (std::size_t k = b; k < e; ++k)
+    if (owned[k]) s.add(p, k, limit2);
+  s.into(t, p, global_slot.data());
 }
 
 }  // namespace
@@ -84,25 +51,34 @@ std::array<std::uint64_t, 2> owned_pair_counts_brute(const NeighborState& nb,
   return c;
 }
 
-RankTally owned_tally(const ParticleStore& p, const GhostPairs& ghost,
-                      const std::vector<std::uint8_t>& touched, std::uint64_t all_contacts,
-                      const std::vector<std::uint8_t>& owned,
-                      const std::vector<std::uint64_t>& global_slot, double limit2) {
-  // Counts, maxima named by the lowest slot, and fixed-point sums: any split joins exactly.
-  const auto join = [](RankTally a, const RankTally& b) { return RankTally::join(a, b); };
-  std::uint64_t ghost_contacts = 0;
-  for (const std::uint32_t q : ghost.pairs) ghost_contacts += touched[q] != 0 ? 1 : 0;
-  RankTally pairs;
-  pairs.listed_pairs = ghost.owned_listed;
-  pairs.contacts = all_contacts - ghost_contacts;
-  const RankTally particles = par::reduce(
+RankTally owned_particle_tally(const ParticleStore& p, const std::vector<std::uint8_t>& owned,
+                               const std::vector<std::uint64_t>& global_slot, double limit2) {
+  return par::reduce(
       std::size_t{0}, p.size(), kParticleGrain, RankTally{},
       [&](std::size_t b, std::size_t e, RankTally t) {
         add_particles(p, owned, global_slot, b, e, limit2, t);
         return t;
       },
-      join);
-  return RankTally::join(pairs, particles);
+      [](RankTally a, const RankTally& b) { return RankTally::join(a, b); });
+}
+
+RankTally owned_pair_tally(const GhostPairs& ghost, const std::vector<std::uint8_t>& touched,
+                           std::uint64_t all_contacts) {
+  std::uint64_t ghost_contacts = 0;
+  for (const std::uint32_t q : ghost.pairs) ghost_contacts += touched[q] != 0 ? 1 : 0;
+  RankTally t;
+  t.listed_pairs = ghost.owned_listed;
+  t.contacts = all_contacts - ghost_contacts;
+  return t;
+}
+
+RankTally owned_tally(const ParticleStore& p, const GhostPairs& ghost,
+                      const std::vector<std::uint8_t>& touched, std::uint64_t all_contacts,
+                      const std::vector<std::uint8_t>& owned,
+                      const std::vector<std::uint64_t>& global_slot, double limit2) {
+  // Counts, maxima named by the lowest slot, and fixed-point sums: any split joins exactly.
+  return RankTally::join(owned_pair_tally(ghost, touched, all_contacts),
+                         owned_particle_tally(p, owned, global_slot, limit2));
 }
 
 std::array<double, 2> owned_top_two(const ParticleStore& p, const NeighborState& nb,

@@ -1,7 +1,8 @@
 #pragma once
 // The figures of a rank's owned particles after a step, and their rebuild-test distances
-// (internal): separate passes over the owned slots, so that the one-process stages stay as they
-// are. Each value is made with the same operations as the stage that makes it in one process
+// (internal). A step makes the particles' share in the finish's closing kick (OwnedSums, through
+// FinishArgs::global_slot) and the pair counts from the ghost pairs; the passes here are their
+// twins. Each value is made with the same operations as the stage that makes it in one process
 // (the wall's z < r, close_kick's v . v, kick_drift's distances), so the ranks' tallies
 // combine into the one-process figures (partition.hpp, RankTally).
 
@@ -13,6 +14,9 @@
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
 #include "mgcd/dem/partition.hpp"
+#include "fixed_point.hpp"
+#include "mgcd/dem/detail/v3.hpp"
+#include <cmath>
 
 namespace mgcd::dem::detail {
 
@@ -30,6 +34,62 @@ struct GhostPairs {
 };
 [[nodiscard]] GhostPairs ghost_pairs(const NeighborState& nb,
                                      const std::vector<std::uint8_t>& owned);
+
+/// An owned particle's share of a RankTally after the closing kick (its wall contact, kinetic
+/// energies as fixed-point 2^-64 J, the speed guard), summed in locals over a run of slots:
+/// the one definition, used by the finish of a partitioned step (forces.cpp) and by
+/// owned_particle_tally, its twin pass.
+struct OwnedSums {
+  static constexpr double kScale = 0x1p64, kLimit = 0x1p62;
+  std::uint64_t particles = 0, wall = 0, energy_bad = 0;
+  RankTally::Int128 kt = 0, kr = 0;
+  double max_v2 = 0.0;
+  std::size_t bad = ~std::size_t{0};  ///< The first slot over the limit (slots ascend).
+
+  [[gnu::always_inline]] void add(const ParticleStore& p, std::size_t k, double limit2) noexcept {
+    ++particles;
+    wall += p.position[k].z() < p.radius[k] ? 1 : 0;
+    const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
+    const double v2 = dot(v, v), w2 = dot(w, w);
+    const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
+    if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
+      kt += to_int128(et * kScale);
+      kr += to_int128(er * kScale);
+    } else {
+      ++energy_bad;
+    }
+    if (v2 > max_v2) max_v2 = v2;
+    const double rt = p.target_radius[k];
+    if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && bad == ~std::size_t{0}) bad = k;
+  }
+  /// These sums into t (the bad particle named by its global slot when it is t's lowest).
+  void into(RankTally& t, const ParticleStore& p, const std::uint64_t* global_slot) const noexcept {
+    t.particles += particles;
+    t.wall_contacts += wall;
+    t.energy_bad += energy_bad;
+    t.kinetic_translational += kt;
+    t.kinetic_rotational += kr;
+    t.max_speed2 = std::max(t.max_speed2, max_v2);
+    if (bad != ~std::size_t{0} && global_slot[bad] < t.bad_slot) {
+      const double rt = p.target_radius[bad];
+      t.bad_slot = global_slot[bad];
+      t.bad_id = p.id[bad];
+      t.bad_speed = p.velocity[bad].norm();
+      t.bad_spin_speed = p.omega[bad].norm() * rt;
+    }
+  }
+};
+
+/// The owned particles' part of owned_tally by a pass of its own (the twin of the partitioned
+/// finish's, which a step uses): particles, wall contacts, kinetic energies, the speed guard.
+RankTally owned_particle_tally(const ParticleStore& p, const std::vector<std::uint8_t>& owned,
+                               const std::vector<std::uint64_t>& global_slot, double limit2);
+
+/// The pair counts of owned_tally alone: listed pairs whose i-end is owned, and their
+/// contacts (all_contacts less the ghost pairs' touched).
+RankTally owned_pair_tally(const GhostPairs& ghost, const std::vector<std::uint8_t>& touched,
+                           std::uint64_t all_contacts);
+
 
 /// The step's counts and energies over the owned slots (owned[k] != 0): listed pairs whose
 /// i-end is owned and their contacts (all_contacts: the forces stage's count over every listed

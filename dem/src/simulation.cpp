@@ -260,7 +260,8 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
                               state_.particles,
                               state_.wall_history,
                               *wall_,
-                              partition_ != nullptr ? partition_->owned().data() : nullptr};
+                              partition_ != nullptr ? partition_->owned().data() : nullptr,
+                              partition_ != nullptr ? partition_->global_slot().data() : nullptr};
   Clock::time_point t = Clock::now();
   detail::ContactTally pairs;
   detail::GatherTally g;
@@ -285,6 +286,7 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
     g = st.finish;
   }
   pair_forces_valid_ = true;
+  owned_figures_ = g.owned;
   const detail::ContactTally all = detail::ContactTally::join(pairs, g.wall);
   last_.contacts = pairs.contacts;
   last_.wall_contacts = g.wall.contacts;
@@ -403,9 +405,10 @@ void Simulation::partitioned_figures() {
   if (!ghost_pairs_->belong_to(state_.neighbors))
     *ghost_pairs_ = detail::ghost_pairs(state_.neighbors, partition_->owned());
   // (last_.contacts: the forces stage's count over every listed pair, ghosts' included.)
-  RankTally mine = detail::owned_tally(p, *ghost_pairs_, pair_forces_->touched, last_.contacts,
-                                       partition_->owned(), partition_->global_slot(),
-                                       params_.max_speed * params_.max_speed);
+  // (The owned particles' figures came from the finish's closing kick: owned_figures_.)
+  RankTally mine = RankTally::join(
+      detail::owned_pair_tally(*ghost_pairs_, pair_forces_->touched, last_.contacts),
+      owned_figures_);
   if (last_.max_overlap_ratio > 0.0 || last_.max_overlap > 0.0) {
     mine.max_overlap = last_.max_overlap;
     mine.max_overlap_ratio = last_.max_overlap_ratio;

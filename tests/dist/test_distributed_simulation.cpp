@@ -14,6 +14,7 @@
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/simulation.hpp"
 #include "mgcd/dist/distributed_simulation.hpp"
+#include "owned_tally.hpp"
 
 namespace mgcd::dist {
 namespace {
@@ -84,6 +85,17 @@ TEST(DistributedSimulation, IsTheOneProcessRunBitForBit) {
                   1e-12 * ref.last.kinetic_translational);
       EXPECT_NEAR(s.kinetic_rotational, ref.last.kinetic_rotational,
                   1e-12 * ref.last.kinetic_rotational);
+      // The ranks' figures come from their finishes' closing kicks; their twin, one pass over
+      // the gathered state as one rank owning everything, gives the same bits.
+      const std::vector<std::uint8_t> all(whole.particles.size(), 1);
+      std::vector<std::uint64_t> slot(whole.particles.size());
+      for (std::size_t k = 0; k < slot.size(); ++k) slot[k] = k;
+      const dem::RankTally twin = dem::detail::owned_particle_tally(
+          whole.particles, all, slot, ref.params.max_speed * ref.params.max_speed);
+      EXPECT_EQ(s.kinetic_translational, twin.translational_energy());
+      EXPECT_EQ(s.kinetic_rotational, twin.rotational_energy());
+      EXPECT_EQ(s.wall_contacts, twin.wall_contacts);
+      EXPECT_EQ(s.max_speed, std::sqrt(twin.max_speed2));
       const CommStats& cs = run.comm_stats();
       EXPECT_EQ(cs.steps, kEnd);
       if (c.size() > 1) {

@@ -245,6 +245,7 @@ class Simulation {
   std::unique_ptr<detail::PieceScratch> pieces_;
   std::unique_ptr<detail::CutChooser> cut_;  ///< One piece or all threads' (automatic pieces).
   std::unique_ptr<detail::GhostPairs> ghost_pairs_;  ///< With a partition: this list's.
+  RankTally owned_figures_;  ///< With a partition: the last closing kick's owned figures.
   bool pair_forces_valid_ = false;                   ///< pair_forces_ belong to the current list.
   StepStats last_;
   StageSeconds seconds_;
