@@ -121,6 +121,9 @@ double NeighborList::reference_speed(const ParticleStore& p, const SpeedMargins&
 std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, double skin,
                                   NeighborState& state, const SpeedMargins& margins) {
   const std::size_t n = p.size();
+  if (!pair_mask_.empty() && pair_mask_.size() != n)  // (before anything is touched)
+    return "neighbour list: a pair mask of " + std::to_string(pair_mask_.size()) +
+           " entries for " + std::to_string(n) + " particles";
   const double half_skin = 0.5 * skin;
   boxes_.resize(n);
   new_ref_position_.resize(n);
@@ -155,9 +158,6 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   block_count_.assign(blocks + 1, 0);
   // With a pair mask, a pair with neither end kept is dropped as well.
   const std::uint8_t* const mask = pair_mask_.empty() ? nullptr : pair_mask_.data();
-  if (mask != nullptr && pair_mask_.size() != n)
-    return "neighbour list: a pair mask of " + std::to_string(pair_mask_.size()) +
-           " entries for " + std::to_string(n) + " particles";
   auto compact = [&]<bool kMasked>(std::size_t b0, std::size_t b1) {
     Pair* __restrict cand = candidates_.data();
     const double* __restrict x = p.position.data()->data();

@@ -7,6 +7,7 @@
 // combine into the one-process figures (partition.hpp, RankTally).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -14,9 +15,8 @@
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
 #include "mgcd/dem/partition.hpp"
-#include "fixed_point.hpp"
 #include "mgcd/dem/detail/v3.hpp"
-#include <cmath>
+#include "fixed_point.hpp"
 
 namespace mgcd::dem::detail {
 

@@ -49,15 +49,15 @@ class CellList {
     n_ = {cells(box.lx, size), cells(box.ly, size), cells(z1 - z0, size) + 1};
     w_ = {box.lx / n_[0], box.ly / n_[1], size};
     start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
-    cell_.resize(x.size());
+    std::vector<std::size_t> cell(x.size());
     for (std::size_t k = 0; k < x.size(); ++k) {
-      cell_[k] = index(cell_of(x[k]));
-      ++start_[cell_[k] + 1];
+      cell[k] = index(cell_of(x[k]));
+      ++start_[cell[k] + 1];
     }
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     slots_.resize(x.size());
     std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < x.size(); ++k) slots_[at[cell_[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < x.size(); ++k) slots_[at[cell[k]]++] = static_cast<std::uint32_t>(k);
   }
 
   // Calls f(k) for every particle in the cells around p (each cell once).
@@ -115,7 +115,6 @@ class CellList {
   std::array<int, 3> n_{};
   std::array<double, 3> w_{};
   std::vector<std::uint32_t> start_, slots_;
-  std::vector<std::size_t> cell_;
 };
 
 }  // namespace

@@ -48,23 +48,18 @@ Bundle migrate(const Comm& comm, const BrickGrid& grid, const Bundle& from,
   }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
   const Bytes got = comm.exchange(to);
-  // The arrivals (a few) sorted, then merged with the staying ones when those are in slot
-  // order (between renumberings they are); else all sorted together.
+  // The arrivals (a few) sorted, then merged with the staying ones in slot order (they are in
+  // it between renumberings; a renumbering's new slots need a sort of their indices).
   Bundle arrived;
   unpack(got, arrived);
-  const bool stay_sorted = std::is_sorted(
-      stay.begin(), stay.end(),
-      [&](std::uint32_t x, std::uint32_t y) { return from.global_slot[x] < from.global_slot[y]; });
-  if (stay_sorted) {
-    (void)sort_by_slot(arrived);
-    std::vector<std::uint32_t> stay_at, arrived_at;
-    return merge_sorted(from, stay, arrived, stay_at, arrived_at);
-  }
-  Bundle out;
-  append(out, from, stay);
-  unpack(got, out);
-  (void)sort_by_slot(out);
-  return out;
+  (void)sort_by_slot(arrived);
+  const auto by_slot = [&](std::uint32_t x, std::uint32_t y) {
+    return from.global_slot[x] < from.global_slot[y];
+  };
+  if (!std::is_sorted(stay.begin(), stay.end(), by_slot))
+    std::sort(stay.begin(), stay.end(), by_slot);
+  std::vector<std::uint32_t> stay_at, arrived_at;
+  return merge_sorted(from, stay, arrived, stay_at, arrived_at);
 }
 
 std::uint64_t HaloPlan::ghosts_sent() const noexcept {

@@ -144,6 +144,10 @@ TEST(NeighborList, PairMaskKeepsThePairsWithAKeptEnd) {
   NeighborState n = s0.neighbors;
   const std::string e = bad.rebuild(p, s0.box, sim.params().skin, n);
   EXPECT_NE(e.find("pair mask"), std::string::npos) << e;
+  EXPECT_EQ(n.builds, s0.neighbors.builds) << "a refused build leaves the list as it was";
+  EXPECT_EQ(n.pairs.size(), s0.neighbors.pairs.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    ASSERT_EQ(p.position[k], s0.particles.position[k]) << "slot " << k << " was moved (wrapped)";
 }
 
 TEST(NeighborList, EveryTouchingPairIsListedBetweenBuilds) {
