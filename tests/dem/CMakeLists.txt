@@ -7,6 +7,7 @@ add_executable(mgcd_dem_tests
   test_fixed_point.cpp
   test_force_pieces.cpp
   test_measures.cpp
+  test_morton.cpp
   test_neighbors_determinism.cpp
   test_owned_tally.cpp
   test_periodic_and_energy.cpp

@@ -25,10 +25,14 @@ namespace detail {
   v = (v | (v << 2)) & 0x9249249;
   return v;
 }
+/// The cell of u along one axis, clamped to [0, 2^kMortonBits - 1]. A coordinate that gives no
+/// number (a centre or extent at the edge of the doubles: inf - inf, inf / inf) goes to cell 0:
+/// the key only orders the particles, and converting NaN to an integer is undefined.
 [[nodiscard]] inline std::uint64_t morton_cell(double u, double lo, double extent) noexcept {
+  constexpr double kTop = static_cast<double>((1 << kMortonBits) - 1);
   const double c = std::floor((u - lo) / extent * static_cast<double>(1 << kMortonBits));
-  return static_cast<std::uint64_t>(
-      std::clamp(c, 0.0, static_cast<double>((1 << kMortonBits) - 1)));
+  if (!(c > 0.0)) return 0;  // also NaN
+  return static_cast<std::uint64_t>(std::min(c, kTop));
 }
 }  // namespace detail
 
