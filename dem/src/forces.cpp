@@ -108,8 +108,14 @@ template <bool kMasked, class Sums>
       open_wall(a, k);
     f.z -= grav * mass[k];
     if (do_kick) {
-      close_kick(ka, k, f, t, hdt, lim2, acc.kick);
-      if constexpr (kMasked) owned_sums.add(a.p, k, lim2);
+      if constexpr (kMasked) {
+        // (acc.kick stays empty: the step's figures are the owned sums.)
+        const Kicked kv = kick_only(ka, k, f, t, hdt);
+        owned_sums.add_kicked(k, z < r, kv.v2, kv.w2, mass[k], ka.inertia[k],
+                              ka.target_radius[k], lim2);
+      } else {
+        close_kick(ka, k, f, t, hdt, lim2, acc.kick);
+      }
     } else {
       store(ka.force, k, f);
       store(ka.torque, k, t);

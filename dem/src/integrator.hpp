@@ -133,19 +133,30 @@ struct KickArrays {
   }
 };
 
-/// Closing half kick of particle i with its new force f and torque t (also stored).
-/// limit2 = max_speed^2.
-[[gnu::always_inline]] inline void close_kick(const KickArrays& p, std::size_t i, const V3& f,
-                                              const V3& t, double half_dt, double limit2,
-                                              KickTally& acc) noexcept {
+/// The new v . v and w . w of a kicked particle.
+struct Kicked {
+  double v2, w2;
+};
+
+/// Closing half kick of particle i with its new force f and torque t (also stored), without a
+/// tally: a partitioned finish sums its owned particles' figures itself (OwnedSums).
+[[gnu::always_inline]] inline Kicked kick_only(const KickArrays& p, std::size_t i, const V3& f,
+                                               const V3& t, double half_dt) noexcept {
   store(p.force, i, f);
   store(p.torque, i, t);
   const V3 v = load(p.velocity, i) + (half_dt * p.inv_mass[i]) * f;
   const V3 w = load(p.omega, i) + (half_dt * p.inv_inertia[i]) * t;
   store(p.velocity, i, v);
   store(p.omega, i, w);
-  const double v2 = dot(v, v);
-  const double w2 = dot(w, w);
+  return {dot(v, v), dot(w, w)};
+}
+
+/// Closing half kick of particle i with its new force f and torque t (also stored).
+/// limit2 = max_speed^2.
+[[gnu::always_inline]] inline void close_kick(const KickArrays& p, std::size_t i, const V3& f,
+                                              const V3& t, double half_dt, double limit2,
+                                              KickTally& acc) noexcept {
+  const auto [v2, w2] = kick_only(p, i, f, t, half_dt);
   acc.kinetic_translational += 0.5 * p.mass[i] * v2;
   acc.kinetic_rotational += 0.5 * p.inertia[i] * w2;
   if (v2 > acc.max_speed2) acc.max_speed2 = v2;

@@ -46,12 +46,20 @@ struct OwnedSums {
   double max_v2 = 0.0;
   std::size_t bad = ~std::size_t{0};  ///< The first slot over the limit (slots ascend).
 
+  /// Slot k's share from its state: add_kicked with the values read from p.
   [[gnu::always_inline]] void add(const ParticleStore& p, std::size_t k, double limit2) noexcept {
-    ++particles;
-    wall += p.position[k].z() < p.radius[k] ? 1 : 0;
     const V3 v = load(p.velocity[k]), w = load(p.omega[k]);
-    const double v2 = dot(v, v), w2 = dot(w, w);
-    const double et = 0.5 * p.mass[k] * v2, er = 0.5 * p.inertia[k] * w2;
+    add_kicked(k, p.position[k].z() < p.radius[k], dot(v, v), dot(w, w), p.mass[k],
+               p.inertia[k], p.target_radius[k], limit2);
+  }
+  /// Slot k's share from what the closing kick has in hand: its wall test (z < R), v . v and
+  /// w . w of the new velocities, mass, moment of inertia and target radius.
+  [[gnu::always_inline]] void add_kicked(std::size_t k, bool on_wall, double v2, double w2,
+                                         double mass, double inertia, double rt,
+                                         double limit2) noexcept {
+    ++particles;
+    wall += on_wall ? 1 : 0;
+    const double et = 0.5 * mass * v2, er = 0.5 * inertia * w2;
     if (std::fabs(et) < kLimit && std::fabs(er) < kLimit) {
       kt += to_int128(et * kScale);
       kr += to_int128(er * kScale);
@@ -59,7 +67,6 @@ struct OwnedSums {
       ++energy_bad;
     }
     if (v2 > max_v2) max_v2 = v2;
-    const double rt = p.target_radius[k];
     if ((!(v2 <= limit2) || !(w2 * rt * rt <= limit2)) && bad == ~std::size_t{0}) bad = k;
   }
   /// These sums into t (the bad particle named by its global slot when it is t's lowest).
