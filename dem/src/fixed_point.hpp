@@ -3,9 +3,9 @@
 
 #include <cstdint>
 
-namespace mgcd::dem::detail {
+#include "mgcd/dem/detail/int128.hpp"
 
-__extension__ using Int128 = __int128;  // (GCC and Clang; pedantic ISO C++ has no 128-bit type)
+namespace mgcd::dem::detail {
 
 /// x truncated toward zero, as static_cast<Int128>(x), for finite |x| < 2^127. Below 2^63 in
 /// magnitude (every per-particle energy of a bed) it is one hardware conversion; the cast is a

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "mgcd/dem/detail/int128.hpp"
 #include "mgcd/dem/initial_state.hpp"
 #include "mgcd/dem/neighbor_list.hpp"
 #include "mgcd/dem/particle_store.hpp"
@@ -28,7 +29,7 @@ struct SimulationState;
 /// add, maxima are maxima, the kinetic energies are fixed-point sums of 2^-64 J per particle
 /// (any split gives the same bits), and the particles named are the lowest global slot.
 struct RankTally {
-  __extension__ using Int128 = __int128;
+  using Int128 = detail::Int128;
   std::uint64_t particles = 0;     ///< Owned particles.
   std::uint64_t listed_pairs = 0;  ///< Listed pairs with an owned i-end.
   std::uint64_t contacts = 0;
