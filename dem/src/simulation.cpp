@@ -333,7 +333,7 @@ RunStatus Simulation::step() {
   if (partition_ != nullptr) {
     // The ghosts drifted on partial forces: their owners' data replaces it, and the rebuild
     // test is every rank's.
-    partition_->refresh_ghosts(p);
+    partition_->refresh_ghosts(p, /*radii=*/grow_fraction >= 0.0);
     const std::array<double, 2> d = partition_->top_two({moved.first, moved.second});
     last_.rebuilt =
         detail::list_expired(detail::TopTwo{d[0], d[1]}, params_.skin, options_.rebuild_test);

@@ -122,17 +122,19 @@ Bundle gather_ghosts(const Comm& comm, const Bundle& owned, const GhostTargets& 
 
 std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
-                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local) {
+                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local,
+                            bool radius) {
+  const std::size_t record = halo_bytes(radius);
   const auto ranks = static_cast<std::size_t>(comm.size());
   std::vector<std::size_t> sent(ranks), from(ranks);
   std::uint64_t to_others = 0;
   for (std::size_t r = 0; r < ranks; ++r) {
-    sent[r] = plan.send[r].size() * kHaloBytes;
-    from[r] = plan.from_count[r] * kHaloBytes;
+    sent[r] = plan.send[r].size() * record;
+    from[r] = plan.from_count[r] * record;
     if (static_cast<int>(r) != comm.rank()) to_others += sent[r];
   }
   Bytes& out = plan.send_buffer;
-  out.resize(plan.ghosts_sent() * kHaloBytes);
+  out.resize(plan.ghosts_sent() * record);
   std::byte* at = out.data();
   for (std::size_t r = 0; r < ranks; ++r)
     for (std::uint32_t k : plan.send[r]) {
@@ -141,21 +143,23 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
         std::memcpy(at, (*v)[s].data(), 3 * sizeof(double));
         at += 3 * sizeof(double);
       }
-      std::memcpy(at, &local.radius[s], sizeof(double));
-      at += sizeof(double);
+      if (radius) {
+        std::memcpy(at, &local.radius[s], sizeof(double));
+        at += sizeof(double);
+      }
     }
   comm.exchange_known(out, sent, from, plan.receive_buffer);
   const Bytes& got = plan.receive_buffer;
-  if (got.size() != plan.received_at.size() * kHaloBytes)
+  if (got.size() != plan.received_at.size() * record)
     throw std::runtime_error("mgcd::dist: a ghost update of the wrong size (the plans disagree)");
   for (std::size_t g = 0; g < ghost.size(); ++g) {
-    const std::byte* at = got.data() + std::size_t{plan.received_at[g]} * kHaloBytes;
+    const std::byte* at = got.data() + std::size_t{plan.received_at[g]} * record;
     const std::uint32_t s = ghost[g];
     for (auto* v : {&local.position, &local.velocity, &local.omega}) {
       std::memcpy((*v)[s].data(), at, 3 * sizeof(double));
       at += 3 * sizeof(double);
     }
-    std::memcpy(&local.radius[s], at, sizeof(double));
+    if (radius) std::memcpy(&local.radius[s], at, sizeof(double));
   }
   return to_others;
 }

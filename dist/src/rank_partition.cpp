@@ -51,8 +51,8 @@ void RankPartition::adopt(const LocalView& v) {
   ghost_at_ = v.ghost_at;
 }
 
-void RankPartition::refresh_ghosts(dem::ParticleStore& p) {
-  stats.ghost_bytes += update_ghosts(comm_, plan_, owned_at_, ghost_at_, p);
+void RankPartition::refresh_ghosts(dem::ParticleStore& p, bool radii) {
+  stats.ghost_bytes += update_ghosts(comm_, plan_, owned_at_, ghost_at_, p, radii);
   ++stats.steps;
   stats.ghost_steps += ghost_at_.size();
   stats.owned_steps += owned_at_.size();

@@ -33,7 +33,7 @@ class RankPartition final : public dem::Partition {
 
   [[nodiscard]] const std::vector<std::uint8_t>& owned() const override { return owned_; }
   [[nodiscard]] const std::vector<std::uint64_t>& global_slot() const override { return slot_; }
-  void refresh_ghosts(dem::ParticleStore& p) override;
+  void refresh_ghosts(dem::ParticleStore& p, bool radii) override;
   [[nodiscard]] std::array<double, 2> top_two(std::array<double, 2> mine) override;
   [[nodiscard]] std::string rebuild(dem::SimulationState& s, dem::NeighborList& list, double skin,
                                     const dem::SpeedMargins& margins, bool renumber) override;

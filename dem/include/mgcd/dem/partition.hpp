@@ -61,8 +61,9 @@ class Partition {
   /// The global slot of every local slot (increasing).
   [[nodiscard]] virtual const std::vector<std::uint64_t>& global_slot() const = 0;
   /// After every local particle's first half kick and drift: the ghosts' position, velocity,
-  /// angular velocity and radius from their owners.
-  virtual void refresh_ghosts(ParticleStore& p) = 0;
+  /// angular velocity and, when `radii` (a step that set the radii: the growing stage), radius
+  /// from their owners.
+  virtual void refresh_ghosts(ParticleStore& p, bool radii) = 0;
   /// The two largest of every rank's two largest d_k (the rebuild test's input).
   [[nodiscard]] virtual std::array<double, 2> top_two(std::array<double, 2> mine) = 0;
   /// A neighbour build: the owned particles move to the owners of their centres (renumbered

@@ -57,15 +57,19 @@ struct HaloPlan {
                                    double w, HaloPlan& plan, std::uint64_t* bytes_sent = nullptr);
 
 /// The fields update_ghosts() moves, per particle: position, velocity, omega (3 doubles each)
-/// and radius.
-inline constexpr std::size_t kHaloBytes = 10 * sizeof(double);
+/// and, while the radii grow, the radius.
+[[nodiscard]] constexpr std::size_t halo_bytes(bool radius) noexcept {
+  return (radius ? 10 : 9) * sizeof(double);
+}
 
-/// Sends the owned particles' position, velocity, omega and radius along `plan` and writes
-/// them into the ghosts: owned[i] is owned particle i's place in `local`, ghost[g] ghost g's.
+/// Sends the owned particles' position, velocity, omega and (when `radius`: a step that
+/// changed the radii) radius along `plan` and writes them into the ghosts: owned[i] is owned
+/// particle i's place in `local`, ghost[g] ghost g's. Every rank passes the same `radius`.
 /// Returns the bytes this rank sent.
 std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
-                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local);
+                            const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local,
+                            bool radius = true);
 
 /// The owned and ghost particles merged in increasing global slot: the local bundle, with
 /// owned_at[i] / ghost_at[g] the places of owned particle i and ghost g, and is_owned per place.
