@@ -78,7 +78,7 @@ SpeciesSpec read_species(const Section& s, std::size_t k) {
     if (!(*rmin < *rmax)) s.fail("radius_max", fmt::format("must be > radius_min = {}", *rmin));
     sp.radius_min = *rmin;
     sp.radius_max = *rmax;
-    sp.radius = 0.5 * (*rmin + *rmax);
+    sp.radius = 0.5 * *rmin + 0.5 * *rmax;  // (the sum of two near 1e308 would overflow)
   } else {
     sp.distribution = RadiusDistribution::kLognormal;
     if (!radius || !sigma)
@@ -87,6 +87,16 @@ SpeciesSpec read_species(const Section& s, std::size_t k) {
     sp.sigma = *sigma;
     sp.radius_min = rmin.value_or(*radius * std::exp(-3.0 * *sigma));
     sp.radius_max = rmax.value_or(*radius * std::exp(3.0 * *sigma));
+    // The bounds made from the median must be ones the keys themselves accept (a scenario
+    // written back gives them as keys).
+    if (!rmin && !Range::positive().contains(sp.radius_min))
+      s.fail("radius", fmt::format("gives radius_min = radius exp(-3 sigma) = {}, not > 0: give "
+                                   "radius_min (m)",
+                                   sp.radius_min));
+    if (!rmax && !Range::positive().contains(sp.radius_max))
+      s.fail("radius", fmt::format("gives radius_max = radius exp(3 sigma) = {}, above 1e308: "
+                                   "give radius_max (m)",
+                                   sp.radius_max));
     if (!(sp.radius_min < sp.radius))
       s.fail("radius_min", fmt::format("must be < radius = {} (the median)", sp.radius));
     if (!(sp.radius_max > sp.radius))

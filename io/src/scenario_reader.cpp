@@ -119,10 +119,15 @@ std::optional<double> Section::number(std::string_view key, std::string_view uni
     v = static_cast<double>(i->get());
   else
     wrong_type(key, *n, fmt::format("a number{}", unit_suffix(unit)));
-  if (!std::isfinite(v) || !range.contains(v))
+  if (!std::isfinite(v) || !range.contains(v)) {
+    // Past the implicit bound of every range (1e308 in magnitude) "must be > 0" alone would
+    // name a condition the value meets.
+    const bool beyond = std::isfinite(v) && std::fabs(v) > 1.0e308;
     scenario_error(source_, n->source(),
-                   fmt::format("{} = {}: {}{}", key_path(key), v, range.describe(),
+                   fmt::format("{} = {}: {}{}{}", key_path(key), v, range.describe(),
+                               beyond ? " and at most 1e308 in magnitude" : "",
                                unit_suffix(unit)));
+  }
   return v;
 }
 

@@ -208,6 +208,33 @@ TEST(ScenarioErrors, OutOfRange) {
              "total_steps = 5 must be >= growing_steps = 10");
 }
 
+// Found by the scenario fuzzer: a lognormal median whose bounds, made from it, lie outside what
+// the bound keys accept parsed, and the scenario written back (with the bounds as keys) did not;
+// and a value past 1e308 was refused as "must be > 0", a condition it met.
+TEST(ScenarioErrors, BoundsMadeFromTheMedianAreOnesTheKeysAccept) {
+  EXPECT_HAS(error_of("[[species]]\ndistribution = \"lognormal\"\nradius = 1e308\nsigma = 0.1\n"
+                      "count = 5\n"),
+             "species[0].radius: gives radius_max = radius exp(3 sigma) = 1.3498588075760033e+308, "
+             "above 1e308: give radius_max (m)");
+  EXPECT_HAS(error_of("[[species]]\ndistribution = \"lognormal\"\nradius = 5e-324\nsigma = 0.5\n"
+                      "count = 5\n"),
+             "species[0].radius: gives radius_min = radius exp(-3 sigma) = 0, not > 0");
+  // With the bound given, a median whose exp(3 sigma) bound is above 1e308 parses.
+  EXPECT_HAS(error_of("[[species]]\ndistribution = \"lognormal\"\nradius = 9e307\nsigma = 0.2\n"
+                      "count = 5\n"),
+             "give radius_max (m)");
+  EXPECT_EQ(error_of("[[species]]\ndistribution = \"lognormal\"\nradius = 9e307\nsigma = 0.2\n"
+                     "radius_max = 1e308\ncount = 5\n"),
+            "");
+  EXPECT_HAS(error_of("[[species]]\nradius = 1.5e308\ncount = 5\n"),
+             "species[0].radius = 1.5e+308: must be > 0 and at most 1e308 in magnitude (m)");
+  // A uniform species' mean radius of two bounds near the top does not overflow.
+  const Scenario sc = parse(
+      "[[species]]\ndistribution = \"uniform\"\nradius_min = 9e307\nradius_max = 1e308\n"
+      "count = 5\n");
+  EXPECT_EQ(sc.species[0].radius, 9.5e307);
+}
+
 TEST(ScenarioErrors, BadCombinations) {
   EXPECT_HAS(error_of("[[species]]\nradius = 0.05\n"),
              "species[0]: count (particles) or volume_fraction (1) is required");
