@@ -102,7 +102,8 @@ template <bool kMasked, class Sums>
     const double r = rad[k];
     t = -r * t;
     const double z = x[3 * k + 2];
-    if (z < r)
+    const bool on_wall = z < r;
+    if (on_wall)
       add_wall(a, k, z, r, f, t, acc.wall);
     else if (wall_touching[k])  // the wall contact has opened
       open_wall(a, k);
@@ -111,7 +112,7 @@ template <bool kMasked, class Sums>
       if constexpr (kMasked) {
         // (acc.kick stays empty: the step's figures are the owned sums.)
         const Kicked kv = kick_only(ka, k, f, t, hdt);
-        owned_sums.add_kicked(k, z < r, kv.v2, kv.w2, mass[k], ka.inertia[k],
+        owned_sums.add_kicked(k, on_wall, kv.v2, kv.w2, mass[k], ka.inertia[k],
                               ka.target_radius[k], lim2);
       } else {
         close_kick(ka, k, f, t, hdt, lim2, acc.kick);

@@ -69,7 +69,7 @@ struct HaloPlan {
 std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
                             const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local,
-                            bool radius = true);
+                            bool radius);
 
 /// The owned and ghost particles merged in increasing global slot: the local bundle, with
 /// owned_at[i] / ghost_at[g] the places of owned particle i and ghost g, and is_owned per place.
