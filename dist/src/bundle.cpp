@@ -130,6 +130,14 @@ void pack(const Bundle& b, std::size_t k, Bytes& out) {
   }
 }
 
+void pack_ghost(const Bundle& b, std::size_t k, Bytes& out) {
+  const std::size_t start = out.size();
+  out.resize(start + record_fixed() + sizeof(std::uint32_t));
+  std::byte* at = out.data() + start;
+  for_each_array([&](const auto& v) { at = write(at, v[k]); }, b);
+  (void)write(at, std::uint32_t{0});
+}
+
 void unpack(std::span<const std::byte> bytes, Bundle& out) {
   Reader r{bytes};
   while (r.at < bytes.size()) {

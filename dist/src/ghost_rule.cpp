@@ -133,8 +133,12 @@ GhostRule make_ghost_rule(const Comm& comm, std::span<const Vec3d> x, std::span<
   largest = comm.max(largest);
   rule.cut = largest;
   if (n == 0) return rule;
-  double cut = 2.0 * global_kth_smallest(comm, reach, quantile_rank(0.5, n));
-  if (n > max_big) cut = std::max(cut, global_kth_smallest(comm, reach, n - 1 - max_big));
+  // (Bounds, not the exact order statistics: the cut only has to be the same on every rank,
+  // and a reach of one size with its margins ties in a few buckets that an exact median would
+  // gather whole.)
+  const std::uint64_t ks[2] = {quantile_rank(0.5, n), n > max_big ? n - 1 - max_big : 0};
+  const std::vector<double> at = global_kth_bounds(comm, reach, largest, ks);
+  const double cut = std::max(2.0 * at[0], n > max_big ? at[1] : 0.0);
   if (!(cut < largest)) return rule;  // nobody is big: one shell
   rule.cut = cut;
   std::vector<BigRecord> mine;

@@ -50,4 +50,25 @@ double global_kth_smallest(const Comm& comm, std::span<const double> mine, std::
   return all[static_cast<std::size_t>(r)];
 }
 
+std::vector<double> global_kth_bounds(const Comm& comm, std::span<const double> mine,
+                                      double max, std::span<const std::uint64_t> ks) {
+  std::vector<double> out(ks.size(), 0.0);
+  if (!(max > 0.0)) return out;
+  constexpr std::size_t kBuckets = 1024;
+  const double scale = static_cast<double>(kBuckets) / max;
+  std::vector<std::uint64_t> counts(kBuckets, 0);
+  for (double v : mine) ++counts[std::min(kBuckets - 1, static_cast<std::size_t>(v * scale))];
+  comm.sum(counts);
+  for (std::size_t q = 0; q < ks.size(); ++q) {
+    std::uint64_t below = 0;
+    std::size_t hit = 0;
+    while (hit < kBuckets && below + counts[hit] <= ks[q]) below += counts[hit++];
+    if (hit == kBuckets) throw std::out_of_range("global_kth_bounds: k beyond the values");
+    // (The top bucket's edge is max itself; a lower edge gets a relative 1e-12 on top, for the
+    // roundings of v * scale that filed a value just above it in the bucket below.)
+    out[q] = hit + 1 == kBuckets ? max : static_cast<double>(hit + 1) / scale * (1.0 + 1e-12);
+  }
+  return out;
+}
+
 }  // namespace mgcd::dist

@@ -102,7 +102,7 @@ Bundle gather_ghosts(const Comm& comm, const Bundle& owned, const GhostTargets& 
     for (std::uint32_t q = targets.start[k]; q < targets.start[k + 1]; ++q) {
       const auto r = static_cast<std::size_t>(targets.ranks[q]);
       plan.send[r].push_back(static_cast<std::uint32_t>(k));
-      pack(owned, k, to[r]);
+      pack_ghost(owned, k, to[r]);
     }
   if (bytes_sent != nullptr) *bytes_sent += sent_to_others(comm, to);
   std::vector<std::size_t> counts;

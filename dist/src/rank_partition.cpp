@@ -51,7 +51,26 @@ void RankPartition::adopt(const LocalView& v) {
   ghost_at_ = v.ghost_at;
 }
 
+namespace {
+
+// Adds the seconds spent in collectives during its life to `into`.
+class CollectiveLap {
+ public:
+  explicit CollectiveLap(double& into) noexcept
+      : into_(into), start_(Comm::seconds_in_collectives()) {}
+  ~CollectiveLap() { into_ += Comm::seconds_in_collectives() - start_; }
+  CollectiveLap(const CollectiveLap&) = delete;
+  CollectiveLap& operator=(const CollectiveLap&) = delete;
+
+ private:
+  double& into_;
+  double start_;
+};
+
+}  // namespace
+
 void RankPartition::refresh_ghosts(dem::ParticleStore& p, bool radii) {
+  const CollectiveLap lap(stats.in_collectives.ghosts);
   stats.ghost_bytes += update_ghosts(comm_, plan_, owned_at_, ghost_at_, p, radii);
   ++stats.steps;
   stats.ghost_steps += ghost_at_.size();
@@ -59,11 +78,13 @@ void RankPartition::refresh_ghosts(dem::ParticleStore& p, bool radii) {
 }
 
 std::array<double, 2> RankPartition::top_two(std::array<double, 2> mine) {
+  const CollectiveLap lap(stats.in_collectives.rebuild_test);
   const TopTwo t = global_top_two(comm_, TopTwo{mine[0], mine[1]});
   return {t.first, t.second};
 }
 
 dem::RankTally RankPartition::reduce(const dem::RankTally& mine) {
+  const CollectiveLap lap(stats.in_collectives.figures);
   const Bytes all = comm_.allgather_same(std::as_bytes(std::span<const dem::RankTally>(&mine, 1)));
   dem::RankTally t;
   for (std::size_t r = 0; r < all.size() / sizeof(dem::RankTally); ++r) {
@@ -116,6 +137,7 @@ void RankPartition::balance() {
 
 std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& list, double skin,
                                    const dem::SpeedMargins& margins, bool renumber) {
+  const CollectiveLap in_collectives(stats.in_collectives.builds);
   auto t = std::chrono::steady_clock::now();
   auto lap = [&t](double& into) {
     const auto now = std::chrono::steady_clock::now();

@@ -132,6 +132,7 @@ int run(int argc, char** argv) {
   struct RankLine {
     double owned, integrate, detect, forces, gather, collectives;
     dist::CommStats::BuildSeconds build;
+    dist::CommStats::CollectiveSeconds waits;
   };
   const dem::StageSeconds& st = sim.local().seconds();
   const std::uint64_t owned_now = static_cast<std::uint64_t>(
@@ -140,8 +141,13 @@ int run(int argc, char** argv) {
   const dist::CommStats::BuildSeconds build{
       b1.file - c0.build.file,   b1.migrate - c0.build.migrate, b1.ghosts - c0.build.ghosts,
       b1.merge - c0.build.merge, b1.list - c0.build.list,       b1.apply - c0.build.apply};
+  const dist::CommStats::CollectiveSeconds& w1 = sim.comm_stats().in_collectives;
+  const dist::CommStats::CollectiveSeconds& w0 = c0.in_collectives;
+  const dist::CommStats::CollectiveSeconds waits{
+      w1.ghosts - w0.ghosts, w1.rebuild_test - w0.rebuild_test, w1.figures - w0.figures,
+      w1.builds - w0.builds};
   const RankLine mine{static_cast<double>(owned_now), st.integrate, st.detect, st.forces,
-                      st.gather, waited, build};
+                      st.gather, waited, build, waits};
   const std::vector<RankLine> lines = comm.allgather_values(std::span<const RankLine>(&mine, 1));
   const dist::CommStats& c1 = sim.comm_stats();
   const std::uint64_t ghost_bytes = comm.sum(c1.ghost_bytes - c0.ghost_bytes);
@@ -165,10 +171,13 @@ int run(int argc, char** argv) {
       std::printf(
           "rank=%zu owned=%.0f integrate+ghosts=%.4f detect=%.4f forces=%.4f "
           "gather+figures=%.4f in_collectives=%.4f build: file=%.4f migrate=%.4f "
-          "ghosts=%.4f merge=%.4f list=%.4f apply=%.4f\n",
+          "ghosts=%.4f merge=%.4f list=%.4f apply=%.4f collectives: ghost_update=%.4f "
+          "rebuild_test=%.4f figures=%.4f builds=%.4f\n",
           r, lines[r].owned, lines[r].integrate, lines[r].detect, lines[r].forces, lines[r].gather,
           lines[r].collectives, lines[r].build.file, lines[r].build.migrate, lines[r].build.ghosts,
-          lines[r].build.merge, lines[r].build.list, lines[r].build.apply);
+          lines[r].build.merge, lines[r].build.list, lines[r].build.apply,
+          lines[r].waits.ghosts, lines[r].waits.rebuild_test, lines[r].waits.figures,
+          lines[r].waits.builds);
   }
   return 0;
 }

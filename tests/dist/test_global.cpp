@@ -1,5 +1,6 @@
 // The global decisions and the renumbering at any rank count, against the one-process values:
-// the two largest d_k, the margins' quantile speed, and dem's Morton renumbering.
+// the two largest d_k, the margins' quantile speed, the ghost rule's quantile bounds, and dem's
+// Morton renumbering.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,6 +61,34 @@ TEST(GlobalDecisions, KthSmallestIsExact) {
   }
   const std::vector<double> zeros(100, 0.0);
   EXPECT_EQ(global_kth_smallest(c, deal(zeros, c), 90), 0.0);
+}
+
+TEST(GlobalDecisions, KthBoundsLieJustAboveTheOrderStatistics) {
+  const Comm c = Comm::world();
+  for (const bool ties : {false, true}) {
+    std::vector<double> all = speeds(20000, 13, ties);
+    // A heavy tie that an exact median would gather whole (one size, no margin).
+    for (std::size_t k = 0; k < all.size(); k += 3) all[k] = 0.4;
+    const double max = *std::max_element(all.begin(), all.end());
+    std::vector<std::uint64_t> ks;
+    for (const double q : {0.0, 0.3, 0.5, 0.9, 0.999, 1.0}) ks.push_back(quantile_rank(q, all.size()));
+    const std::vector<double> got = global_kth_bounds(c, deal(all, c), max, ks);
+    ASSERT_EQ(got.size(), ks.size());
+    for (std::size_t q = 0; q < ks.size(); ++q) {
+      std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(ks[q]), all.end());
+      const double want = all[ks[q]];
+      EXPECT_GE(got[q], want) << "k " << ks[q];
+      EXPECT_LE(got[q], want + max / 1024 * (1.0 + 1e-9)) << "k " << ks[q];
+      // Every value above the bound lies above the k-th smallest: at most n - 1 - k of them.
+      const auto above = std::count_if(all.begin(), all.end(), [&](double v) { return v > got[q]; });
+      EXPECT_LE(static_cast<std::uint64_t>(above), all.size() - 1 - ks[q]);
+    }
+    const std::vector<std::uint64_t> top{all.size() - 1};
+    EXPECT_EQ(global_kth_bounds(c, deal(all, c), max, top).front(), max);
+  }
+  const std::vector<double> zeros(100, 0.0);
+  const std::vector<std::uint64_t> k90{90};
+  EXPECT_EQ(global_kth_bounds(c, deal(zeros, c), 0.0, k90).front(), 0.0);
 }
 
 TEST(GlobalOrder, RenumberingIsTheOneProcessRenumbering) {

@@ -71,6 +71,10 @@ void append(Bundle& to, const Bundle& from, std::size_t k);
 void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks);
 /// Appends particle k's record to `out`.
 void pack(const Bundle& b, std::size_t k, Bytes& out);
+/// Appends particle k's record without its filed histories (a ghost's: every pair a rank lists
+/// has an end it owns, and the histories of the last build's pairs are filed under each owned
+/// end, so the owned end holds them).
+void pack_ghost(const Bundle& b, std::size_t k, Bytes& out);
 /// Appends every record in `bytes` to `out`. Throws std::runtime_error on a truncated record.
 void unpack(std::span<const std::byte> bytes, Bundle& out);
 /// The permutation that sorts b by global slot (order[new] = old), and b sorted by it.

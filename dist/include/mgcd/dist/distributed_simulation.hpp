@@ -34,6 +34,11 @@ struct CommStats {
   struct BuildSeconds {
     double file = 0.0, migrate = 0.0, ghosts = 0.0, merge = 0.0, list = 0.0, apply = 0.0;
   } build;
+  /// Seconds inside collectives (waits for the other ranks included) by where they were
+  /// called: the per-step ghost update, the rebuild test, the step's figures, and the builds.
+  struct CollectiveSeconds {
+    double ghosts = 0.0, rebuild_test = 0.0, figures = 0.0, builds = 0.0;
+  } in_collectives;
 };
 
 class DistributedSimulation {

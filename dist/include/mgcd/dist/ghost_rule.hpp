@@ -9,7 +9,9 @@
 /// - those of reach <= cut are covered by the brick shell L_k + cut + skin;
 /// - the few of reach > cut ("big") are published to every rank at the build, and k goes to a
 ///   big sphere's rank when it lies within L_k + L_big + skin of that sphere.
-/// The cut is twice the median reach, raised so that at most max_big spheres are big. With
+/// The cut is twice the median reach, raised so that at most max_big spheres are big (both
+/// taken from one histogram of the reaches: bounds a 1/1024 of the largest reach above the
+/// order statistics at most, global_kth_bounds). With
 /// one size nobody is big and the rule is the one shell. Every rank computes the same rule.
 
 #include <cstddef>
