@@ -117,6 +117,8 @@ Bundle gather_ghosts(const Comm& comm, const Bundle& owned, const GhostTargets& 
     at += counts[r];
   }
   plan.received_at = sort_by_slot(ghosts);
+  plan.updated.resize(ghosts.size());
+  std::iota(plan.updated.begin(), plan.updated.end(), 0u);
   return ghosts;
 }
 
@@ -152,9 +154,9 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
   const Bytes& got = plan.receive_buffer;
   if (got.size() != plan.received_at.size() * record)
     throw std::runtime_error("mgcd::dist: a ghost update of the wrong size (the plans disagree)");
-  for (std::size_t g = 0; g < ghost.size(); ++g) {
-    const std::byte* at = got.data() + std::size_t{plan.received_at[g]} * record;
-    const std::uint32_t s = ghost[g];
+  for (std::size_t q = 0; q < plan.updated.size(); ++q) {
+    const std::byte* at = got.data() + std::size_t{plan.received_at[q]} * record;
+    const std::uint32_t s = ghost[plan.updated[q]];
     for (auto* v : {&local.position, &local.velocity, &local.omega}) {
       std::memcpy((*v)[s].data(), at, 3 * sizeof(double));
       at += 3 * sizeof(double);
@@ -162,6 +164,61 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
     if (radius) std::memcpy(&local.radius[s], at, sizeof(double));
   }
   return to_others;
+}
+
+void prune_halo(const Comm& comm, HaloPlan& plan, std::span<const std::uint8_t> used) {
+  if (plan.received_at.size() != plan.updated.size() ||
+      (!plan.updated.empty() && plan.updated.back() >= used.size()))
+    throw std::invalid_argument("mgcd::dist: prune_halo: " + std::to_string(used.size()) +
+                                " flags for a plan of " + std::to_string(plan.updated.size()) +
+                                " updated ghosts");
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  // Records arrive in rank order: rank r's are [first[r], first[r + 1]).
+  std::vector<std::size_t> first(ranks + 1, 0), sent(ranks), from(ranks);
+  for (std::size_t r = 0; r < ranks; ++r) {
+    first[r + 1] = first[r] + plan.from_count[r];
+    sent[r] = (plan.from_count[r] + 7) / 8;
+    from[r] = (plan.send[r].size() + 7) / 8;
+  }
+  std::vector<std::uint8_t> keep(first.back(), 0);
+  for (std::size_t q = 0; q < plan.updated.size(); ++q)
+    keep[plan.received_at[q]] = used[plan.updated[q]] != 0;
+  Bytes masks(std::accumulate(sent.begin(), sent.end(), std::size_t{0}), std::byte{0});
+  std::size_t byte = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    for (std::size_t i = 0; i < plan.from_count[r]; ++i)
+      if (keep[first[r] + i]) masks[byte + i / 8] |= std::byte{1} << (i % 8);
+    byte += sent[r];
+  }
+  Bytes theirs;
+  comm.exchange_known(masks, sent, from, theirs);
+  // The owner's side: only the records the receiver reads.
+  byte = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    std::vector<std::uint32_t>& s = plan.send[r];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if ((theirs[byte + i / 8] & (std::byte{1} << (i % 8))) != std::byte{0}) s[n++] = s[i];
+    s.resize(n);
+    byte += from[r];
+  }
+  // The receiver's side: the kept records renumbered in arrival order.
+  std::vector<std::uint32_t> renumbered(keep.size(), 0);
+  std::uint32_t next = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    const std::uint32_t before = next;
+    for (std::size_t i = first[r]; i < first[r + 1]; ++i)
+      if (keep[i]) renumbered[i] = next++;
+    plan.from_count[r] = next - before;
+  }
+  std::size_t n = 0;
+  for (std::size_t q = 0; q < plan.updated.size(); ++q)
+    if (used[plan.updated[q]] != 0) {
+      plan.updated[n] = plan.updated[q];
+      plan.received_at[n++] = renumbered[plan.received_at[q]];
+    }
+  plan.updated.resize(n);
+  plan.received_at.resize(n);
 }
 
 namespace {

@@ -24,6 +24,21 @@ Bundle ghosts_of(const Comm& comm, const BrickGrid& grid, const Bundle& owned,
   return gather_ghosts(comm, owned, targets, plan, bytes_sent);
 }
 
+// Per ghost (ghost_at's order), whether a listed pair reads it: only those get the per-step
+// updates (prune_halo).
+std::vector<std::uint8_t> ghosts_read(const dem::NeighborState& nb,
+                                      const std::vector<std::uint8_t>& owned,
+                                      const std::vector<std::uint32_t>& ghost_at) {
+  std::vector<std::uint8_t> read(owned.size(), 0);
+  for (const Pair& pr : nb.pairs) {
+    read[pr.i] |= owned[pr.i] == 0;
+    read[pr.j] |= owned[pr.j] == 0;
+  }
+  std::vector<std::uint8_t> out(ghost_at.size());
+  for (std::size_t g = 0; g < ghost_at.size(); ++g) out[g] = read[ghost_at[g]];
+  return out;
+}
+
 // A pair of the whole list, as gathered.
 struct PairRecord {
   std::uint64_t i = 0, j = 0;
@@ -201,6 +216,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
   lap(stats.build.list);
   if (e.empty()) apply_histories(v.local, s.particles.id, s.neighbors);
   e = agree(comm_, e);
+  if (e.empty()) prune_halo(comm_, plan_, ghosts_read(s.neighbors, owned_, ghost_at_));
   lap(stats.build.apply);
   return e;
 }
@@ -261,6 +277,7 @@ dem::SimulationState RankPartition::distribute(const dem::SimulationState& whole
   s.neighbors.builds = head.builds;
   s.neighbors.detector_pairs = head.detector_pairs;
   apply_histories(v.local, s.neighbors);
+  prune_halo(comm_, plan_, ghosts_read(s.neighbors, owned_, ghost_at_));
   return s;
 }
 

@@ -4,7 +4,8 @@
 // ghost particles in global slot order is the one-process list (pairs, images, carried
 // histories) for every pair with an owned end; and one step on that local state gives every
 // owned particle the one-process step bit for bit (the summation order is the global slot
-// order). At 1, 2, 3 and 4 ranks, on the auto grid and on z layers.
+// order); after the halo is pruned to the ghosts a rank reads, the updates write exactly those.
+// At 1, 2, 3 and 4 ranks, on the auto grid and on z layers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -356,6 +357,50 @@ TEST(Migrate, AStepOnTheLocalStateIsTheOneProcessStepForOwnedParticles) {
       wrong += same_bits(h != nullptr ? *h : Vec3d::Zero(), nb.history[q]) ? 0 : 1;
     }
     EXPECT_EQ(wrong, 0u);
+  }
+}
+
+TEST(Migrate, APrunedHaloUpdatesExactlyTheGhostsRead) {
+  const Comm c = Comm::world();
+  const dem::SimulationState& s = reference().before;
+  // Every owner moves its particles by an amount of their global slot; a rank reads two ghosts
+  // of three.
+  const auto moved = [&](std::uint64_t slot) -> Vec3d {
+    return s.particles.position[slot] + Vec3d(1e-6 * static_cast<double>(slot), 0.0, 1e-3);
+  };
+  for (const GridDims d : grids(c, s.box)) {
+    const BrickGrid g(s.box, d);
+    const Bundle owned = scatter(c, g, s);
+    HaloPlan plan;
+    const LocalView v =
+        merge_local(owned, gather_ghosts(c, g, owned, shell(s, reference().params.skin), plan));
+    std::vector<std::uint8_t> read(v.ghost_at.size());
+    std::uint64_t reads = 0;
+    for (std::size_t q = 0; q < read.size(); ++q) {
+      read[q] = v.local.global_slot[v.ghost_at[q]] % 3 != 0;
+      reads += read[q];
+    }
+    prune_halo(c, plan, read);
+    EXPECT_EQ(plan.updated.size(), reads);
+    dem::ParticleStore local = v.local.particles;
+    for (std::uint32_t k : v.owned_at) local.position[k] = moved(v.local.global_slot[k]);
+    const std::uint64_t sent = update_ghosts(c, plan, v.owned_at, v.ghost_at, local, false);
+    EXPECT_EQ(c.sum(sent), c.sum(reads) * halo_bytes(false)) << "only the records read travel";
+    std::size_t wrong = 0;
+    for (std::size_t q = 0; q < read.size(); ++q) {
+      const std::uint32_t k = v.ghost_at[q];
+      const Vec3d want = read[q] ? moved(v.local.global_slot[k]) : v.local.particles.position[k];
+      wrong += same_bits(local.position[k], want) ? 0 : 1;
+    }
+    EXPECT_EQ(wrong, 0u) << "a ghost read keeps its owner's data, one not read its build's";
+    if (c.size() > 1) {
+      EXPECT_GT(c.sum(reads), 0u);
+    }
+    std::vector<std::uint8_t> short_flags(read.empty() ? 0 : read.size() - 1);
+    if (!read.empty() && !plan.updated.empty() && plan.updated.back() + 1 == read.size()) {
+      HaloPlan copy = plan;
+      EXPECT_THROW(prune_halo(c, copy, short_flags), std::invalid_argument);
+    }
   }
 }
 

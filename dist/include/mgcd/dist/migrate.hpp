@@ -6,7 +6,8 @@
 /// histories: pack_ghost) to each rank whose brick lies within its shell width
 /// (BrickGrid::ghost_ranks) and returns the ghosts, sorted by global slot, with the plan that later steps reuse: between builds the
 /// ghost set stays the same and update_ghosts() sends only what the pair forces read
-/// (position, velocity, angular velocity, radius), bit for bit.
+/// (position, velocity, angular velocity, radius), bit for bit, and after prune_halo() only to
+/// the ghosts the rank's pairs read.
 
 #include <cstdint>
 #include <span>
@@ -31,10 +32,13 @@ namespace mgcd::dist {
 /// received ones sit among the ghosts.
 struct HaloPlan {
   std::vector<std::vector<std::uint32_t>> send;  ///< Per rank: indices into the owned bundle.
-  /// Ghost g (sorted order) is the place_of[g]-th record received (in rank order).
+  /// Ghost updated[q] is the received_at[q]-th record received (in rank order).
   std::vector<std::uint32_t> received_at;
   /// Ghosts received from each rank (the updates' sizes are known from it).
   std::vector<std::size_t> from_count;
+  /// The ghosts (sorted order) the updates write, ascending: all of them after gather_ghosts,
+  /// the ones a listed pair reads after prune_halo. received_at is indexed like it.
+  std::vector<std::uint32_t> updated;
   [[nodiscard]] std::uint64_t ghosts_sent() const noexcept;
   /// update_ghosts' buffers, kept between steps (no allocation per step).
   Bytes send_buffer, receive_buffer;
@@ -70,6 +74,13 @@ std::uint64_t update_ghosts(const Comm& comm, HaloPlan& plan,
                             const std::vector<std::uint32_t>& owned,
                             const std::vector<std::uint32_t>& ghost, dem::ParticleStore& local,
                             bool radius);
+
+/// After the list over the local particles is built: the per-step updates go only to the
+/// ghosts a listed pair reads (used[g] != 0 for ghost g, sorted order; on B late about half of
+/// them). The others keep the build's data, which nothing reads before the next build. Each
+/// rank tells the owners which of their records it reads, a bit per record (one collective of
+/// known sizes). Throws std::invalid_argument when `used` (a flag per ghost) is too short.
+void prune_halo(const Comm& comm, HaloPlan& plan, std::span<const std::uint8_t> used);
 
 /// The owned and ghost particles merged in increasing global slot: the local bundle, with
 /// owned_at[i] / ghost_at[g] the places of owned particle i and ghost g, and is_owned per place.
