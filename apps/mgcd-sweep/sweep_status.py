@@ -8,6 +8,7 @@ import fcntl
 import re
 import struct
 import time
+import tomllib
 from pathlib import Path
 
 # A point whose history.csv changed this recently, in a folder an mgcd-sweep holds, is taken to
@@ -74,6 +75,17 @@ def running(run_dir: Path, locked: bool) -> bool:
     return locked and age < RECENT_SECONDS
 
 
+def stops_by_rule(scen_file: Path) -> bool:
+    """Whether the point's scenario ends its run by a settling or creep rule (so that the
+    step limit is a cap, not the protocol)."""
+    try:
+        run = tomllib.loads(scen_file.read_text()).get("run", {})
+    except (OSError, tomllib.TOMLDecodeError):
+        return False
+    return any(float(run.get(k, 0) or 0) > 0
+               for k in ("creep_phi_change", "settled_ke_per_particle"))
+
+
 def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: int,
            summary: dict | None, run_cmd: str, locked: bool = False) -> list[str]:
     """What a user needs to know about one point, one line each (empty when nothing is
@@ -108,6 +120,16 @@ def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: i
         why = (summary or {}).get("end_message", "see its log")
         out.append(f"blew up: {why}; `{run_cmd} --only {name} --retry-failed` runs it again "
                    f"from the start")
+    if state == "done" and (summary or {}).get("end") == "step limit":
+        ran = (summary or {}).get("steps")
+        if isinstance(ran, int) and ran < total_steps:
+            out.append(f"ran to its step limit, step {ran}; the sweep file now asks for "
+                       f"total_steps = {total_steps}: `{run_cmd} --only {name}` continues it "
+                       f"from its checkpoint")
+        elif stops_by_rule(scen_file):
+            out.append(f"ended at its step limit ({ran} steps) before its stopping rule held "
+                       f"(still creeping, or not settled): raise its run.total_steps in the "
+                       f"sweep file and `{run_cmd} --only {name}` continues it")
     if state == "done":
         for f, why in (("history.csv", f"its settling evidence); `{run_cmd} --redo {name}` runs "
                                        f"it again"),

@@ -159,6 +159,9 @@ class SweepTest(unittest.TestCase):
         s = self.write_sweep('[[points]]\nname = "a"\n'
                              'set = { seed = 5, "run.total_steps" = 7000 }\n'
                              '[[points]]\nname = "b"\nset = { seed = 6 }\n')
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertIn("a: ran to its step limit, step 6000; the sweep file now asks for "
+                      "total_steps = 7000", out)
         r = self.sweep("run", str(s), "--pack", PACK, "--only", "a", check_rc=0)
         self.assertIn("a: done, but its run-end keys changed: continuing it", r.stdout)
         self.assertIn("a: resuming", r.stdout)
@@ -173,6 +176,15 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(extended["state_hash"], reference["state_hash"])
         r = self.sweep("run", str(s), "--pack", PACK, "--only", "nope", check_rc=2)
         self.assertIn("--only: no point named nope", r.stderr)
+
+    def test_status_says_when_a_bed_hit_its_step_limit_before_its_stopping_rule(self):
+        s = self.write_sweep('[[points]]\nname = "c"\n'
+                             'set = { "run.creep_phi_change" = 1e-12, "run.creep_window" = 0.2, '
+                             '"run.creep_ke_per_particle" = 1e-30 }\n')
+        self.sweep("run", str(s), "--pack", PACK, check_rc=0)
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertIn("c: ended at its step limit (6000 steps) before its stopping rule held", out)
+        self.assertIn("raise its run.total_steps", out)
 
     def test_status_says_what_a_folder_lacks_and_what_to_run(self):
         (self.dir / "base.toml").write_text(TINY.replace("frame_interval = 0",
