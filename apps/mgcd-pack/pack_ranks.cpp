@@ -168,6 +168,9 @@ class RankEngine final : public PackEngine {
     if (v[5] == 0) r.peak_rss_bytes_all_ranks = v[4];
     r.balances = c.balances;  // (every rank moves the cuts together)
     for (int a = 0; a < 3; ++a) r.cuts[static_cast<std::size_t>(a)] = run_.grid().cuts(a);
+    const dist::CommStats::CollectiveSeconds& w = c.in_collectives;
+    const std::array<double, 4> mine{w.ghosts, w.rebuild_test, w.figures, w.builds};
+    r.wait_seconds = comm_.allgather_values(std::span<const std::array<double, 4>>(&mine, 1));
     return r;
   }
 

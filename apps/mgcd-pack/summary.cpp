@@ -24,7 +24,15 @@ json optional(const std::optional<std::uint64_t>& v) { return v ? json(*v) : jso
 
 json decomposition(const std::optional<RanksRecord>& r) {
   if (!r) return json(nullptr);
+  json waits = json::object();
+  const char* names[4] = {"ghost_update", "rebuild_test", "figures", "builds"};
+  for (std::size_t k = 0; k < 4; ++k) {
+    json per_rank = json::array();
+    for (const auto& w : r->wait_seconds) per_rank.push_back(number(w[k]));
+    waits[names[k]] = per_rank;
+  }
   return {{"grid", json::array({r->grid[0], r->grid[1], r->grid[2]})},
+          {"wait_seconds", waits},
           {"ghost_fraction", r->ghost_fraction},
           {"ghost_bytes_per_step", r->ghost_bytes_per_step},
           {"migrate_bytes_per_step", r->migrate_bytes_per_step},

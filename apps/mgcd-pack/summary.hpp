@@ -18,7 +18,9 @@
 // process), decomposition (null for one process; a run over MPI ranks: grid [P, Q, R],
 // ghost_fraction (ghosts held per particle owned, over ranks and steps), ghost_bytes_per_step and
 // migrate_bytes_per_step (sent between ranks, all ranks, averaged over this process's steps),
-// peak_rss_bytes_all_ranks). In a run over ranks the figures are those of all ranks (the whole
+// peak_rss_bytes_all_ranks, wait_seconds {ghost_update, rebuild_test, figures, builds}: each a
+// list of every rank's seconds inside those collectives, in rank order, which is mostly waiting
+// for slower ranks). In a run over ranks the figures are those of all ranks (the whole
 // bed); wall_seconds, stage_seconds, threads and peak_rss_bytes are rank 0's.
 
 #include <array>
@@ -44,6 +46,9 @@ struct RanksRecord {
   std::optional<std::uint64_t> peak_rss_bytes_all_ranks;
   std::uint64_t balances = 0;               ///< Builds at which the load balancer moved cuts.
   std::array<std::vector<double>, 3> cuts;  ///< The bricks' boundaries per axis at the end.
+  /// Per rank (rank order): seconds inside the ghost update, the rebuild test, the figures'
+  /// reduction and the builds' collectives.
+  std::vector<std::array<double, 4>> wait_seconds;
 };
 
 struct RunRecord {

@@ -281,6 +281,11 @@ def test_equal(t):
                                      for c, g in zip(cuts, grid)),
               f"{what}: cuts {cuts} for grid {grid}")
         check(isinstance(d.get("balances"), int), f"{what}: balances {d.get('balances')}")
+        waits = d.get("wait_seconds", {})
+        check(sorted(waits) == ["builds", "figures", "ghost_update", "rebuild_test"] and
+              all(len(v) == ranks and all(x >= 0 for x in v) for v in waits.values()) and
+              sum(waits["builds"]) > 0,
+              f"{what}: wait_seconds {waits}")
         check(read(t.path(out, "history.csv")) == ref_history, f"{what}: history.csv differs")
         check(got["frames"] == ref["frames"], f"{what}: {got['frames']} frames, one process {ref['frames']}")
         check_series(t.path(out), {ranks}, ref["particles"], what, ref_frame)
