@@ -117,26 +117,30 @@ void append(Bundle& to, const Bundle& from, std::span<const std::uint32_t> ks) {
   }
 }
 
-void pack(const Bundle& b, std::size_t k, Bytes& out) {
-  const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
+namespace {
+
+// Appends particle k's record with room for `histories` history records after its count;
+// returns where they go.
+std::byte* append_record(const Bundle& b, std::size_t k, std::uint32_t histories, Bytes& out) {
   const std::size_t start = out.size();
-  out.resize(start + record_fixed() + sizeof(std::uint32_t) + (h1 - h0) * kHistoryRecord);
+  out.resize(start + record_fixed() + sizeof(std::uint32_t) + histories * kHistoryRecord);
   std::byte* at = out.data() + start;
   for_each_array([&](const auto& v) { at = write(at, v[k]); }, b);
-  at = write(at, h1 - h0);
+  return write(at, histories);
+}
+
+}  // namespace
+
+void pack(const Bundle& b, std::size_t k, Bytes& out) {
+  const std::uint32_t h0 = b.history_start[k], h1 = b.history_start[k + 1];
+  std::byte* at = append_record(b, k, h1 - h0, out);
   for (std::uint32_t h = h0; h < h1; ++h) {
     at = write(at, b.history_partner[h]);
     at = write(at, b.history[h]);
   }
 }
 
-void pack_ghost(const Bundle& b, std::size_t k, Bytes& out) {
-  const std::size_t start = out.size();
-  out.resize(start + record_fixed() + sizeof(std::uint32_t));
-  std::byte* at = out.data() + start;
-  for_each_array([&](const auto& v) { at = write(at, v[k]); }, b);
-  (void)write(at, std::uint32_t{0});
-}
+void pack_ghost(const Bundle& b, std::size_t k, Bytes& out) { (void)append_record(b, k, 0, out); }
 
 void unpack(std::span<const std::byte> bytes, Bundle& out) {
   Reader r{bytes};

@@ -4,10 +4,10 @@
 /// At a build: migrate() sends every owned particle to the owner of its centre (with its wall
 /// history and filed pair histories); gather_ghosts() sends every owned particle (without its
 /// histories: pack_ghost) to each rank whose brick lies within its shell width
-/// (BrickGrid::ghost_ranks) and returns the ghosts, sorted by global slot, with the plan that later steps reuse: between builds the
-/// ghost set stays the same and update_ghosts() sends only what the pair forces read
-/// (position, velocity, angular velocity, radius), bit for bit, and after prune_halo() only to
-/// the ghosts the rank's pairs read.
+/// (BrickGrid::ghost_ranks) and returns the ghosts, sorted by global slot, with the plan that
+/// later steps reuse: between builds the ghost set stays the same and update_ghosts() sends
+/// only what the pair forces read (position, velocity, angular velocity, radius), bit for bit,
+/// and after prune_halo() only to the ghosts the rank's pairs read.
 
 #include <cstdint>
 #include <span>
