@@ -17,6 +17,7 @@
 #include <limits>
 #include <new>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace mgcd::detail {
@@ -90,11 +91,48 @@ template <class T, class U>
 template <class T>
 using HugeVector = std::vector<T, HugeAlloc<T>>;
 
+// HugeAlloc whose resize() leaves new elements as the memory holds them (no value
+// initialisation, so no pass that zeroes them): for buffers of implicit-lifetime types that are
+// written before they are read, as the per-worker pair buffers (stores land at `count`, reads
+// stop there) and the radix sort's scratch. A cold detector otherwise zeroed every pair buffer
+// it grew, then wrote it: on small inputs that pass and its page faults were about a quarter of
+// a call (tests/fuzz/fuzz_detect.cpp).
+template <class T>
+class HugeUninitAlloc : public HugeAlloc<T> {
+ public:
+  template <class U>
+  struct rebind {
+    using other = HugeUninitAlloc<U>;
+  };
+  HugeUninitAlloc() noexcept = default;
+  template <class U>
+  HugeUninitAlloc(const HugeUninitAlloc<U>&) noexcept {}  // NOLINT: rebinding converts implicitly
+
+  // Default construction (resize) begins the element's lifetime and writes nothing.
+  template <class U>
+  void construct(U*) noexcept {
+    static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>);
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+
+template <class T, class U>
+[[nodiscard]] constexpr bool operator==(const HugeUninitAlloc<T>&,
+                                        const HugeUninitAlloc<U>&) noexcept {
+  return true;
+}
+
+template <class T>
+using HugeUninitVector = std::vector<T, HugeUninitAlloc<T>>;
+
 // Memory held by a vector's capacity, as its allocator reserved it.
 template <class T, class A>
 [[nodiscard]] std::size_t capacity_bytes(const std::vector<T, A>& v) noexcept {
   const std::size_t bytes = v.capacity() * sizeof(T);
-  if constexpr (std::is_same_v<A, HugeAlloc<T>>)
+  if constexpr (std::is_base_of_v<HugeAlloc<T>, A>)
     return huge_footprint(bytes);
   else
     return bytes;

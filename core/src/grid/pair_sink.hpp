@@ -40,7 +40,7 @@ inline void store_pair_open(Pair* buf, std::size_t& count, bool keep, std::uint3
 // store a tested pair unconditionally and keep it by advancing count by the test's verdict:
 // no branch on the test (about a third of the candidates overlap, a branch on it mispredicts).
 struct WorkerPairs {
-  HugeVector<Pair> buf;
+  HugeUninitVector<Pair> buf;
   std::size_t count = 0;
   std::uint64_t candidates = 0;
 
@@ -104,7 +104,7 @@ class PairSink {
 
  private:
   par::WorkerLocal<WorkerPairs> workers_;
-  HugeVector<Pair> tmp_;
+  HugeUninitVector<Pair> tmp_;
   RadixScratch radix_;
   std::vector<std::size_t> run_bounds_;  // the run sort's owned ranges, 2 per block
 };
