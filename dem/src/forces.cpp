@@ -33,15 +33,21 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
     out.sum_ncf.assign(p.size(), Vec3d::Zero());
   }
   const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
-  par::parallel_for(0, np, kPairGrain, [&](std::size_t b, std::size_t e) {
-    for (std::size_t q = b; q < e; ++q) {
-      const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
-      if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
-      // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
-      const Vec3d& h = nb.history[q];
-      out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
-    }
-  });
+  const std::uint8_t any_history = par::reduce(
+      std::size_t{0}, np, kPairGrain, std::uint8_t{0},
+      [&](std::size_t b, std::size_t e, std::uint8_t any) {
+        for (std::size_t q = b; q < e; ++q) {
+          const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
+          if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
+          // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
+          const Vec3d& h = nb.history[q];
+          out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
+          any |= out.touched[q];
+        }
+        return any;
+      },
+      [](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(a | b); });
+  out.history_zero = any_history == 0;
 }
 
 void WallContacts::prepare(const std::vector<Vec3d>& history) {

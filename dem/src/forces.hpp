@@ -44,6 +44,9 @@ struct PairForces {
   std::vector<std::uint8_t> touched;
   /// The reference gather must skip the pairs whose flag is 0 (their force was not written).
   bool check_touched = false;
+  /// Every listed pair's history is +0.0 (set by prepare_pairs; a pass with friction clears
+  /// it). Without friction the histories then stay +0.0 and the pair kernel skips them.
+  bool history_zero = false;
   std::vector<Vec3d> sum_force;  ///< Per particle (n): the scatter's sums; all zero outside a step.
   std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside a step.
 
@@ -110,6 +113,7 @@ struct PairInputs {
   double* __restrict acc_t;          ///< Per-particle n x F_t sums (the scatter).
   std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
   double lx, ly;
+  bool history_zero;  ///< PairForces::history_zero
 
   static PairInputs of(const ParticleStore& p, const PackingBox& box, NeighborState& nb,
                        PairForces& pf) noexcept;

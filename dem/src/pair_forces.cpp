@@ -30,7 +30,8 @@ PairInputs PairInputs::of(const ParticleStore& p, const PackingBox& box, Neighbo
                     raw(pf.sum_ncf),
                     pf.touched.data(),
                     box.lx,
-                    box.ly};
+                    box.ly,
+                    pf.history_zero};
 }
 
 namespace {
@@ -131,8 +132,9 @@ std::size_t select_listed(const PairInputs& inputs, const std::uint32_t* list, s
 /// other listed pair touches: a branch on it would be mispredicted that often). kStored (the
 /// reference pass): every pair's force is zeroed (pass 2 writes those that touch), so the
 /// gather reads every pair without a branch. kCross: the pairs with j >= end_j (cross pairs,
-/// done before) keep their history and flag and are not selected.
-template <bool kStored, bool kCross>
+/// done before) keep their history and flag and are not selected. !kHist: every history is
+/// +0.0 and stays so (no friction, PairForces::history_zero), so none is read or written.
+template <bool kStored, bool kCross, bool kHist>
 std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b1,
                          std::uint32_t end_j, Block& t) {
   const PairInputs in = inputs;  // a local copy: the stores below cannot alias its pointers
@@ -179,10 +181,14 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
     t.touching[nt] = static_cast<std::uint32_t>(s + 1);
     nt += tb >> 1;
     // The two pairs' histories are 6 packed doubles: (x0 y0) (z0 x1) (y1 z1).
-    double* h = in.hist + 3 * q;
-    store2(h, keep(load2(h), __builtin_shufflevector(keep_h, keep_h, 0, 0)));
-    store2(h + 2, keep(load2(h + 2), keep_h));
-    store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(keep_h, keep_h, 1, 1)));
+    if constexpr (kHist) {
+      double* h = in.hist + 3 * q;
+      store2(h, keep(load2(h), __builtin_shufflevector(keep_h, keep_h, 0, 0)));
+      store2(h + 2, keep(load2(h + 2), keep_h));
+      store2(h + 4, keep(load2(h + 4), __builtin_shufflevector(keep_h, keep_h, 1, 1)));
+    } else {
+      (void)keep_h;
+    }
     in.touched[q] = flag0;
     in.touched[q + 1] = flag1;
     if constexpr (kStored) {
@@ -237,8 +243,8 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
 
 /// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
 /// output (as kOut says) for the touching pairs s and s + 1 of the block (pairs idx(slot)),
-/// then the tally.
-template <bool kDashpot, bool kFriction, Out kOut, class Index>
+/// then the tally. !kHist: the histories are all +0.0 and stay so (no friction): none is written.
+template <bool kDashpot, bool kFriction, bool kHist, Out kOut, class Index>
 [[gnu::always_inline]] inline void respond2(const ContactLaw& c, double mu, double grow_rate,
                                             const PairInputs& in, const Block& t, Index idx,
                                             std::size_t s, bool second, ContactTally& acc) {
@@ -312,7 +318,7 @@ template <bool kDashpot, bool kFriction, Out kOut, class Index>
     scatter3(in.force, q0, q1, f);
     scatter3(in.ncf, q0, q1, ncf);
   }
-  scatter3(in.hist, q0, q1, h);
+  if constexpr (kHist) scatter3(in.hist, q0, q1, h);
 
   // The overlap guard's scale: the smaller target radius.
   const D2 ti{in.target[i0], in.target[i1]}, tj{in.target[j0], in.target[j1]};
@@ -321,17 +327,25 @@ template <bool kDashpot, bool kFriction, Out kOut, class Index>
   if (second) acc.add(overlap[1], r_min[1], i1);
 }
 
-/// Calls f.template operator()<kDashpot, kFriction>() for the law at hand.
+/// Calls f.template operator()<kDashpot, kFriction, kHist>() for the law at hand. Without
+/// friction every pass writes +0.0 to each history it touches (law::spring: mu = 0 zeroes the
+/// tangential spring), so once all are +0.0 (history_zero) the histories need no traffic at all:
+/// kHist = false then, the same bits.
 template <class F>
-decltype(auto) with_law(const ContactLaw& c, double mu, F&& f) {
+decltype(auto) with_law(const ContactLaw& c, double mu, bool history_zero, F&& f) {
   const bool dashpot = c.damping == DampingModel::kLinearDashpot;
-  const bool friction = mu != 0.0;  // law::spring: mu = 0 zeroes the tangential spring
-  if (dashpot)
-    return friction ? f.template operator()<true, true>() : f.template operator()<true, false>();
-  return friction ? f.template operator()<false, true>() : f.template operator()<false, false>();
+  const bool friction = mu != 0.0;
+  if (dashpot) {
+    if (friction) return f.template operator()<true, true, true>();
+    return history_zero ? f.template operator()<true, false, false>()
+                        : f.template operator()<true, false, true>();
+  }
+  if (friction) return f.template operator()<false, true, true>();
+  return history_zero ? f.template operator()<false, false, false>()
+                      : f.template operator()<false, false, true>();
 }
 
-template <bool kDashpot, bool kFriction, bool kCross>
+template <bool kDashpot, bool kFriction, bool kHist, bool kCross>
 ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
                        std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse) {
   Block t;
@@ -340,15 +354,15 @@ ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const P
   for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
     const std::size_t b1 = std::min(e, b0 + kBlock);
     const std::size_t nt = sparse ? select_sparse<kCross>(in, b0, b1, end_j, t)
-                                  : select_dense<false, kCross>(in, b0, b1, end_j, t);
+                                  : select_dense<false, kCross, kHist>(in, b0, b1, end_j, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, Out::kScatter>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt,
+      respond2<kDashpot, kFriction, kHist, Out::kScatter>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt,
                                                    acc);
   }
   return acc;
 }
 
-template <bool kDashpot, bool kFriction>
+template <bool kDashpot, bool kFriction, bool kHist>
 ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
                         const PairInputs& inputs, const std::uint32_t* list, std::size_t c0,
                         std::size_t c1) {
@@ -359,7 +373,7 @@ ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
     const std::size_t b1 = std::min(c1, b0 + kBlock);
     const std::size_t nt = select_listed(in, list, b0, b1, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
+      respond2<kDashpot, kFriction, kHist, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
                                                  s + 1 < nt, acc);
   }
   return acc;
@@ -371,9 +385,11 @@ ContactTally pairs_owned(const ContactLaw& c, double mu, double grow_rate, const
                          std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse) {
   // A piece that ends at the last particle has no cross pairs: the plain loop.
   const bool cross = end_j != kNoCross;
-  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
-    return cross ? run_owned<kDashpot, kFriction, true>(c, mu, grow_rate, in, b, e, end_j, sparse)
-                 : run_owned<kDashpot, kFriction, false>(c, mu, grow_rate, in, b, e, end_j, sparse);
+  return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
+    return cross ? run_owned<kDashpot, kFriction, kHist, true>(c, mu, grow_rate, in, b, e, end_j,
+                                                               sparse)
+                 : run_owned<kDashpot, kFriction, kHist, false>(c, mu, grow_rate, in, b, e, end_j,
+                                                                sparse);
   });
 }
 
@@ -400,26 +416,27 @@ void count_touching(const PairInputs& inputs, const PieceLayout& layout,
 
 ContactTally pairs_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
                           const std::uint32_t* list, std::size_t c0, std::size_t c1) {
-  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
-    return run_listed<kDashpot, kFriction>(c, mu, grow_rate, in, list, c0, c1);
+  return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
+    return run_listed<kDashpot, kFriction, kHist>(c, mu, grow_rate, in, list, c0, c1);
   });
 }
 
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
                                  bool sparse, PairForces& out) {
+  if (mu != 0.0) out.history_zero = false;  // (friction writes the histories)
   const PairInputs in = PairInputs::of(p, box, nb, out);
   out.check_touched = sparse;
-  return with_law(c, mu, [&]<bool kDashpot, bool kFriction>() {
+  return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
     auto body = [&](std::size_t b, std::size_t e, ContactTally acc) {
       Block t;
       const PairInputs local = in;
       for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
         const std::size_t b1 = std::min(e, b0 + kBlock);
         const std::size_t nt = sparse ? select_sparse<false>(local, b0, b1, 0, t)
-                                      : select_dense<true, false>(local, b0, b1, 0, t);
+                                      : select_dense<true, false, kHist>(local, b0, b1, 0, t);
         for (std::size_t s = 0; s < nt; s += 2)
-          respond2<kDashpot, kFriction, Out::kStored>(c, mu, grow_rate, local, t, Run{b0}, s,
+          respond2<kDashpot, kFriction, kHist, Out::kStored>(c, mu, grow_rate, local, t, Run{b0}, s,
                                                       s + 1 < nt, acc);
       }
       return acc;

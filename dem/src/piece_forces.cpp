@@ -58,6 +58,7 @@ double since(Clock::time_point& t) {
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
                        bool sparse, PieceScratch& scratch, PairForces& pf) {
   const PieceLayout& layout = scratch.layout;
+  if (mu != 0.0) pf.history_zero = false;  // (friction writes the histories)
   const PairInputs in = PairInputs::of(a.p, box, nb, pf);
   const std::size_t pieces = layout.pieces();
   pf.check_touched = false;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -147,6 +150,58 @@ TEST(ForcePieces, TheAutomaticCutSwitchesMidRunAndChangesNothing) {
                 {state_hash(sim.state()), sim.contacts(), sim.last_step(), sim.force_pieces(),
                  sim.rebuilds()},
                 "automatic cut, " + std::to_string(threads) + " threads");
+  }
+}
+
+}  // namespace
+}  // namespace mgcd::dem
+
+namespace mgcd::dem {
+namespace {
+
+bool all_histories_zero(const SimulationState& s) {
+  for (const Vec3d& h : s.neighbors.history)
+    if (std::bit_cast<std::uint64_t>(h.x()) != 0 || std::bit_cast<std::uint64_t>(h.y()) != 0 ||
+        std::bit_cast<std::uint64_t>(h.z()) != 0)
+      return false;
+  return true;
+}
+
+// Without friction every pass zeroes the pair histories it touches, so once all are +0.0 the
+// kernel skips them (PairForces::history_zero). A frictionless run from a bed whose histories
+// were all set nonzero takes the full path until its histories are +0.0 again, then the short
+// one: after its first step they are all +0.0, and its state is bitwise that of the same run
+// from the zeroed histories (which skips them from the start), on both force paths.
+TEST(ForcePieces, FrictionlessHistoriesStayZeroWithoutBeingRead) {
+  for (const bool dashpot : {true, false}) {
+    Scene s = dashpot ? dashpot_scene() : growing_friction_scene();
+    s.params.mu_pp = 0.0;
+    Simulation first(s.params, s.initial);
+    ASSERT_TRUE(first.run(3500).ok());
+    const SimulationState bed = first.state();
+    ASSERT_TRUE(all_histories_zero(bed));
+    ASSERT_GT(bed.neighbors.history.size(), 1000u);
+    SimulationState dirty = bed;
+    for (std::size_t q = 0; q < dirty.neighbors.history.size(); ++q)
+      dirty.neighbors.history[q] = Vec3d(1e-6 * static_cast<double>(q % 7 + 1), -2e-7, -0.0);
+    for (const ForceStage stage : {ForceStage::kGather, ForceStage::kPieces}) {
+      const std::string what = std::string(dashpot ? "dashpot, " : "hysteretic, ") +
+                               (stage == ForceStage::kGather ? "gather" : "pieces");
+      par::ThreadLimit limit(2);
+      SimulationOptions o;
+      o.force_stage = stage;
+      o.pieces = stage == ForceStage::kPieces ? 2 : 0;
+      Simulation clean(s.params, bed, o), from_dirty(s.params, dirty, o);
+      (void)clean.step();
+      (void)from_dirty.step();
+      EXPECT_TRUE(all_histories_zero(from_dirty.state())) << what;
+      EXPECT_EQ(state_hash(from_dirty.state()), state_hash(clean.state())) << what;
+      ASSERT_TRUE(clean.run(1000).ok()) << what;
+      ASSERT_TRUE(from_dirty.run(1000).ok()) << what;
+      EXPECT_GT(clean.rebuilds(), 1u) << what;
+      EXPECT_TRUE(all_histories_zero(clean.state())) << what;
+      EXPECT_EQ(state_hash(from_dirty.state()), state_hash(clean.state())) << what;
+    }
   }
 }
 
