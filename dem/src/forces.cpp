@@ -14,7 +14,7 @@ namespace {
 constexpr std::size_t kPairGrain = 4096;
 }  // namespace
 
-void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
+void prepare_pairs(const ContactLaw& law, double mu, const ParticleStore& p, NeighborState& nb,
                    bool stored, PairForces& out) {
   const std::size_t np = nb.pairs.size();
   out.normal_force.resize(np);
@@ -33,6 +33,7 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
     out.sum_ncf.assign(p.size(), Vec3d::Zero());
   }
   const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  const bool frictionless = mu == 0.0;
   const std::uint8_t any_history = par::reduce(
       std::size_t{0}, np, kPairGrain, std::uint8_t{0},
       [&](std::size_t b, std::size_t e, std::uint8_t any) {
@@ -40,8 +41,13 @@ void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const Neighbor
           const std::uint32_t i = nb.pairs[q].i, j = nb.pairs[q].j;
           if (dashpot) out.eta[q] = dashpot_eta(law, p.inv_mass[i] + p.inv_mass[j]);
           // By bits: a history of -0.0 is cleared to +0.0 like any other when the pair is apart.
-          const Vec3d& h = nb.history[q];
-          out.touched[q] = (bits(h.x()) | bits(h.y()) | bits(h.z())) != 0 ? 1 : 0;
+          Vec3d& h = nb.history[q];
+          const std::uint64_t hb = bits(h.x()) | bits(h.y()) | bits(h.z());
+          // Without friction the first pass after this writes +0.0 over every history of
+          // signed zeros (a renumbering negates the histories of the pairs it turns round,
+          // -(+0.0) = -0.0): written now, the pass can skip them all (history_zero).
+          if (frictionless && hb != 0 && (hb << 1) == 0) h = Vec3d::Zero();
+          out.touched[q] = (frictionless && (hb << 1) == 0) || hb == 0 ? 0 : 1;
           any |= out.touched[q];
         }
         return any;

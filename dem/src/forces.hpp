@@ -57,9 +57,10 @@ struct PairForces {
 
 /// After a neighbour build (or a resume): sizes the per-pair arrays for nb.pairs (the force and
 /// n x F_t of every pair only when `stored`: the reference path), and the per-particle sums for
-/// p (zeroed when their size changes), and fills the dashpot coefficients and the touched flags
-/// (from the histories).
-void prepare_pairs(const ContactLaw& law, const ParticleStore& p, const NeighborState& nb,
+/// p (zeroed when their size changes), and fills the dashpot coefficients, the touched flags
+/// (from the histories) and history_zero. Without friction (mu = 0) a history of signed zeros
+/// is set to +0.0 here, as the next forces pass would (the same state after that pass).
+void prepare_pairs(const ContactLaw& law, double mu, const ParticleStore& p, NeighborState& nb,
                    bool stored, PairForces& out);
 
 /// What a force stage saw: contacts and overlaps (pairs or wall). Counts and maxima only, so

@@ -159,7 +159,7 @@ std::string Simulation::build_list() {
     std::string e =
         partition_->rebuild(state_, neighbors_, params_.skin, options_.margins, renumber);
     if (!e.empty()) return e;
-    detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+    detail::prepare_pairs(law_, params_.mu_pp, state_.particles, state_.neighbors,
                           options_.force_stage == ForceStage::kGather, *pair_forces_);
     pieces_->valid = false;
     wall_->prepare(state_.wall_history);
@@ -174,7 +174,7 @@ std::string Simulation::build_list() {
                                      options_.margins);
   if (!e.empty()) return e;
   par::ProfileLabel label("detect: pair data");
-  detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+  detail::prepare_pairs(law_, params_.mu_pp, state_.particles, state_.neighbors,
                         options_.force_stage == ForceStage::kGather, *pair_forces_);
   pieces_->valid = false;
   // The wall's per-particle data is indexed by slot: it only needs redoing when slots moved.
@@ -183,7 +183,7 @@ std::string Simulation::build_list() {
 }
 
 void Simulation::prepare_derived() {
-  detail::prepare_pairs(law_, state_.particles, state_.neighbors,
+  detail::prepare_pairs(law_, params_.mu_pp, state_.particles, state_.neighbors,
                         options_.force_stage == ForceStage::kGather, *pair_forces_);
   pieces_->valid = false;
   wall_->prepare(state_.wall_history);

@@ -169,9 +169,10 @@ bool all_histories_zero(const SimulationState& s) {
 
 // Without friction every pass zeroes the pair histories it touches, so once all are +0.0 the
 // kernel skips them (PairForces::history_zero). A frictionless run from a bed whose histories
-// were all set nonzero takes the full path until its histories are +0.0 again, then the short
-// one: after its first step they are all +0.0, and its state is bitwise that of the same run
-// from the zeroed histories (which skips them from the start), on both force paths.
+// were set nonzero or to signed zeros takes the full path until its histories are +0.0 again,
+// then the short one: after its first step they are all +0.0, and its state is bitwise that of
+// the same run from the zeroed histories (which skips them from the start), on both force
+// paths, through neighbour builds and renumberings.
 TEST(ForcePieces, FrictionlessHistoriesStayZeroWithoutBeingRead) {
   for (const bool dashpot : {true, false}) {
     Scene s = dashpot ? dashpot_scene() : growing_friction_scene();
@@ -182,8 +183,12 @@ TEST(ForcePieces, FrictionlessHistoriesStayZeroWithoutBeingRead) {
     ASSERT_TRUE(all_histories_zero(bed));
     ASSERT_GT(bed.neighbors.history.size(), 1000u);
     SimulationState dirty = bed;
+    // Some nonzero, some signed zeros (what a renumbering leaves: it negates the histories of
+    // the pairs it turns round).
     for (std::size_t q = 0; q < dirty.neighbors.history.size(); ++q)
-      dirty.neighbors.history[q] = Vec3d(1e-6 * static_cast<double>(q % 7 + 1), -2e-7, -0.0);
+      dirty.neighbors.history[q] = q % 3 == 0
+                                       ? Vec3d(-0.0, 0.0, -0.0)
+                                       : Vec3d(1e-6 * static_cast<double>(q % 7 + 1), -2e-7, -0.0);
     for (const ForceStage stage : {ForceStage::kGather, ForceStage::kPieces}) {
       const std::string what = std::string(dashpot ? "dashpot, " : "hysteretic, ") +
                                (stage == ForceStage::kGather ? "gather" : "pieces");
@@ -191,6 +196,7 @@ TEST(ForcePieces, FrictionlessHistoriesStayZeroWithoutBeingRead) {
       SimulationOptions o;
       o.force_stage = stage;
       o.pieces = stage == ForceStage::kPieces ? 2 : 0;
+      o.reorder_every = 2;  // (every other build renumbers)
       Simulation clean(s.params, bed, o), from_dirty(s.params, dirty, o);
       (void)clean.step();
       (void)from_dirty.step();
@@ -198,7 +204,7 @@ TEST(ForcePieces, FrictionlessHistoriesStayZeroWithoutBeingRead) {
       EXPECT_EQ(state_hash(from_dirty.state()), state_hash(clean.state())) << what;
       ASSERT_TRUE(clean.run(1000).ok()) << what;
       ASSERT_TRUE(from_dirty.run(1000).ok()) << what;
-      EXPECT_GT(clean.rebuilds(), 1u) << what;
+      EXPECT_GT(clean.rebuilds(), 3u) << what;
       EXPECT_TRUE(all_histories_zero(clean.state())) << what;
       EXPECT_EQ(state_hash(from_dirty.state()), state_hash(clean.state())) << what;
     }
