@@ -217,7 +217,10 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
 
 /// The scatter: pair (i, j)'s lane `l` force f and n x F_t c added to the particles' sums, j's
 /// first (F_j -= f, then F_i += f): each particle gets its pairs in increasing partner order
-/// when the pairs of a piece come in pair order (pieces.hpp).
+/// when the pairs of a piece come in pair order (pieces.hpp). !kTorque (no friction): c is a
+/// vector of signed zeros, and a sum that starts at +0.0 stays +0.0 whatever signed zeros are
+/// added to it, so the torque sums are left alone (the same bits, two cache lines fewer).
+template <bool kTorque>
 [[gnu::always_inline]] inline void add_to_sums(const PairInputs& in, std::uint32_t i,
                                                std::uint32_t j, const W3& f, const W3& c,
                                                int l) noexcept {
@@ -230,15 +233,19 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
   fj[0] -= fx;
   fj[1] -= fy;
   fj[2] -= fz;
-  tj[0] += cx;
-  tj[1] += cy;
-  tj[2] += cz;
+  if constexpr (kTorque) {
+    tj[0] += cx;
+    tj[1] += cy;
+    tj[2] += cz;
+  }
   fi[0] += fx;
   fi[1] += fy;
   fi[2] += fz;
-  ti[0] += cx;
-  ti[1] += cy;
-  ti[2] += cz;
+  if constexpr (kTorque) {
+    ti[0] += cx;
+    ti[1] += cy;
+    ti[2] += cz;
+  }
 }
 
 /// Pass 2: law::normal (from the branch vector), contact_velocity, spring, coulomb_cap and
@@ -307,8 +314,8 @@ template <bool kDashpot, bool kFriction, bool kHist, Out kOut, class Index>
   in.normal[q0] = fn[0];
   in.normal[q1] = fn[1];  // (q1 == q0 with equal lanes when there is no second pair)
   if constexpr (kOut == Out::kScatter) {
-    add_to_sums(in, i0, j0, f, ncf, 0);
-    if (second) add_to_sums(in, i1, j1, f, ncf, 1);
+    add_to_sums<kFriction>(in, i0, j0, f, ncf, 0);
+    if (second) add_to_sums<kFriction>(in, i1, j1, f, ncf, 1);
   } else if constexpr (kOut == Out::kCross) {
     const auto c0 = static_cast<std::uint32_t>(idx.slot(s0));
     const auto c1 = static_cast<std::uint32_t>(idx.slot(s1));
