@@ -186,22 +186,34 @@ GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const Pai
       GatherTally::join);
 }
 
-GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf) {
+GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf,
+                             bool torque) {
   double* __restrict sum_f = raw(pf.sum_force);
   double* __restrict sum_t = raw(pf.sum_ncf);
   GatherTally acc;
-  auto sums = [&](std::size_t k, D2& fxy, double& fz, D2& txy, double& tz) {
-    // The sums are made; zero them for the next step.
-    fxy = load2(sum_f + 3 * k);
-    fz = sum_f[3 * k + 2];
-    txy = load2(sum_t + 3 * k);
-    tz = sum_t[3 * k + 2];
-    store2(sum_f + 3 * k, splat(0.0));
-    sum_f[3 * k + 2] = 0.0;
-    store2(sum_t + 3 * k, splat(0.0));
-    sum_t[3 * k + 2] = 0.0;
+  auto run = [&]<bool kTorque>() {
+    auto sums = [&](std::size_t k, D2& fxy, double& fz, D2& txy, double& tz) {
+      // The sums are made; zero them for the next step.
+      fxy = load2(sum_f + 3 * k);
+      fz = sum_f[3 * k + 2];
+      store2(sum_f + 3 * k, splat(0.0));
+      sum_f[3 * k + 2] = 0.0;
+      if constexpr (kTorque) {
+        txy = load2(sum_t + 3 * k);
+        tz = sum_t[3 * k + 2];
+        store2(sum_t + 3 * k, splat(0.0));
+        sum_t[3 * k + 2] = 0.0;
+      } else {  // (the scatter left them +0.0)
+        txy = splat(0.0);
+        tz = 0.0;
+      }
+    };
+    finish(a, b, e, sums, acc);
   };
-  finish(a, b, e, sums, acc);
+  if (torque)
+    run.template operator()<true>();
+  else
+    run.template operator()<false>();
   acc.kick.seal();
   return acc;
 }

@@ -189,7 +189,9 @@ struct FinishArgs {
 GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const PairForces& pf);
 
 /// The finish of particles [b, e) (one leaf) from the scatter's sums in pf (which it zeroes).
-GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf);
+/// !torque (no friction): the torque sums are not read; the scatter left them +0.0.
+GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf,
+                             bool torque);
 
 /// The production forces stage over the pieces of `layout` (see the top of this file): the
 /// cross pairs, then every piece's sums and finish. Returns the pairs' tally and the finish's.

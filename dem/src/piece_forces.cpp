@@ -86,7 +86,7 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
     t.pair_seconds = since(clock);
     for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
       t.finish = GatherTally::join(t.finish,
-                                   finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf));
+                                   finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf, mu != 0.0));
     t.finish_seconds = since(clock);
     return t;
   };
