@@ -29,21 +29,15 @@
 
 namespace mgcd::apps {
 
-/// A failure every process of the run agreed on (RunGroup::together), as rank 0 reports it.
-class AgreedError : public AppError {
- public:
-  using AppError::AppError;
-};
-
 class RunGroup {
  public:
   virtual ~RunGroup() = default;
   /// Rank 0, or the one process: writes the run's shared files and prints.
   [[nodiscard]] virtual bool root() const noexcept { return true; }
   [[nodiscard]] virtual int size() const noexcept { return 1; }
-  /// Collective: runs f; then, when f threw on any process, throws on every one -- the first
-  /// failure in rank order, as AgreedError on rank 0 (prefixed "rank K: " when another rank
-  /// failed) and as ReportedElsewhere on the others. One process: f() as it is.
+  /// Collective: runs f; then, when f threw on any process, rank 0 prints the first failure in
+  /// rank order as "mgcd-pack: error: ..." (prefixed "rank K: " when another rank failed) and,
+  /// once it is printed, every process throws ReportedElsewhere. One process: f() as it is.
   virtual void together(const std::function<void()>& f) { f(); }
   /// Collective, once per step: the stop signal any process received (0: none).
   [[nodiscard]] virtual int agree_stop(int mine) { return mine; }

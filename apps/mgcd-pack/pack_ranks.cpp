@@ -36,8 +36,15 @@ class RankGroup final : public RunGroup {
     if (failed && message.empty()) message = "an error without a message";
     const dist::Comm::Agreement a = comm_.agree(message);
     if (!a.failed()) return;
-    if (!root()) throw ReportedElsewhere();
-    throw AgreedError(a.rank == 0 ? a.message : fmt::format("rank {}: {}", a.rank, a.message));
+    // Rank 0 prints the one line before any rank leaves: mpirun ends the whole job when the
+    // first rank exits with an error code, and had killed rank 0 before its line was out.
+    if (root()) {
+      (void)report_error("mgcd-pack", a.rank == 0 ? a.message
+                                                  : fmt::format("rank {}: {}", a.rank, a.message));
+      std::fflush(stderr);
+    }
+    comm_.barrier();
+    throw ReportedElsewhere();
   }
 
   [[nodiscard]] int agree_stop(int mine) override { return comm_.max(mine); }

@@ -426,8 +426,6 @@ int run_pack(const PackOptions& o) {
   const std::unique_ptr<RunGroup> group = open_group(o);
   try {
     return run_pack_on(*group, o);
-  } catch (const AgreedError&) {
-    throw;
   } catch (const ReportedElsewhere&) {
     throw;
   } catch (const std::exception& e) {
