@@ -23,10 +23,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Each thread count runs the same steps: a few untimed ones (first touches, the first
-// neighbour builds), then the timed window, sized from the 1-thread warm-up to take about
-// kWindowSeconds unless the user names its length.
-constexpr std::uint64_t kWarmSteps = 10;
+// Each thread count runs the same steps: untimed ones (first touches, the first neighbour
+// builds, and the force cut's first probe: 2 x 26 steps on one piece and then split, longer
+// by the build steps it leaves out, dem/src/cut_choice.hpp), then the timed window, sized from
+// the 1-thread warm-up to take about kWindowSeconds unless the user names its length. (With 10
+// warm-up steps the probe fell in the window: on a 120,400-sphere bed a 400-step window timed
+// two threads at 1.16x one, 1,200-step windows at 1.6-1.7x.)
+constexpr std::uint64_t kWarmSteps = 80;
 constexpr double kWindowSeconds = 2.0;
 constexpr std::uint64_t kMinWindow = 20;
 constexpr std::uint64_t kMaxWindow = 20000;
