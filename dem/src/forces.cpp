@@ -53,7 +53,7 @@ void prepare_pairs(const ContactLaw& law, double mu, const ParticleStore& p, Nei
         return any;
       },
       [](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(a | b); });
-  out.history_zero = any_history == 0;
+  out.history_zero = frictionless && any_history == 0;
 }
 
 void WallContacts::prepare(const std::vector<Vec3d>& history) {

@@ -44,8 +44,8 @@ struct PairForces {
   std::vector<std::uint8_t> touched;
   /// The reference gather must skip the pairs whose flag is 0 (their force was not written).
   bool check_touched = false;
-  /// Every listed pair's history is +0.0 (set by prepare_pairs; a pass with friction clears
-  /// it). Without friction the histories then stay +0.0 and the pair kernel skips them.
+  /// No friction and every listed pair's history +0.0 (set by prepare_pairs): the histories
+  /// then stay +0.0 until the next build and the pair kernel skips them.
   bool history_zero = false;
   std::vector<Vec3d> sum_force;  ///< Per particle (n): the scatter's sums; all zero outside a step.
   std::vector<Vec3d> sum_ncf;    ///< Per particle (n): sum of n x F_t; zero outside a step.

@@ -363,16 +363,15 @@ ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const P
     const std::size_t nt = sparse ? select_sparse<kCross>(in, b0, b1, end_j, t)
                                   : select_dense<false, kCross, kHist>(in, b0, b1, end_j, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, kHist, Out::kScatter>(c, mu, grow_rate, in, t, Run{b0}, s, s + 1 < nt,
-                                                   acc);
+      respond2<kDashpot, kFriction, kHist, Out::kScatter>(c, mu, grow_rate, in, t, Run{b0}, s,
+                                                          s + 1 < nt, acc);
   }
   return acc;
 }
 
 template <bool kDashpot, bool kFriction, bool kHist>
-ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
-                        const PairInputs& inputs, const std::uint32_t* list, std::size_t c0,
-                        std::size_t c1) {
+ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
+                        const std::uint32_t* list, std::size_t c0, std::size_t c1) {
   Block t;
   const PairInputs in = inputs;
   ContactTally acc;
@@ -380,8 +379,8 @@ ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate,
     const std::size_t b1 = std::min(c1, b0 + kBlock);
     const std::size_t nt = select_listed(in, list, b0, b1, t);
     for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, kHist, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0}, s,
-                                                 s + 1 < nt, acc);
+      respond2<kDashpot, kFriction, kHist, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0},
+                                                        s, s + 1 < nt, acc);
   }
   return acc;
 }
@@ -431,7 +430,6 @@ ContactTally pairs_listed(const ContactLaw& c, double mu, double grow_rate, cons
 ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rate,
                                  const ParticleStore& p, const PackingBox& box, NeighborState& nb,
                                  bool sparse, PairForces& out) {
-  if (mu != 0.0) out.history_zero = false;  // (friction writes the histories)
   const PairInputs in = PairInputs::of(p, box, nb, out);
   out.check_touched = sparse;
   return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
@@ -444,7 +442,7 @@ ContactTally compute_pair_forces(const ContactLaw& c, double mu, double grow_rat
                                       : select_dense<true, false, kHist>(local, b0, b1, 0, t);
         for (std::size_t s = 0; s < nt; s += 2)
           respond2<kDashpot, kFriction, kHist, Out::kStored>(c, mu, grow_rate, local, t, Run{b0}, s,
-                                                      s + 1 < nt, acc);
+                                                             s + 1 < nt, acc);
       }
       return acc;
     };

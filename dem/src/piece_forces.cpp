@@ -58,7 +58,6 @@ double since(Clock::time_point& t) {
 StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
                        bool sparse, PieceScratch& scratch, PairForces& pf) {
   const PieceLayout& layout = scratch.layout;
-  if (mu != 0.0) pf.history_zero = false;  // (friction writes the histories)
   const PairInputs in = PairInputs::of(a.p, box, nb, pf);
   const std::size_t pieces = layout.pieces();
   pf.check_touched = false;
@@ -85,8 +84,8 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
                       layout.cross_first[m + 1]);
     t.pair_seconds = since(clock);
     for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
-      t.finish = GatherTally::join(t.finish,
-                                   finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf, mu != 0.0));
+      t.finish = GatherTally::join(
+          t.finish, finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf, mu != 0.0));
     t.finish_seconds = since(clock);
     return t;
   };

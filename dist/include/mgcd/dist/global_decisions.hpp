@@ -31,9 +31,9 @@ using TopTwo = dem::detail::TopTwo;
 /// For each k of `ks` (0-based, below the total count), a bound b >= the k-th smallest of all
 /// ranks' values, above it by at most about max / 1024: the upper edge of the bucket of
 /// [0, max] (1024 buckets) that holds rank k. max is the global maximum (the caller's, already
-/// reduced); values >= 0. One sum of 8 KiB per call, however the values tie: for decisions that need a
-/// side of a quantile, not its value (the ghost rule's cut). The same on every rank and for any
-/// rank count.
+/// reduced); values >= 0. One sum of 8 KiB per call, however the values tie: for decisions
+/// that need a side of a quantile, not its value (the ghost rule's cut). The same on every rank
+/// and for any rank count.
 [[nodiscard]] std::vector<double> global_kth_bounds(const Comm& comm, std::span<const double> mine,
                                                     double max, std::span<const std::uint64_t> ks);
 
