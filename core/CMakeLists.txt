@@ -29,6 +29,13 @@ target_include_directories(mgcd_core
 target_compile_features(mgcd_core PUBLIC cxx_std_20)
 find_package(fmt CONFIG REQUIRED)
 target_link_libraries(mgcd_core PRIVATE mgcd_warnings mgcd_fp fmt::fmt PUBLIC Threads::Threads)
+if(MGCD_FUZZ)
+  # The detectors parse nothing: their comparisons are loop bounds and sort keys, whose
+  # libFuzzer comparison hooks (trace-cmp) took 45 % of fuzz_detect's time and steer no
+  # mutation (its inputs are a structured decoding in which every byte is valid). Edge coverage
+  # stays; the readers (mgcd::formats, mgcd::io) keep trace-cmp for their keywords and magic.
+  target_compile_options(mgcd_core PRIVATE -fno-sanitize-coverage=trace-cmp)
+endif()
 if(MGCD_PARALLEL STREQUAL "tbb")
   target_link_libraries(mgcd_core PUBLIC TBB::tbb)
   target_compile_definitions(mgcd_core PUBLIC MGCD_PARALLEL_TBB=1 MGCD_PARALLEL_THREADS=0)
