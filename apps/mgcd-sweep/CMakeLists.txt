@@ -1,5 +1,7 @@
 # mgcd-sweep: a Python (>= 3.11) script that runs a list of mgcd-pack scenarios and plots them.
 # Installed beside mgcd-pack, which it finds there.
 install(PROGRAMS mgcd-sweep.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME mgcd-sweep)
-# Its settling evidence, plots and status report: modules it imports from its own folder.
-install(FILES sweep_evidence.py sweep_plots.py sweep_status.py DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Its settling evidence, landed results, plots, status report and TOML writer: modules it
+# imports from its own folder.
+install(FILES sweep_evidence.py sweep_landed.py sweep_plots.py sweep_status.py sweep_toml.py
+  DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,7 @@ base's keys (dotted paths; `species.1.count` is the second [[species]] table's c
     base = "../../mgcd-pack/scenarios/paper_monosize.toml"   # relative to the sweep file
     folder = "runs/sweeps/monosize"      # relative to the working directory (default: runs/sweeps/<stem>)
     plot = "mu"                          # mu | binary | finite_size | none
+    results = "../results/monosize.csv"  # optional: a landed copy of results.csv (below)
     [defaults]                           # overrides for every point
     "run.settled_ke_per_particle" = 1e-4
     [[points]]
@@ -19,7 +20,9 @@ and to run again: a finished point (summary.json with exit code 0) is skipped, a
 resumes from its checkpoint (bitwise the state of an uninterrupted run), one killed before its
 first checkpoint starts over. A point whose scenario text differs from the one it ran with is an
 error (nothing is overwritten): use another folder, or --redo NAME. After running, `run` collects:
-FOLDER/results.csv (one row per point) and the sweep's plot FOLDER/<plot>.png.
+FOLDER/results.csv (one row per point) and the sweep's plot FOLDER/<plot>.png. With `results`,
+the same rows go to that file too, and a point whose run folder is gone counts as done from its
+row there if the row was made from the same scenario (sweep_landed.py).
 
 Exit codes: 0 every point done; 1 some point failed or is unfinished; 2 bad sweep file or
 command line, or another mgcd-sweep is running the same folder.
@@ -44,8 +47,11 @@ from pathlib import Path
 # Its modules (settling evidence, plots, status report) sit beside the script, installed too.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import sweep_evidence  # noqa: E402
+import sweep_landed  # noqa: E402
 import sweep_plots  # noqa: E402
 import sweep_status  # noqa: E402
+import sweep_toml  # noqa: E402
+from sweep_toml import toml_text  # noqa: E402
 
 
 class SweepError(Exception):
@@ -72,7 +78,7 @@ def load_sweep(path: Path) -> dict:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise SweepError(f"'{path}': not valid TOML: {e}")
     allowed = {"base", "folder", "plot", "defaults", "points", "settle_check", "phi_at",
-               "description"}
+               "description", "results"}
     for k in sw:
         if k not in allowed:
             raise SweepError(f"'{path}': unknown key '{k}' (known: {', '.join(sorted(allowed))})")
@@ -83,6 +89,8 @@ def load_sweep(path: Path) -> dict:
 
     need("base", lambda v: isinstance(v, str) and v != "", "a file name (a string)")
     need("folder", lambda v: isinstance(v, str) and v != "", "a folder name (a string)")
+    need("results", lambda v: isinstance(v, str) and v.endswith(".csv"),
+         "a file name ending in .csv (a string)")
     need("plot", lambda v: isinstance(v, str), "a string")
     need("description", lambda v: isinstance(v, str), "a string")
     need("defaults", lambda v: isinstance(v, dict), "a table of scenario keys")
@@ -126,6 +134,7 @@ def load_sweep(path: Path) -> dict:
         "points": points,
         "settle_check": sw.get("settle_check", [1e-2, 1e-3, 1e-4]),
         "phi_at": sw.get("phi_at", [0.5, 0.75]),
+        "results": path.parent / sw["results"] if "results" in sw else None,
     }
 
 
@@ -173,73 +182,12 @@ def point_scenario(sweep: dict, point: dict) -> dict:
     return doc
 
 
-# A small TOML writer: enough for scenarios (tables, arrays of tables, scalars, arrays).
-def toml_string(v: str) -> str:
-    """A TOML basic string: quotes, backslashes and control characters (DEL included) escaped."""
-    out = []
-    for c in v:
-        if c in '"\\':
-            out.append("\\" + c)
-        elif ord(c) < 0x20 or ord(c) == 0x7F:
-            out.append(f"\\u{ord(c):04X}")
-        else:
-            out.append(c)
-    return '"' + "".join(out) + '"'
-
-
-def toml_key(k: str) -> str:
-    """A key as written: bare when TOML allows it, else quoted."""
-    return k if k and all(c.isascii() and (c.isalnum() or c in "_-") for c in k) else toml_string(k)
-
-
-def toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v) or math.isinf(v):
-            raise SweepError(f"scenario value {v} cannot be written")
-        return repr(v)
-    if isinstance(v, str):
-        return toml_string(v)
-    if isinstance(v, list):
-        return "[" + ", ".join(toml_value(x) for x in v) + "]"
-    raise SweepError(f"cannot write scenario value {v!r}")
-
-
-def toml_text(doc: dict, header: str) -> str:
-    out = [header]
-
-    def scalars(d: dict) -> list[str]:
-        return [f"{toml_key(k)} = {toml_value(v)}" for k, v in d.items()
-                if not isinstance(v, dict) and not (isinstance(v, list) and v and
-                                                    all(isinstance(x, dict) for x in v))]
-
-    def tables(d: dict, prefix: str) -> None:
-        for k, v in d.items():
-            name = f"{prefix}{toml_key(k)}"
-            if isinstance(v, dict):
-                out.append(f"\n[{name}]")
-                out.extend(scalars(v))
-                tables(v, name + ".")
-            elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
-                for item in v:
-                    out.append(f"\n[[{name}]]")
-                    out.extend(scalars(item))
-                    tables(item, name + ".")  # its sub-tables, if any (else they were lost)
-
-    out.extend(scalars(doc))
-    tables(doc, "")
-    return "\n".join(out) + "\n"
-
-
 def point_text(sweep: dict, point: dict, header: str) -> str:
     """The point's scenario as TOML text; an error names the sweep file and the point."""
     doc = point_scenario(sweep, point)
     try:
         return toml_text(doc, header)
-    except SweepError as e:
+    except (SweepError, sweep_toml.WriteError) as e:
         raise SweepError(f"'{sweep['file']}': point '{point['name']}': {e}")
 
 
@@ -359,9 +307,14 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
         raise SweepError(f"another mgcd-sweep is running the points in '{sweep['folder']}'; "
                          f"wait for it, or stop it (Ctrl-C) first")
     jobs = prepare(sweep, redo)
+    landed = read_landed(sweep)
     todo = []
     for p, scen, run_dir, run_end_changed in jobs:
         if only is not None and p["name"] not in only:
+            continue
+        if p["name"] not in redo and sweep_landed.is_landed(p["name"], point_scenario(sweep, p),
+                                                            run_dir, landed):
+            print(f"[sweep] {p['name']}: landed in {sweep['results']}, skipped", flush=True)
             continue
         st = point_state(run_dir)
         if st == "done" and run_end_changed:
@@ -453,7 +406,15 @@ def box_side(scen: dict, sum_r3: float) -> float | None:
     return (volume / float(box.get("aspect", 2.0))) ** (1.0 / 3.0)
 
 
+def read_landed(sweep: dict) -> dict[str, dict]:
+    try:
+        return sweep_landed.read(sweep["results"])
+    except ValueError as e:
+        raise SweepError(str(e))
+
+
 def collect(sweep: dict, write: bool = True) -> list[dict]:
+    landed = read_landed(sweep)
     rows = []
     for p in sweep["points"]:
         run_dir = sweep["folder"] / p["name"]
@@ -492,7 +453,8 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
         row.update(sweep_evidence.evidence(run_dir, nb + ns, (s or {}).get("steps"),
                                            sweep["settle_check"], sweep["phi_at"]))
         row["phi_bulk"] = sweep_evidence.bulk_density(s, rb)
-        rows.append(row)
+        row["scenario_sha"] = sweep_landed.scenario_sha(scen)
+        rows.append(sweep_landed.take(row, landed))
     if rows and write:
         sweep["folder"].mkdir(parents=True, exist_ok=True)
         # The columns of the fullest row first (a point not run yet has no summary columns).
@@ -503,6 +465,8 @@ def collect(sweep: dict, write: bool = True) -> list[dict]:
             w.writeheader()
             w.writerows(rows)
         os.replace(tmp, sweep["folder"] / "results.csv")
+        if sweep["results"] is not None:
+            sweep_landed.write(sweep["results"], keys, rows)
     return rows
 
 

@@ -136,7 +136,7 @@ def _finite_size(ax, done: list[dict], folder: Path) -> None:
 
 
 def plot(kind: str, folder: Path, rows: list[dict]) -> Path | None:
-    done = [r for r in rows if r["state"] == "done" and r.get("phi") is not None]
+    done = [r for r in rows if r["state"] in ("done", "landed") and r.get("phi") is not None]
     if not done:
         return None
     import matplotlib

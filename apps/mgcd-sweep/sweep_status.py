@@ -96,6 +96,10 @@ def report(name: str, state: str, run_dir: Path, scen_file: Path, total_steps: i
         at = history_last_step(run_dir / "history.csv")
         return [f"running: step {at} of at most {total_steps}"
                 + (f", last checkpoint at step {ck}" if ck is not None else ", no checkpoint yet")]
+    if state == "landed":
+        return [f"done elsewhere: its row comes from the sweep's landed results (its run folder "
+                f"{run_dir} is gone, its scenario is the same); `{run_cmd} --redo {name}` runs "
+                f"it again"]
     if not scen_file.is_file():
         out.append(f"its scenario file {scen_file} is missing (`run` writes it again)")
     if state == "pending":

@@ -5,8 +5,9 @@
 
 Checks: a sweep runs every point and collects results.csv and its plot; a second run redoes
 nothing; an interrupted sweep resumes its point from the checkpoint and ends in the bitwise state
-of an uninterrupted run; a changed point is refused without overwriting; bad sweep files name
-the problem.
+of an uninterrupted run; a changed point is refused without overwriting; a point whose folder
+is gone counts as done from the landed results of the same scenario; bad sweep files name the
+problem.
 """
 
 import csv
@@ -176,6 +177,45 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(extended["state_hash"], reference["state_hash"])
         r = self.sweep("run", str(s), "--pack", PACK, "--only", "nope", check_rc=2)
         self.assertIn("--only: no point named nope", r.stderr)
+
+    def test_a_point_whose_folder_is_gone_counts_as_done_from_the_landed_results(self):
+        points = '[[points]]\nname = "a"\nset = { seed = 5 }\n'
+        s = self.write_sweep(points, extra='results = "landed/s.csv"')
+        self.sweep("run", str(s), "--pack", PACK, check_rc=0)
+        landed = self.dir / "landed" / "s.csv"
+        with open(landed) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([(r["point"], r["state"]) for r in rows], [("a", "done")])
+        phi, sha = rows[0]["phi"], rows[0]["scenario_sha"]
+        self.assertEqual(len(sha), 16)
+        # The run folder is gone (another machine, a purged scratch disk).
+        run = self.dir / "out" / "a"
+        for f in sorted(run.rglob("*"), reverse=True):
+            f.unlink() if f.is_file() else f.rmdir()
+        run.rmdir()
+        out = self.sweep("status", str(s), check_rc=0).stdout
+        self.assertRegex(out, r"a\s+landed")
+        self.assertIn("a: done elsewhere", out)
+        r = self.sweep("run", str(s), "--pack", PACK, check_rc=0)
+        self.assertIn("a: landed in", r.stdout)
+        self.assertFalse(run.exists() and any(run.iterdir()), "a landed point was run again")
+        self.assertEqual([(x["point"], x["state"], x["phi"]) for x in self.results()],
+                         [("a", "landed", phi)])
+        with open(landed) as f:
+            self.assertEqual([(x["state"], x["phi"]) for x in csv.DictReader(f)],
+                             [("done", phi)])
+        # A row made from another scenario is not taken: the point is pending.
+        s = self.write_sweep(points.replace("seed = 5", "seed = 6"),
+                             extra='results = "landed/s.csv"')
+        self.assertRegex(self.sweep("status", str(s), check_rc=0).stdout, r"a\s+pending")
+        # --redo runs a landed point again.
+        s = self.write_sweep(points, extra='results = "landed/s.csv"')
+        r = self.sweep("run", str(s), "--pack", PACK, "--redo", "a", check_rc=0)
+        self.assertIn("a: starting", r.stdout)
+        self.assertEqual([(x["state"], x["phi"]) for x in self.results()], [("done", phi)])
+        bad = self.write_sweep(points, extra='results = 3', name="bad.toml")
+        self.assertIn("'results' must be a file name ending in .csv",
+                      self.sweep("status", str(bad), check_rc=2).stderr)
 
     def test_status_says_when_a_bed_hit_its_step_limit_before_its_stopping_rule(self):
         s = self.write_sweep('[[points]]\nname = "c"\n'
