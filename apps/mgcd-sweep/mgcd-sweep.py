@@ -44,7 +44,7 @@ import time
 import tomllib
 from pathlib import Path
 
-# Its modules (settling evidence, plots, status report) sit beside the script, installed too.
+# Its modules (settling evidence, landed results, plots, status, TOML) sit beside it, installed too.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import sweep_evidence  # noqa: E402
 import sweep_landed  # noqa: E402
@@ -312,11 +312,11 @@ def run_sweep(sweep: dict, pack: str, jobs_n: int, threads: int, redo: set[str],
     for p, scen, run_dir, run_end_changed in jobs:
         if only is not None and p["name"] not in only:
             continue
-        if p["name"] not in redo and sweep_landed.is_landed(p["name"], point_scenario(sweep, p),
-                                                            run_dir, landed):
+        st = point_state(run_dir)
+        sha = sweep_landed.scenario_sha(point_scenario(sweep, p))
+        if p["name"] not in redo and sweep_landed.landed_row(p["name"], st, sha, landed):
             print(f"[sweep] {p['name']}: landed in {sweep['results']}, skipped", flush=True)
             continue
-        st = point_state(run_dir)
         if st == "done" and run_end_changed:
             print(f"[sweep] {p['name']}: done, but its run-end keys changed: continuing it",
                   flush=True)

@@ -56,20 +56,19 @@ def read(path: Path | None) -> dict[str, dict]:
     return out
 
 
-def take(row: dict, landed: dict[str, dict]) -> dict:
-    """The row to report for a point: its landed row when its run folder is gone (state
-    pending) and the landed row was made from the same scenario; else the row itself."""
-    old = landed.get(row["point"])
-    if row["state"] != "pending" or old is None or old.get("scenario_sha") != row["scenario_sha"]:
-        return row
+def landed_row(name: str, state: str, sha: str, landed: dict[str, dict]) -> dict | None:
+    """Point `name`'s landed row when its run folder is gone (state pending) and the row was
+    made from the same scenario (digest `sha`); else None. `run` skips such a point, `collect`
+    reports its row."""
+    old = landed.get(name)
+    if state != "pending" or old is None or old.get("scenario_sha") != sha:
+        return None
     return {**old, "state": "landed"}
 
 
-def is_landed(name: str, scen_doc: dict, run_dir: Path, landed: dict[str, dict]) -> bool:
-    """Whether `run` takes point `name` as done from the landed file."""
-    empty = not run_dir.exists() or not any(run_dir.iterdir())
-    old = landed.get(name)
-    return empty and old is not None and old.get("scenario_sha") == scenario_sha(scen_doc)
+def take(row: dict, landed: dict[str, dict]) -> dict:
+    """The row to report for a point: its landed row (landed_row), else the row itself."""
+    return landed_row(row["point"], row["state"], row["scenario_sha"], landed) or row
 
 
 def write(path: Path, keys: list[str], rows: list[dict]) -> None:
