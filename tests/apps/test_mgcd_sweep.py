@@ -7,7 +7,7 @@ Checks: a sweep runs every point and collects results.csv and its plot; a second
 nothing; an interrupted sweep resumes its point from the checkpoint and ends in the bitwise state
 of an uninterrupted run; a changed point is refused without overwriting; a point whose folder
 is gone counts as done from the landed results of the same scenario; bad sweep files name the
-problem.
+problem; the time-step plot (sweep_dt.py) pairs a bed's runs across CSVs.
 """
 
 import csv
@@ -278,6 +278,44 @@ class SweepTest(unittest.TestCase):
             png = sweep_plots.plot("finite_size", self.dir, rows)
             self.assertGreater(png.stat().st_size, 1000)
             self.assertTrue((self.dir / "finite_size_fit.json").is_file())
+
+    def test_the_time_step_check_pairs_the_same_bed_across_result_files(self):
+        sys.path.insert(0, str(Path(SWEEP).resolve().parent))
+        import sweep_dt
+        cols = ["point", "state", "dt", "phi", "phi_bulk"] + list(sweep_dt.BED_KEYS)
+
+        def row(point, dt, phi, n_big=200, seed=1, state="done"):
+            return {"point": point, "state": state, "dt": dt, "phi": phi, "phi_bulk": 0.83,
+                    "n_big": n_big, "r_big": 0.05, "n_small": 300 * n_big, "r_small": 0.005,
+                    "seed": seed, "mu_pp": 0.0, "below_top": 0.14}
+
+        def write(name, rows, columns=cols):
+            p = self.dir / name
+            with open(p, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
+                w.writeheader()
+                w.writerows(rows)
+            return p
+
+        a = write("a.csv", [row("nb200", 1e-5, 0.815), row("nb400", 1e-5, 0.823, n_big=400),
+                            row("nb200-seed2", 1e-5, 0.814, seed=2)])
+        b = write("b.csv", [row("nb200", 5e-6, 0.808), row("again", 5e-6, 0.9),
+                            row("nb400", 5e-6, "", n_big=400, state="pending"),
+                            row("nb200-seed2", 5e-6, 0.813, seed=2, state="landed")])
+        groups = sweep_dt.beds(sweep_dt.read_rows([a, b]))
+        # nb400 has one finished step only; a second row at a bed's dt does not replace the first.
+        self.assertEqual(sorted(len(v) for v in groups.values()), [2, 2])
+        phis = {int(k[4]): [(float(r["dt"]), float(r["phi"])) for r in v]
+                for k, v in groups.items()}
+        self.assertEqual(phis[1], [(1e-5, 0.815), (5e-6, 0.808)])
+        self.assertEqual(phis[2], [(1e-5, 0.814), (5e-6, 0.813)])
+        bad = write("bad.csv", [row("x", 1e-5, 0.8)], columns=cols[:-1])
+        with self.assertRaisesRegex(sweep_dt.DtError, "bad.csv' line 2: no column below_top"):
+            sweep_dt.read_rows([bad])
+        self.assertEqual(sweep_dt.main([str(self.dir / "dt.png"), str(a)]), 1)  # one step each
+        if have_matplotlib():
+            self.assertEqual(sweep_dt.main([str(self.dir / "dt.png"), str(a), str(b)]), 0)
+            self.assertGreater((self.dir / "dt.png").stat().st_size, 1000)
 
     def test_the_bulk_density_leaves_out_the_floor_and_plane_layers(self):
         sys.path.insert(0, str(Path(SWEEP).resolve().parent))
