@@ -15,9 +15,10 @@ largest step, and prints one line per bed: its phi at each dt and the change fro
 from __future__ import annotations
 
 import csv
-import os
 import sys
 from pathlib import Path
+
+import sweep_plots
 
 TOLERANCE = 0.005  # the check's bound on phi at dt / 2 (issue 18)
 BED_KEYS = ("n_big", "r_big", "n_small", "r_small", "seed", "mu_pp", "below_top")
@@ -39,7 +40,6 @@ def read_rows(paths: list[Path]) -> list[dict]:
             missing = [c for c in ("point", "state", "dt", "phi") + BED_KEYS if c not in r]
             if missing:
                 raise DtError(f"'{p}' line {k}: no column {', '.join(missing)}")
-            r["source"] = p.name
         rows += got
     return rows
 
@@ -57,8 +57,8 @@ def beds(rows: list[dict]) -> dict[tuple, list[dict]]:
 
 
 def describe(key: tuple) -> str:
-    n_big, _, n_small, _, seed, _, _ = key
-    return f"N_b = {int(n_big)}, N_s = {int(n_small):,}, seed {int(seed)}"
+    bed = dict(zip(BED_KEYS, key))
+    return f"N_b = {int(bed['n_big'])}, N_s = {int(bed['n_small']):,}, seed {int(bed['seed'])}"
 
 
 def plot(groups: dict[tuple, list[dict]], out: Path) -> Path:
@@ -74,13 +74,13 @@ def plot(groups: dict[tuple, list[dict]], out: Path) -> Path:
         dts.update(x)
         ref = float(runs[0]["phi"])
         ax.axhspan(ref - TOLERANCE, ref + TOLERANCE, color=color, alpha=0.07, lw=0)
-        ax.plot(x, [float(r["phi"]) for r in runs], "o-", color=color,
-                label=f"{describe(key)}")
+        ax.plot(x, [float(r["phi"]) for r in runs], "o-", color=color, label=describe(key))
         bulk = [(xx, float(r["phi_bulk"])) for xx, r in zip(x, runs) if r.get("phi_bulk")]
         if bulk:
             ax.plot(*zip(*bulk), "o--", color=color, mfc="white", lw=0.8, label="bulk")
     ax.set_xscale("log")
-    ax.set_xticks(sorted(dts), [f"{d:g}" for d in sorted(dts)])
+    dts = sorted(dts)
+    ax.set_xticks(dts, [f"{d:g}" for d in dts])
     ax.minorticks_off()
     ax.set_xlabel("time step dt (s)")
     ax.set_ylabel("packing density φ")
@@ -89,9 +89,7 @@ def plot(groups: dict[tuple, list[dict]], out: Path) -> Path:
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2,
               title="filled: Eq. 17 φ; open: bulk φ", title_fontsize=7)
     fig.tight_layout()
-    tmp = out.with_name(out.stem + ".tmp.png")
-    fig.savefig(tmp)
-    os.replace(tmp, out)
+    out = sweep_plots.save(fig, out.parent, out.stem)
     plt.close(fig)
     return out
 

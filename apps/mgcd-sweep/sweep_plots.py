@@ -54,7 +54,8 @@ def finite_size_fit(done: list[dict]) -> dict | None:
             "phi_at_paper_N_big_se": err_paper, "paper": PAPER_BINARY_MAX}
 
 
-def _save(fig, folder: Path, kind: str) -> Path:
+def save(fig, folder: Path, kind: str) -> Path:
+    """Writes fig to FOLDER/<kind>.png atomically (a temporary file, then a rename)."""
     out = folder / f"{kind}.png"
     tmp = out.with_name(out.stem + ".tmp.png")
     fig.savefig(tmp)
@@ -153,6 +154,6 @@ def plot(kind: str, folder: Path, rows: list[dict]) -> Path | None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    out = _save(fig, folder, kind)
+    out = save(fig, folder, kind)
     plt.close(fig)
     return out
