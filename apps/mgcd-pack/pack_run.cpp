@@ -409,6 +409,9 @@ int run_pack_on(RunGroup& group, const PackOptions& o) {
     folder = check_run_folder(o, sc, !o.resume.empty());
   });
   const std::unique_ptr<PackEngine> engine = start_engine(group, o, sc, checkpoint);
+  // The run has its state now: the [initial] file's particles, which the scenario kept since it
+  // was parsed (about 90 bytes a particle), are not read again.
+  if (sc.initial) sc.initial->loaded = dem::InitialState{};
   group.together([&] {
     const std::uint64_t at = engine->sim().step_count();
     if (o.until > 0 && o.until <= at)

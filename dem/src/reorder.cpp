@@ -26,7 +26,7 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::ve
 }  // namespace
 
 void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& wall_history,
-                       const PackingBox& box, ReorderScratch& s) {
+                       const PackingBox& box, ReorderScratch& s, PairBuffers spare) {
   const std::size_t n = p.size();
   MGCD_ASSERT(nb.history.size() == nb.pairs.size(), "one tangential history per listed pair");
   MGCD_ASSERT(wall_history.size() == n, "one wall history per particle");
@@ -99,8 +99,8 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
                return (std::uint64_t{nb.pairs[q].i} << b) | std::uint64_t{nb.pairs[q].j};
              },
              s.radix);
-  permute(nb.pairs, s.pair_order, s.pairs);
-  permute(nb.history, s.pair_order, s.history);
+  permute(nb.pairs, s.pair_order, spare.pairs);
+  permute(nb.history, s.pair_order, spare.history);
   if constexpr (asserts_enabled()) {
     for (std::size_t q = 0; q < np; ++q) {
       MGCD_ASSERT(nb.pairs[q].i < nb.pairs[q].j && nb.pairs[q].j < n,

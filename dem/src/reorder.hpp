@@ -20,16 +20,16 @@ namespace mgcd::dem::detail {
 struct ReorderScratch {
   std::vector<std::uint32_t> order, order_tmp, inverse, pair_order, pair_order_tmp;
   std::vector<std::uint64_t> key;
-  PairList pairs;
-  std::vector<Vec3d> history;
   RadixScratch radix;
 };
 
 /// Sorts the particles along a Morton curve of their positions (x, y taken periodically,
 /// z between the lowest and highest centre), then renumbers the listed pairs (i < j again, the
 /// image shift and the history negated where i and j swap), sorts them by (i, j), and permutes
-/// the wall histories and the list's reference positions alongside.
+/// the wall histories and the list's reference positions alongside. The pairs and histories
+/// are permuted through `spare` (NeighborList::spare_pair_buffers: no third copy of the list is
+/// kept for this); on return `spare` holds the old order's arrays.
 void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& wall_history,
-                       const PackingBox& box, ReorderScratch& s);
+                       const PackingBox& box, ReorderScratch& s, PairBuffers spare);
 
 }  // namespace mgcd::dem::detail

@@ -168,7 +168,7 @@ std::string Simulation::build_list() {
   if (renumber) {
     par::ProfileLabel label("detect: renumber");
     detail::reorder_particles(state_.particles, state_.neighbors, state_.wall_history, state_.box,
-                              *reorder_);
+                              *reorder_, neighbors_.spare_pair_buffers());
   }
   std::string e = neighbors_.rebuild(state_.particles, state_.box, params_.skin, state_.neighbors,
                                      options_.margins);

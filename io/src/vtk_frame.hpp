@@ -35,8 +35,8 @@ struct FrameData {
   std::vector<std::int64_t> vertex_offsets, vertex_connectivity;
 };
 
-/// Fills `f` from `sim`. The vectors keep their capacity from the frame before, so a steady
-/// series copies into memory it already has (fresh pages would cost more than the copy).
+/// Fills `f` from `sim` (VtuSeries gives every frame a fresh FrameData and frees it once the
+/// frame is written; a reused one keeps its vectors' capacity).
 /// With `owned` (one flag per slot, a rank's piece): only the particles with owned[k] != 0,
 /// and the contacts whose i-end is one of them.
 void snapshot(const dem::Simulation& sim, bool with_contacts, FrameData& f,

@@ -257,20 +257,22 @@ std::size_t VtuSeries::next_frame(double t) {
 void VtuSeries::write_frame(const dem::Simulation& sim) {
   if (options_.pieces > 1)
     throw Error("VtuSeries::write_frame on a series of pieces (write_piece, list_pieces)");
-  // Not the buffer of the frame in flight: the other one's write has completed.
-  std::unique_ptr<detail::FrameData>& slot = buffers_[buffers_[0].get() == in_flight_ ? 1 : 0];
-  if (!slot) slot = std::make_unique<detail::FrameData>();
-  detail::FrameData* frame = slot.get();
+  // A fresh snapshot per frame, freed as soon as its files are written: frames are thousands
+  // of steps apart, so copying into new pages costs little, and the run does not carry a
+  // frame's copy of the particles (about 140 bytes a particle) from one frame to the next.
+  auto owned_frame = std::make_unique<detail::FrameData>();
+  detail::FrameData* frame = owned_frame.get();
   detail::snapshot(sim, options_.contacts, *frame);
   wait_pending();
   rethrow_error();
   const std::size_t index = next_frame(frame->time);
-  in_flight_ = frame;
-  auto write = [this, frame, index] {
+  auto write = [this, owned = std::move(owned_frame), frame, index]() mutable {
     const SeriesEntry entry{frame->time, frame_name("frames", "frame", index)};
     detail::write_particles_vtu(dir_ / entry.file, *frame);
     SeriesEntry contact_entry{frame->time, frame_name("contacts", "contacts", index)};
-    if (frame->with_contacts) detail::write_contacts_vtu(dir_ / contact_entry.file, *frame);
+    const bool with_contacts = frame->with_contacts;
+    if (with_contacts) detail::write_contacts_vtu(dir_ / contact_entry.file, *frame);
+    owned.reset();  // (frame dangles from here on)
     // Only now, with the frame's files complete, do the collections list them.
     frames_.push_back(entry);
     try {
@@ -280,7 +282,7 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
       throw;
     }
     written_.fetch_add(1);
-    if (frame->with_contacts) {
+    if (with_contacts) {
       contacts_.push_back(std::move(contact_entry));
       try {
         write_pvd(dir_ / kContacts, contacts_);
@@ -293,7 +295,6 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
   try {
     pending_ = std::async(std::launch::async, std::move(write));
   } catch (const std::system_error& e) {
-    in_flight_ = nullptr;
     throw Error(fmt::format("cannot start the frame writer of '{}': {}", dir_.string(), e.what()));
   }
 }
@@ -308,8 +309,7 @@ void VtuSeries::write_piece(const dem::Simulation& sim, std::span<const std::uin
   if (owned.size() != sim.particles().size())
     throw Error(fmt::format("a frame piece of '{}' needs one owned flag per particle ({} for {})",
                             dir_.string(), owned.size(), sim.particles().size()));
-  if (!buffers_[0]) buffers_[0] = std::make_unique<detail::FrameData>();
-  detail::FrameData& frame = *buffers_[0];
+  detail::FrameData frame;  // (freed when the piece is written, as write_frame's)
   detail::snapshot(sim, options_.contacts, frame, owned);
   const std::size_t index = next_frame(frame.time);
   detail::write_particles_vtu(dir_ / "frames" / piece_name("frame", index, options_.piece), frame);

@@ -109,7 +109,9 @@ TEST(GlobalOrder, RenumberingIsTheOneProcessRenumbering) {
   dem::NeighborState nb;
   std::vector<dem::Vec3d> wall(n, dem::Vec3d::Zero());
   dem::detail::ReorderScratch scratch;
-  dem::detail::reorder_particles(p, nb, wall, s.box, scratch);
+  mgcd::PairList spare_pairs;
+  std::vector<dem::Vec3d> spare_history;
+  dem::detail::reorder_particles(p, nb, wall, s.box, scratch, {spare_pairs, spare_history});
 
   // Distributed: each rank renumbers the particles its brick owns.
   const BrickGrid g(s.box, auto_dims(s.box, c.size()));

@@ -80,6 +80,12 @@ struct Incidence {
   std::vector<std::uint32_t> j_pairs;  ///< Pair indices sorted by (j, pair index), or none.
 };
 
+/// A pair list and a history array to use as scratch (NeighborList::spare_pair_buffers).
+struct PairBuffers {
+  PairList& pairs;
+  std::vector<Vec3d>& history;
+};
+
 class NeighborList {
  public:
   explicit NeighborList(const DetectorOptions& options = {},
@@ -115,6 +121,11 @@ class NeighborList {
   /// The multigrid level each particle's box was native to at the last build (slot order): an
   /// index into detect_stats().levels, 0 = coarsest (Detector::native_levels).
   void native_levels(std::vector<std::uint8_t>& out) const { detector_->native_levels(out); }
+
+  /// The list's second pair and history arrays, into which a build writes the new list before
+  /// swapping it in: between builds they hold nothing anyone reads, so a caller may use them
+  /// as scratch (and leave them in any state) until the next build.
+  [[nodiscard]] PairBuffers spare_pair_buffers() noexcept { return {new_pairs_, new_history_}; }
 
   [[nodiscard]] const Incidence& incidence() const noexcept { return incidence_; }
   /// Statistics of the last detector call (levels, cell sizes, seconds).

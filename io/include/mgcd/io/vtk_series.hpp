@@ -45,7 +45,6 @@
 #include <exception>
 #include <filesystem>
 #include <future>
-#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -57,10 +56,6 @@
 #include "mgcd/dem/simulation.hpp"
 
 namespace mgcd::io {
-
-namespace detail {
-struct FrameData;
-}
 
 struct SeriesOptions {
   bool contacts = false;  ///< Also write the contact network per frame (lines, normal force).
@@ -134,9 +129,6 @@ class VtuSeries {
   std::vector<SeriesEntry> frames_, contacts_;
   std::size_t next_index_ = 0;
   bool trim_pending_ = false;  ///< resume: the old frames at or after the first new one go.
-  // Two snapshots, used in turn: one may be in flight while the next is filled.
-  std::unique_ptr<detail::FrameData> buffers_[2];
-  const detail::FrameData* in_flight_ = nullptr;
   std::future<void> pending_;
   /// pieces > 1: the frame written by write_piece and not yet listed.
   struct PieceFrame {
