@@ -84,5 +84,30 @@ TEST(PairSinkMerge, EqualsStdSortWithShortAndLongRuns) {
   }
 }
 
+// A list that grows by a few pairs from one merge to the next (a settling bed's candidates,
+// build after build) keeps its buffer: the cleared output gets headroom when it must grow, instead
+// of a fresh allocation of exactly the new count at every merge.
+TEST(PairSinkMerge, AGrowingListKeepsItsBuffer) {
+  const PairList pairs = random_pairs(20000, 60000, 0, 0, 3);
+  PairSink sink;
+  PairList out;
+  std::vector<const Pair*> buffers;
+  for (std::size_t count = 50000; count <= 50400; count += 100) {
+    sink.clear();
+    WorkerPairs& w = sink.local();
+    for (std::size_t q = 0; q < count; ++q) {
+      const int s[3] = {pairs[q].shift[0], pairs[q].shift[1], pairs[q].shift[2]};
+      w.emit(pairs[q].i, pairs[q].j, s);
+    }
+    out.clear();  // as Multigrid::detect hands it over
+    sink.merge(out, 20000);
+    ASSERT_EQ(out.size(), count);
+    EXPECT_TRUE(std::is_sorted(out.begin(), out.end()));
+    buffers.push_back(out.data());
+  }
+  for (std::size_t k = 1; k < buffers.size(); ++k)
+    EXPECT_EQ(buffers[k], buffers[0]) << "merge " << k << " moved the output to a new buffer";
+}
+
 }  // namespace
 }  // namespace mgcd::detail

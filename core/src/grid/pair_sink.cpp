@@ -77,6 +77,11 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
     total += w.count;
     candidates += w.candidates;
   });
+  // `out` comes cleared, so a resize past its capacity would allocate exactly `total`: a list
+  // that grows by a few pairs per build (a bed settling) then got a fresh buffer at every build,
+  // each page faulted in again and the old one left as a hole in the heap. An eighth of headroom
+  // makes that rare.
+  if (total > out.capacity()) out.reserve(total + total / 8);
   out.resize(total);
   std::size_t at = 0;
   workers_.for_each([&](const WorkerPairs& w) {
