@@ -71,7 +71,7 @@ Status BruteForce::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
     }
   });
   stats_.seconds.scan = timer.lap();
-  stats_.candidates = impl_->sink.merge(out, n);
+  stats_.candidates = impl_->sink.merge(out, n).candidates;
   stats_.pairs = out.size();
   stats_.seconds.merge = timer.lap();
   stats_.seconds.total = timer.total();

@@ -109,6 +109,18 @@ std::string_view Multigrid::name() const noexcept {
 }
 
 Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, PairList& out) {
+  return run(boxes, domain, nullptr, out);
+}
+
+Status Multigrid::detect_filtered(std::span<const Aabb> boxes, const Domain& domain,
+                                  const PairFilter& filter, PairList& out) {
+  if (impl_->binning == MultigridBinning::kRebin)
+    return Detector::detect_filtered(boxes, domain, filter, out);
+  return run(boxes, domain, &filter, out);
+}
+
+Status Multigrid::run(std::span<const Aabb> boxes, const Domain& domain, const PairFilter* filter,
+                      PairList& out) {
   detail::CallTimer timer;
   out.clear();
   Impl& im = *impl_;
@@ -180,8 +192,9 @@ Status Multigrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pair
   stats_.seconds.bin = bin;
   stats_.seconds.scan = scan;
   timer.lap();
-  stats_.candidates = im.sink.merge(out, boxes.size());
-  stats_.pairs = out.size();
+  const detail::MergeCounts merged = im.sink.merge(out, boxes.size(), filter);
+  stats_.candidates = merged.candidates;
+  stats_.pairs = merged.found;
   stats_.seconds.merge = timer.lap();
 
   if (M > 0 && im.binning == MultigridBinning::kRebin)

@@ -227,7 +227,7 @@ Status MultilevelBoxing::detect(std::span<const Aabb> boxes, const Domain& domai
     stats_.levels.push_back(ls);
   }
   timer.lap();
-  stats_.candidates = im.sink.merge(out, boxes.size());
+  stats_.candidates = im.sink.merge(out, boxes.size()).candidates;
   stats_.pairs = out.size();
   stats_.seconds.merge = timer.lap();
   if (M > 0) {

@@ -59,7 +59,7 @@ Status SingleGrid::detect(std::span<const Aabb> boxes, const Domain& domain, Pai
     ls.native_cells = im.grid.cells();
     stats_.levels.push_back(ls);
   }
-  stats_.candidates = im.sink.merge(out, boxes.size());
+  stats_.candidates = im.sink.merge(out, boxes.size()).candidates;
   stats_.pairs = out.size();
   if (!stats_.levels.empty()) stats_.levels[0].pairs = out.size();
   stats_.seconds.merge = timer.lap();

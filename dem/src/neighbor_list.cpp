@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 
 #include "mgcd/core/multigrid.hpp"
+#include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem {
@@ -13,7 +15,7 @@ namespace mgcd::dem {
 namespace {
 
 constexpr std::size_t kGrain = 4096;      // particles per parallel piece
-constexpr std::size_t kPairBlock = 8192;  // candidate pairs per filter/merge block
+constexpr std::size_t kPairBlock = 8192;  // listed pairs per block of the history carry
 // Listed pairs from which a build gives its scratch back (memory over the next build's speed).
 constexpr std::size_t kLeanPairs = std::size_t{1} << 20;
 // The incidence's counting sort: a piece per this many pairs, at most kIncidencePieces (each
@@ -33,6 +35,47 @@ Domain packing_domain(const PackingBox& box) {
   domain.periodic = {true, true, false};
   return domain;
 }
+
+// The list's narrow phase, run inside the detector on the box pairs it found, before it sorts
+// them (Detector::detect_filtered): a pair is listed when its listed spheres overlap (within
+// R_i + m_i + R_j + m_j + skin) and, with a pair mask, when one of its ends is kept. Compacted
+// in place, branch free (about half the candidates are dropped).
+class ListedPairs final : public PairFilter {
+ public:
+  ListedPairs(const double* x, const double* listed_radius, double skin, const PackingBox& box,
+              const std::uint8_t* mask)
+      : x_(x), rad_(listed_radius), skin_(skin), lx_(box.lx), ly_(box.ly), mask_(mask) {}
+
+  std::size_t keep(std::span<Pair> pairs) const override {
+    return mask_ != nullptr ? compact<true>(pairs) : compact<false>(pairs);
+  }
+
+ private:
+  template <bool kMasked>
+  std::size_t compact(std::span<Pair> pairs) const {
+    Pair* __restrict cand = pairs.data();
+    const double* __restrict x = x_;
+    const double* __restrict rad = rad_;  // R_k + m_k
+    std::size_t kept = 0;
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const Pair pr = cand[q];
+      const double dx = x[3 * pr.i] - x[3 * pr.j] - pr.shift[0] * lx_;
+      const double dy = x[3 * pr.i + 1] - x[3 * pr.j + 1] - pr.shift[1] * ly_;
+      const double dz = x[3 * pr.i + 2] - x[3 * pr.j + 2];
+      const double reach = rad[pr.i] + rad[pr.j] + skin_;
+      cand[kept] = pr;
+      bool keep = dx * dx + dy * dy + dz * dz <= reach * reach;
+      if constexpr (kMasked) keep = keep && (mask_[pr.i] | mask_[pr.j]) != 0;
+      kept += keep ? 1 : 0;
+    }
+    return kept;
+  }
+
+  const double* x_;
+  const double* rad_;
+  double skin_, lx_, ly_;
+  const std::uint8_t* mask_;
+};
 
 double wrap(double x, double l) {
   if (x >= 0.0 && x < l) return x;
@@ -146,82 +189,48 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
     }
   });
   label.emplace("detect: multigrid");
-  if (Status st = detector_->detect(boxes_, packing_domain(box), candidates_); !st.ok())
+  // With a pair mask, a pair with neither end kept is dropped as well.
+  const ListedPairs listed(p.position.data()->data(), new_ref_radius_.data(), skin, box,
+                           pair_mask_.empty() ? nullptr : pair_mask_.data());
+  if (Status st = detector_->detect_filtered(boxes_, packing_domain(box), listed, candidates_);
+      !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
-  // Keep the candidates whose listed spheres overlap (within R_i + m_i + R_j + m_j + skin),
-  // compacted in place to the front of their block (branch free: about half are dropped); then
-  // carry their history.
-  label.emplace("detect: filter, merge");
-  const std::size_t c = candidates_.size();
-  const std::size_t blocks = (c + kPairBlock - 1) / kPairBlock;
-  block_count_.assign(blocks + 1, 0);
-  // With a pair mask, a pair with neither end kept is dropped as well.
-  const std::uint8_t* const mask = pair_mask_.empty() ? nullptr : pair_mask_.data();
-  auto compact = [&]<bool kMasked>(std::size_t b0, std::size_t b1) {
-    Pair* __restrict cand = candidates_.data();
-    const double* __restrict x = p.position.data()->data();
-    const double* __restrict rad = new_ref_radius_.data();  // R_k + m_k
-    for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t s = b * kPairBlock, e = std::min(c, s + kPairBlock);
-      std::size_t kept = s;
-      for (std::size_t q = s; q < e; ++q) {
-        const Pair pr = cand[q];
-        const double dx = x[3 * pr.i] - x[3 * pr.j] - pr.shift[0] * box.lx;
-        const double dy = x[3 * pr.i + 1] - x[3 * pr.j + 1] - pr.shift[1] * box.ly;
-        const double dz = x[3 * pr.i + 2] - x[3 * pr.j + 2];
-        const double reach = rad[pr.i] + rad[pr.j] + skin;
-        cand[kept] = pr;
-        bool keep = dx * dx + dy * dy + dz * dz <= reach * reach;
-        if constexpr (kMasked) keep = keep && (mask[pr.i] | mask[pr.j]) != 0;
-        kept += keep ? 1 : 0;
-      }
-      block_count_[b] = static_cast<std::uint32_t>(kept - s);
-    }
-  };
-  par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
-    if (mask != nullptr)
-      compact.template operator()<true>(b0, b1);
-    else
-      compact.template operator()<false>(b0, b1);
-  });
-  const std::uint32_t total = par::exclusive_scan(block_count_);
+  // candidates_ holds the listed pairs, sorted by (i, j): carry their history from the old list.
+  label.emplace("detect: history");
+  const std::size_t total = candidates_.size();
   if (total > (std::numeric_limits<std::uint32_t>::max() >> 1))
     return "neighbour list: more than 2^31 - 1 pairs (reduce the skin or the particle count)";
-  new_pairs_.resize(total);
   new_history_.resize(total);
   const PairList& old = state.pairs;
+  const std::size_t blocks = (total + kPairBlock - 1) / kPairBlock;
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t s = b * kPairBlock, out0 = block_count_[b];
-      const std::size_t kept = block_count_[b + 1] - out0;
-      if (kept == 0) continue;
+      const std::size_t s = b * kPairBlock, e = std::min(total, s + kPairBlock);
       auto it = std::lower_bound(old.begin(), old.end(), pair_key(candidates_[s]),
                                  [](const Pair& a, std::uint64_t k) { return pair_key(a) < k; });
       std::size_t o = static_cast<std::size_t>(it - old.begin());
-      for (std::size_t a = 0; a < kept; ++a) {
-        const Pair pr = candidates_[s + a];
-        const std::uint64_t key = pair_key(pr);
+      for (std::size_t q = s; q < e; ++q) {
+        const std::uint64_t key = pair_key(candidates_[q]);
         while (o < old.size() && pair_key(old[o]) < key) ++o;
-        new_pairs_[out0 + a] = pr;
-        new_history_[out0 + a] =
+        new_history_[q] =
             (o < old.size() && pair_key(old[o]) == key) ? state.history[o] : Vec3d::Zero();
       }
     }
   });
-  state.pairs.swap(new_pairs_);
+  state.pairs.swap(candidates_);
   state.history.swap(new_history_);
   state.ref_position.swap(new_ref_position_);
   state.ref_radius.swap(new_ref_radius_);
   ++state.builds;
-  state.detector_pairs = c;
+  state.detector_pairs = detector_->stats().pairs;
   label.emplace("detect: incidence");
   build_incidence(state.pairs, n);
-  // A big list does not keep its double buffers and the detector's raw pairs between builds
-  // (after the swaps they hold the last list's data): about 55 bytes per listed pair and 12 per
-  // candidate, against a few per cent more time for the next build to fault them in again.
+  // A big list does not keep its second buffers between builds (after the swaps they hold the
+  // last list's data): about 36 bytes per listed pair, against a few per cent more time for the
+  // next build to fault them in again.
   if (state.pairs.size() >= kLeanPairs) {
-    for (auto* v : {&new_pairs_, &candidates_}) PairList().swap(*v);
+    PairList().swap(candidates_);
     std::vector<Vec3d>().swap(new_history_);
     std::vector<Vec3d>().swap(new_ref_position_);
     std::vector<double>().swap(new_ref_radius_);

@@ -2,6 +2,7 @@ add_executable(mgcd_core_tests
   test_parallel.cpp
   test_radix_sort.cpp
   test_pair_sink.cpp
+  test_pair_filter.cpp
   test_detectors.cpp
   test_huge_alloc.cpp
   test_internal_checks.cpp

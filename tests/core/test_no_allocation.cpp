@@ -56,5 +56,28 @@ TEST(WarmCalls, AllocateNothing) {
   }
 }
 
+// Multigrid's filtered merge (single insert: the filter before the merge) reuses its block list.
+TEST(WarmCalls, FilteredCallsAllocateNothing) {
+  par::ThreadLimit one(1);
+  auto w = workloads::scatter(workloads::power_law(30000, 1.0, 30.0, 3.0, 4), 0.2, 4,
+                              {true, true, false});
+  struct EveryOther final : PairFilter {
+    std::size_t keep(std::span<Pair> pairs) const override {
+      std::size_t k = 0;
+      for (const Pair& p : pairs)
+        if ((p.i + p.j) % 2 == 0) pairs[k++] = p;
+      return k;
+    }
+  } filter;
+  auto det = make_detector(Method::kMultigridSingleInsert);
+  PairList out;
+  ASSERT_TRUE(det->detect_filtered(w.boxes, w.domain, filter, out).ok());
+  ASSERT_TRUE(det->detect_filtered(w.boxes, w.domain, filter, out).ok());
+  const long before = g_news.load();
+  ASSERT_TRUE(det->detect_filtered(w.boxes, w.domain, filter, out).ok());
+  EXPECT_EQ(g_news.load() - before, 0) << "a warm filtered call allocated";
+  EXPECT_GT(out.size(), 0u);
+}
+
 }  // namespace
 }  // namespace mgcd

@@ -57,7 +57,7 @@ PairList merged(const PairList& pairs, std::uint32_t n) {
     }
   }
   PairList out;
-  EXPECT_EQ(sink.merge(out, n), 0u);  // no candidates counted here
+  EXPECT_EQ(sink.merge(out, n).candidates, 0u);  // no candidates counted here
   return out;
 }
 

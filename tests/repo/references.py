@@ -36,6 +36,7 @@ EXTERNAL = {
     "--hostfile": "mpirun (Open MPI), README.md",
     "--map-by": "mpirun (Open MPI), README.md",
     "--mca": "mpirun (Open MPI), README.md, docs/distributed.md",
+    "--no-install-recommends": "apt-get (Debian), tests/dem/peers/README.md",
     # A script of the repository without a --help: its usage is its header comment.
     "--merge": "tests/fuzz/run_fuzzers.sh, docs/reliability.md",
     "--no-balance": "tests/dist/dist_throughput.cpp (usage in its header), docs/distributed.md",

@@ -11,6 +11,7 @@ namespace {
 
 constexpr std::size_t kRunBlock = 32768;
 constexpr std::size_t kShortRun = 16;
+constexpr std::size_t kFilterBlock = 8192;  // pairs per block of a filtered merge
 
 // Sorts a run of pairs of one i by j: insertion for the short runs of most objects, std::sort
 // for the long ones (a big box among many small). (i, j) is unique in a pair list, so the order
@@ -70,25 +71,50 @@ void sort_runs_by_j(PairList& pairs, std::vector<std::size_t>& bounds) {
 
 }  // namespace
 
-std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
-  std::size_t total = 0;
-  std::uint64_t candidates = 0;
+MergeCounts PairSink::merge(PairList& out, std::size_t n_boxes, const PairFilter* filter) {
+  MergeCounts counts;
   workers_.for_each([&](const WorkerPairs& w) {
-    total += w.count;
-    candidates += w.candidates;
+    counts.found += w.count;
+    counts.candidates += w.candidates;
   });
-  // `out` comes cleared, so a resize past its capacity would allocate exactly `total`: a list
-  // that grows by a few pairs per build (a bed settling) then got a fresh buffer at every build,
-  // each page faulted in again and the old one left as a hole in the heap. An eighth of headroom
-  // makes that rare.
-  if (total > out.capacity()) out.reserve(total + total / 8);
-  out.resize(total);
-  std::size_t at = 0;
-  workers_.for_each([&](const WorkerPairs& w) {
-    std::copy(w.buf.begin(), w.buf.begin() + static_cast<std::ptrdiff_t>(w.count),
-              out.begin() + static_cast<std::ptrdiff_t>(at));
-    at += w.count;
-  });
+  // `out` comes cleared, so a resize past its capacity would allocate exactly the new count: a
+  // list that grows by a few pairs per build (a bed settling) then got a fresh buffer at every
+  // build, each page faulted in again and the old one left as a hole in the heap. An eighth of
+  // headroom makes that rare.
+  auto size_out = [&out](std::size_t total) {
+    if (total > out.capacity()) out.reserve(total + total / 8);
+    out.resize(total);
+  };
+  if (filter == nullptr) {
+    size_out(counts.found);
+    std::size_t at = 0;
+    workers_.for_each([&](const WorkerPairs& w) {
+      std::copy(w.buf.begin(), w.buf.begin() + static_cast<std::ptrdiff_t>(w.count),
+                out.begin() + static_cast<std::ptrdiff_t>(at));
+      at += w.count;
+    });
+  } else {
+    blocks_.clear();
+    workers_.for_each([&](WorkerPairs& w) {
+      for (std::size_t s = 0; s < w.count; s += kFilterBlock)
+        blocks_.push_back(Block{w.buf.data() + s, std::min(kFilterBlock, w.count - s), 0, 0});
+    });
+    par::parallel_for(0, blocks_.size(), 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b)
+        blocks_[b].kept = filter->keep(std::span<Pair>(blocks_[b].begin, blocks_[b].size));
+    });
+    std::size_t total = 0;
+    for (Block& b : blocks_) {
+      b.at = total;
+      total += b.kept;
+    }
+    size_out(total);
+    par::parallel_for(0, blocks_.size(), 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b)
+        std::copy(blocks_[b].begin, blocks_[b].begin + blocks_[b].kept,
+                  out.begin() + static_cast<std::ptrdiff_t>(blocks_[b].at));
+    });
+  }
   // By i (a radix sort of half the key bits), then each run of one i by j: an object has few
   // partners, so the runs are short (at 1e6 monosize boxes, 0.4 pairs per object).
   radix_sort_top_first(
@@ -101,7 +127,7 @@ std::uint64_t PairSink::merge(PairList& out, std::size_t n_boxes) {
                   "merged pairs sorted by (i, j), each once");
     }
   }
-  return candidates;
+  return counts;
 }
 
 std::size_t PairSink::bytes() const {

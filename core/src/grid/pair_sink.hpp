@@ -8,6 +8,7 @@
 
 #include "grid/huge_alloc.hpp"
 #include "mgcd/core/pair.hpp"
+#include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/core/radix_sort.hpp"
 
@@ -81,6 +82,13 @@ struct PairWriter {
   void commit(WorkerPairs& w) const { w.count = count; }
 };
 
+// What a merge counted: box-box tests, and the overlapping pairs the workers found (before any
+// filter).
+struct MergeCounts {
+  std::uint64_t candidates = 0;
+  std::size_t found = 0;
+};
+
 class PairSink {
  public:
   void clear() {
@@ -97,8 +105,9 @@ class PairSink {
     return n;
   }
 
-  // Gathers every worker's pairs into out, sorted by (i, j); returns the candidate count.
-  std::uint64_t merge(PairList& out, std::size_t n_boxes);
+  // Gathers every worker's pairs into out, sorted by (i, j): all of them, or with a filter
+  // those it keeps (run on fixed blocks of each worker's pairs in parallel, before the sort).
+  MergeCounts merge(PairList& out, std::size_t n_boxes, const PairFilter* filter = nullptr);
 
   [[nodiscard]] std::size_t bytes() const;
 
@@ -107,6 +116,13 @@ class PairSink {
   HugeUninitVector<Pair> tmp_;
   RadixScratch radix_;
   std::vector<std::size_t> run_bounds_;  // the run sort's owned ranges, 2 per block
+  // A filtered merge's blocks: a worker's pairs [begin, begin + kept) after the filter ran on
+  // [begin, end); at: where the kept ones go in the output.
+  struct Block {
+    Pair* begin;
+    std::size_t size, kept, at;
+  };
+  std::vector<Block> blocks_;
 };
 
 }  // namespace mgcd::detail

@@ -17,6 +17,7 @@
 #include "mgcd/core/domain.hpp"
 #include "mgcd/core/geometry.hpp"
 #include "mgcd/core/pair.hpp"
+#include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/status.hpp"
 
 namespace mgcd {
@@ -66,6 +67,13 @@ class Detector {
   /// the error (naming the first bad box) and leaves `out` empty.
   [[nodiscard]] virtual Status detect(std::span<const Aabb> boxes, const Domain& domain,
                                       PairList& out) = 0;
+
+  /// detect(), keeping only the pairs `filter` keeps (the same order): the pairs of detect()'s
+  /// output for which the filter says yes. stats().pairs still counts every box pair found. This
+  /// default filters detect()'s output; a detector may instead filter the pairs before it sorts
+  /// them (Multigrid, single insert), which sorts and stores fewer.
+  [[nodiscard]] virtual Status detect_filtered(std::span<const Aabb> boxes, const Domain& domain,
+                                               const PairFilter& filter, PairList& out);
 
   /// Statistics of the last successful call.
   [[nodiscard]] const DetectStats& stats() const noexcept { return stats_; }

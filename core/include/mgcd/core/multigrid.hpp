@@ -29,9 +29,15 @@ class Multigrid final : public Detector {
   [[nodiscard]] std::string_view name() const noexcept override;
   [[nodiscard]] Status detect(std::span<const Aabb> boxes, const Domain& domain,
                               PairList& out) override;
+  /// Single insert: the filter runs on each worker's pairs before the merge, which then sorts
+  /// only the kept ones. Rebin: Detector's default (its per-level counts read the merged pairs).
+  [[nodiscard]] Status detect_filtered(std::span<const Aabb> boxes, const Domain& domain,
+                                       const PairFilter& filter, PairList& out) override;
   void native_levels(std::vector<std::uint8_t>& out) const override;
 
  private:
+  [[nodiscard]] Status run(std::span<const Aabb> boxes, const Domain& domain,
+                           const PairFilter* filter, PairList& out);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
