@@ -137,13 +137,12 @@ py::object PyDetector::detect_spheres(py::handle centers_obj, py::handle radii_o
     bad = sphere_boxes(centers.data, radii.data, centers.rows, spheres_.boxes);
     if (bad == centers.rows) {
       if (!dom.given) dom.domain = Domain::bounding(spheres_.boxes);
-      status = detector_->detect(spheres_.boxes, dom.domain, pairs_);
+      const TouchingSpheres touching(centers.data, radii.data, dom.domain);
+      status = detector_->detect_filtered(spheres_.boxes, dom.domain, touching, pairs_);
     }
     if (bad == centers.rows && status.ok()) {
-      const std::size_t kept =
-          mark_touching(pairs_, centers.data, radii.data, dom.domain, spheres_);
-      out.allocate(kept, dom.domain.any_periodic());
-      write_touching(pairs_, spheres_, out.ij_data, out.shift_data);
+      out.allocate(pairs_.size(), dom.domain.any_periodic());
+      write_pairs(pairs_, out.ij_data, out.shift_data);
     }
   }
   if (bad != centers.rows) {
