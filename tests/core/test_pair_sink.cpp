@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grid/pair_sink.hpp"
+#include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -81,6 +82,43 @@ TEST(PairSinkMerge, EqualsStdSortWithShortAndLongRuns) {
       EXPECT_TRUE(merged(pairs, c.n) == want)
           << "n " << c.n << " pairs " << c.count << " threads " << t;
     }
+  }
+}
+
+// A filtered merge (the filter on fixed blocks of each worker's pairs, in parallel, then the
+// kept pairs copied block by block): the filter's pairs in (i, j) order, at 1 and 4 threads, with
+// pairs spread over several workers; the counts are those before the filter. CI runs it under
+// ThreadSanitizer (the blocks' filter calls and copies must share nothing).
+TEST(PairSinkMerge, AFilteredMergeKeepsTheFiltersPairsInOrder) {
+  struct OddSum final : PairFilter {
+    std::size_t keep(std::span<Pair> pairs) const override {
+      std::size_t k = 0;
+      for (const Pair& p : pairs)
+        if ((p.i + p.j) % 2 == 1) pairs[k++] = p;
+      return k;
+    }
+  } filter;
+  const std::uint32_t n = 200000;
+  const PairList pairs = random_pairs(n, 150000, 3, 20000, 11);
+  PairList want;
+  for (const Pair& p : pairs)
+    if ((p.i + p.j) % 2 == 1) want.push_back(p);
+  std::sort(want.begin(), want.end());
+  for (int t : {1, 4}) {
+    par::ThreadLimit limit(t);
+    PairSink sink;
+    // The scans' way: pairs stored from several tasks (so, with threads, several workers).
+    par::parallel_for(0, pairs.size(), 1024, [&](std::size_t b, std::size_t e) {
+      WorkerPairs& w = sink.local();
+      for (std::size_t q = b; q < e; ++q) {
+        const int s[3] = {pairs[q].shift[0], pairs[q].shift[1], pairs[q].shift[2]};
+        w.emit(pairs[q].i, pairs[q].j, s);
+      }
+    });
+    PairList out;
+    const MergeCounts c = sink.merge(out, n, &filter);
+    EXPECT_EQ(c.found, pairs.size()) << t << " threads";
+    EXPECT_TRUE(out == want) << t << " threads: " << out.size() << " pairs, want " << want.size();
   }
 }
 
