@@ -254,8 +254,12 @@ void NeighborList::restore(const NeighborState& state, std::size_t n, const Pack
     for (std::size_t i = b; i < e; ++i)
       boxes_[i] = skin_box(state.ref_position[i], state.ref_radius[i], 0.5 * skin);
   });
-  // The same boxes as the build's, so the same levels; the pairs found are not needed.
-  (void)detector_->detect(boxes_, packing_domain(box), candidates_);
+  // The same boxes as the build's, so the same levels and statistics; the pairs found are not
+  // needed, so none is kept (or sorted).
+  struct KeepNone final : PairFilter {
+    std::size_t keep(std::span<Pair>) const override { return 0; }
+  };
+  (void)detector_->detect_filtered(boxes_, packing_domain(box), KeepNone{}, candidates_);
 }
 
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {
