@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../common/parity_filter.hpp"
 #include "mgcd/core/detector.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/core/workloads.hpp"
@@ -61,14 +62,7 @@ TEST(WarmCalls, FilteredCallsAllocateNothing) {
   par::ThreadLimit one(1);
   auto w = workloads::scatter(workloads::power_law(30000, 1.0, 30.0, 3.0, 4), 0.2, 4,
                               {true, true, false});
-  struct EveryOther final : PairFilter {
-    std::size_t keep(std::span<Pair> pairs) const override {
-      std::size_t k = 0;
-      for (const Pair& p : pairs)
-        if ((p.i + p.j) % 2 == 0) pairs[k++] = p;
-      return k;
-    }
-  } filter;
+  const testing::ParityFilter filter(0);
   auto det = make_detector(Method::kMultigridSingleInsert);
   PairList out;
   ASSERT_TRUE(det->detect_filtered(w.boxes, w.domain, filter, out).ok());

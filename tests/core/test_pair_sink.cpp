@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "../common/parity_filter.hpp"
 #include "grid/pair_sink.hpp"
-#include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::detail {
@@ -90,19 +90,12 @@ TEST(PairSinkMerge, EqualsStdSortWithShortAndLongRuns) {
 // pairs spread over several workers; the counts are those before the filter. CI runs it under
 // ThreadSanitizer (the blocks' filter calls and copies must share nothing).
 TEST(PairSinkMerge, AFilteredMergeKeepsTheFiltersPairsInOrder) {
-  struct OddSum final : PairFilter {
-    std::size_t keep(std::span<Pair> pairs) const override {
-      std::size_t k = 0;
-      for (const Pair& p : pairs)
-        if ((p.i + p.j) % 2 == 1) pairs[k++] = p;
-      return k;
-    }
-  } filter;
+  const testing::ParityFilter filter(1);
   const std::uint32_t n = 200000;
   const PairList pairs = random_pairs(n, 150000, 3, 20000, 11);
   PairList want;
   for (const Pair& p : pairs)
-    if ((p.i + p.j) % 2 == 1) want.push_back(p);
+    if (filter.kept(p)) want.push_back(p);
   std::sort(want.begin(), want.end());
   for (int t : {1, 4}) {
     par::ThreadLimit limit(t);
