@@ -192,13 +192,14 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   // With a pair mask, a pair with neither end kept is dropped as well.
   const ListedPairs listed(p.position.data()->data(), new_ref_radius_.data(), skin, box,
                            pair_mask_.empty() ? nullptr : pair_mask_.data());
-  if (Status st = detector_->detect_filtered(boxes_, packing_domain(box), listed, candidates_);
+  if (Status st = detector_->detect_filtered(boxes_, packing_domain(box), listed, new_pairs_);
       !st.ok())
     return "neighbour list: contact detection failed: " + st.message;
 
-  // candidates_ holds the listed pairs, sorted by (i, j): carry their history from the old list.
+  // new_pairs_ holds the listed pairs (the detector's output), sorted by (i, j): carry their
+  // history from the old list.
   label.emplace("detect: history");
-  const std::size_t total = candidates_.size();
+  const std::size_t total = new_pairs_.size();
   if (total > (std::numeric_limits<std::uint32_t>::max() >> 1))
     return "neighbour list: more than 2^31 - 1 pairs (reduce the skin or the particle count)";
   new_history_.resize(total);
@@ -207,18 +208,18 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   par::parallel_for(0, blocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       const std::size_t s = b * kPairBlock, e = std::min(total, s + kPairBlock);
-      auto it = std::lower_bound(old.begin(), old.end(), pair_key(candidates_[s]),
+      auto it = std::lower_bound(old.begin(), old.end(), pair_key(new_pairs_[s]),
                                  [](const Pair& a, std::uint64_t k) { return pair_key(a) < k; });
       std::size_t o = static_cast<std::size_t>(it - old.begin());
       for (std::size_t q = s; q < e; ++q) {
-        const std::uint64_t key = pair_key(candidates_[q]);
+        const std::uint64_t key = pair_key(new_pairs_[q]);
         while (o < old.size() && pair_key(old[o]) < key) ++o;
         new_history_[q] =
             (o < old.size() && pair_key(old[o]) == key) ? state.history[o] : Vec3d::Zero();
       }
     }
   });
-  state.pairs.swap(candidates_);
+  state.pairs.swap(new_pairs_);
   state.history.swap(new_history_);
   state.ref_position.swap(new_ref_position_);
   state.ref_radius.swap(new_ref_radius_);
@@ -230,7 +231,7 @@ std::string NeighborList::rebuild(ParticleStore& p, const PackingBox& box, doubl
   // last list's data): about 36 bytes per listed pair, against a few per cent more time for the
   // next build to fault them in again.
   if (state.pairs.size() >= kLeanPairs) {
-    PairList().swap(candidates_);
+    PairList().swap(new_pairs_);
     std::vector<Vec3d>().swap(new_history_);
     std::vector<Vec3d>().swap(new_ref_position_);
     std::vector<double>().swap(new_ref_radius_);
@@ -259,7 +260,7 @@ void NeighborList::restore(const NeighborState& state, std::size_t n, const Pack
   struct KeepNone final : PairFilter {
     std::size_t keep(std::span<Pair>) const override { return 0; }
   };
-  (void)detector_->detect_filtered(boxes_, packing_domain(box), KeepNone{}, candidates_);
+  (void)detector_->detect_filtered(boxes_, packing_domain(box), KeepNone{}, new_pairs_);
 }
 
 void NeighborList::build_incidence(const PairList& pairs, std::size_t n) {

@@ -125,7 +125,7 @@ class NeighborList {
   /// The list's second pair and history arrays, into which a build writes the new list before
   /// swapping it in: between builds they hold nothing anyone reads, so a caller may use them
   /// as scratch (and leave them in any state) until the next build.
-  [[nodiscard]] PairBuffers spare_pair_buffers() noexcept { return {candidates_, new_history_}; }
+  [[nodiscard]] PairBuffers spare_pair_buffers() noexcept { return {new_pairs_, new_history_}; }
 
   [[nodiscard]] const Incidence& incidence() const noexcept { return incidence_; }
   /// Statistics of the last detector call (levels, cell sizes, seconds).
@@ -140,7 +140,7 @@ class NeighborList {
 
   std::unique_ptr<Detector> detector_;
   std::vector<Aabb> boxes_;
-  PairList candidates_;  ///< The detector's output (the new list), then the old list's arrays.
+  PairList new_pairs_;  ///< The detector's output (the new list), then the old list's arrays.
   std::vector<Vec3d> new_history_;
   std::vector<Vec3d> new_ref_position_;  ///< Filled by the wrap pass, swapped in on success.
   std::vector<double> new_ref_radius_;
