@@ -260,19 +260,18 @@ void VtuSeries::write_frame(const dem::Simulation& sim) {
   // A fresh snapshot per frame, freed as soon as its files are written: frames are thousands
   // of steps apart, so copying into new pages costs little, and the run does not carry a
   // frame's copy of the particles (about 140 bytes a particle) from one frame to the next.
-  auto owned_frame = std::make_unique<detail::FrameData>();
-  detail::FrameData* frame = owned_frame.get();
+  auto frame = std::make_unique<detail::FrameData>();
   detail::snapshot(sim, options_.contacts, *frame);
   wait_pending();
   rethrow_error();
   const std::size_t index = next_frame(frame->time);
-  auto write = [this, owned = std::move(owned_frame), frame, index]() mutable {
+  auto write = [this, frame = std::move(frame), index]() mutable {
     const SeriesEntry entry{frame->time, frame_name("frames", "frame", index)};
     detail::write_particles_vtu(dir_ / entry.file, *frame);
     SeriesEntry contact_entry{frame->time, frame_name("contacts", "contacts", index)};
     const bool with_contacts = frame->with_contacts;
     if (with_contacts) detail::write_contacts_vtu(dir_ / contact_entry.file, *frame);
-    owned.reset();  // (frame dangles from here on)
+    frame.reset();
     // Only now, with the frame's files complete, do the collections list them.
     frames_.push_back(entry);
     try {
