@@ -3,8 +3,10 @@
 find_package(Eigen3 CONFIG REQUIRED)
 add_library(mgcd_dem
   src/bed_density.cpp
+  src/cross_pairs.cpp
   src/cut_choice.cpp
   src/forces.cpp
+  src/halo.cpp
   src/initial_state.cpp
   src/integrator.cpp
   src/measures.cpp

@@ -1,9 +1,9 @@
 #pragma once
 // The force stages of one step (internal).
 //
-// The production path (piece_forces.cpp) runs over owned pieces (pieces.hpp): the cross pairs
-// first, stored per pair; then per piece its incoming cross contributions, its interior pairs
-// added straight into its particles' sums (scatter), its outgoing cross contributions, and the
+// The production path (piece_forces.hpp) runs over owned pieces (pieces.hpp): per piece its
+// incoming cross pairs, its interior pairs, its outgoing cross pairs, each force added straight
+// into its particles' sums (scatter; the cross pairs from the cut's halo, halo.hpp), and the
 // per-particle finish (wall, gravity, closing half kick). The reference path, its twin for the
 // tests, computes every pair stored per pair (compute_pair_forces) and sums each particle's
 // pairs through the CSR incidence (gather_and_kick). Both add each particle's pair forces in
@@ -32,10 +32,6 @@ struct PairForces {
   /// on i (N) and n x F_t (N), zero for the pairs apart after a dense pass.
   std::vector<Vec3d> force;
   std::vector<Vec3d> n_cross_ft;
-  /// The production path's cross pairs, by their place in PieceLayout::cross: force on i and
-  /// n x F_t, read back by the pieces that own the other end.
-  std::vector<Vec3d> cross_force;
-  std::vector<Vec3d> cross_ncf;
   /// Dashpot coefficient per listed pair (dashpot_eta), derived from the masses; refreshed by
   /// prepare_pairs after every neighbour build (empty under the hysteretic law).
   std::vector<double> eta;
@@ -108,8 +104,6 @@ struct PairInputs {
   double* __restrict normal;   ///< Per pair: the signed normal force.
   double* __restrict force;    ///< Per pair (reference path).
   double* __restrict ncf;      ///< Per pair (reference path).
-  double* __restrict cross_f;  ///< Per cross pair (production path).
-  double* __restrict cross_t;
   double* __restrict acc_f;          ///< Per-particle force sums (the scatter).
   double* __restrict acc_t;          ///< Per-particle n x F_t sums (the scatter).
   std::uint8_t* __restrict touched;  ///< 1 where the pair touched at the last evaluation.
@@ -127,14 +121,10 @@ struct PairInputs {
 ///
 /// pairs_owned: pairs [b, e) in order, each touching pair's force added straight into its two
 /// particles' sums (j's, then i's); the pairs with j >= end_j (cross
-/// pairs, done before) are left alone (end_j = kNoCross: the last piece, none).
+/// pairs, done on their own: halo.hpp) are left alone (end_j = kNoCross: the last piece, none).
 inline constexpr std::uint32_t kNoCross = 0xFFFFFFFFu;
 ContactTally pairs_owned(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
                          std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse);
-/// pairs_listed: the pairs list[c] for c in [c0, c1), each stored at c in cross_force[] and
-/// cross_ncf[] (pairs apart keep their old values: read only those whose touched flag is set).
-ContactTally pairs_listed(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
-                          const std::uint32_t* list, std::size_t c0, std::size_t c1);
 
 /// Reference forces stage: every listed pair in parallel, stored per pair (force, n_cross_ft),
 /// for gather_and_kick.
@@ -193,58 +183,9 @@ GatherTally gather_and_kick(const FinishArgs& a, const Incidence& inc, const Pai
 GatherTally finish_from_sums(const FinishArgs& a, std::size_t b, std::size_t e, PairForces& pf,
                              bool torque);
 
-/// The production forces stage over the pieces of `layout` (see the top of this file): the
-/// cross pairs, then every piece's sums and finish. Returns the pairs' tally and the finish's.
-struct StepTally {
-  ContactTally pairs;
-  GatherTally finish;
-  double cross_seconds = 0.0;   ///< Wall seconds of the first pass (the cross pairs).
-  double pair_seconds = 0.0;    ///< Thread seconds in the second pass's pair work ...
-  double finish_seconds = 0.0;  ///< ... and in its finish (to split the stage's wall time).
-};
 /// Per leaf of the layout, the listed pairs whose i it holds that touch now (the geometric test
 /// alone: the work estimate of build_pieces).
 void count_touching(const PairInputs& in, const PieceLayout& layout,
                     const std::vector<std::uint32_t>& i_start, std::vector<std::uint32_t>& out);
-
-/// One piece's part of the second pass, and where its time went.
-struct PieceTally {
-  ContactTally pairs;
-  GatherTally finish;  ///< Its leaves' finishes, joined (exact: in any order).
-  double pair_seconds = 0.0;    ///< Summed over the pieces (thread seconds).
-  double finish_seconds = 0.0;  ///< Likewise.
-  static PieceTally join(PieceTally a, const PieceTally& b) noexcept {
-    a.pairs = ContactTally::join(a.pairs, b.pairs);
-    a.finish = GatherTally::join(a.finish, b.finish);
-    a.pair_seconds += b.pair_seconds;
-    a.finish_seconds += b.finish_seconds;
-    return a;
-  }
-};
-
-/// What the production path keeps between steps: the layout (valid until the next neighbour
-/// build or a change of the piece count) and the per-leaf and per-piece tallies.
-struct PieceScratch {
-  PieceLayout layout;
-  std::vector<ContactTally> cross_tally;
-  std::vector<PieceTally> own_tally;
-  std::vector<std::uint32_t> leaf_touching;
-  std::vector<double> leaf_cost;   ///< The cut's estimate of each leaf's work (rebalanced).
-  std::vector<double> leaf_scale;  ///< What rebalancing learned: measured over counted work.
-  /// Thread seconds of each piece's second pass since the cut, and the steps they cover: the
-  /// measured balance (the cut never changes the state, so it may follow the clock).
-  std::vector<double> piece_seconds;
-  std::uint64_t timed_steps = 0;
-  std::size_t pieces = 0;  ///< The piece count the layout was built for (0: none yet).
-  bool valid = false;
-};
-
-/// After `timed_steps` steps on a cut whose slowest piece took more than `tolerance` times the
-/// mean: scales each leaf's cost by its piece's measured time per unit of estimate, so that the
-/// next cut follows the clock. Returns whether it did (the layout must then be rebuilt).
-bool rebalance(PieceScratch& scratch, std::uint64_t min_steps, double tolerance);
-
-StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, NeighborState& nb,
-                       bool sparse, PieceScratch& scratch, PairForces& pf);
 
 }  // namespace mgcd::dem::detail

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "halo.hpp"
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
@@ -83,13 +84,19 @@ TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neigh
 }
 
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned) {
+                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned,
+                  CutHalo* halo) {
   // The top two are exact maxima: any cut, joined in any order, gives the same two numbers.
   const std::size_t pieces = first.size() - 1;
   std::vector<Moved> moved(pieces);  // (a few entries: one per piece)
   par::for_pieces(pieces, [&](std::size_t m) {
+    // The halo's lines were read by the other cores since this piece last wrote them: ask for
+    // them now, so that they come while the piece drifts.
+    if (halo != nullptr) halo->prefetch(m);
     moved[m] = kick_drift_range(p, dt, grow_fraction, nb, owned, first[m], first[m + 1], Moved{});
+    if (halo != nullptr) halo->write(p, m);
   });
+  if (halo != nullptr) halo->current = true;
   Moved all;
   for (const Moved& m : moved) all = Moved::join(all, m);
   return largest(all);

@@ -23,6 +23,8 @@
 
 namespace mgcd::dem::detail {
 
+struct CutHalo;
+
 /// kick_drift's rebuild-test distance of particle k at x (reference position ref_x, radius r,
 /// reference radius ref_r): |u|^2 into `squared` while the radius is the build's (sqrt is
 /// monotone: only the winners need one), |u| + growth into `linear` otherwise. One definition
@@ -47,9 +49,12 @@ namespace mgcd::dem::detail {
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
                   const std::uint8_t* owned = nullptr);
 /// As kick_drift, over the given pieces of the slots (first: P + 1 boundaries, 0 .. n), piece m
-/// on the thread that runs piece m of the forces stage (par::for_pieces).
+/// on the thread that runs piece m of the forces stage (par::for_pieces). halo (optional): each
+/// piece then writes its records of the cut's halo for this step (halo.hpp), which is then
+/// current.
 TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const NeighborState& nb,
-                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned = nullptr);
+                  const std::vector<std::uint32_t>& first, const std::uint8_t* owned = nullptr,
+                  CutHalo* halo = nullptr);
 
 /// Whether the neighbour list must be rebuilt, given the two largest d_k of kick_drift.
 [[nodiscard]] inline bool list_expired(const TopTwo& d, double skin, RebuildTest test) noexcept {

@@ -24,8 +24,6 @@ PairInputs PairInputs::of(const ParticleStore& p, const PackingBox& box, Neighbo
                     pf.normal_force.data(),
                     raw(pf.force),
                     raw(pf.n_cross_ft),
-                    raw(pf.cross_force),
-                    raw(pf.cross_ncf),
                     raw(pf.sum_force),
                     raw(pf.sum_ncf),
                     pf.touched.data(),
@@ -47,25 +45,14 @@ struct Block {
   std::uint32_t touching[kBlock + 1];
 };
 
-/// Slot s of a block starting at pair `base` is pair base + s (a run of the list) ...
+/// Slot s of a block starting at pair `base` is pair base + s (a run of the list).
 struct Run {
   std::size_t base;
   [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept { return base + s; }
 };
-/// ... or pair list[base + s] (the cross pairs), stored at base + s.
-struct Listed {
-  const std::uint32_t* list;
-  std::size_t base;
-  [[gnu::always_inline]] std::size_t operator()(std::size_t s) const noexcept {
-    return list[base + s];
-  }
-  [[gnu::always_inline]] std::size_t slot(std::size_t s) const noexcept { return base + s; }
-};
-
 /// Where pass 2 puts a touching pair's force besides its normal force.
 enum class Out {
   kScatter,  ///< Straight into both particles' sums (a piece's interior pairs).
-  kCross,    ///< Into the cross pairs' buffers (Listed::slot).
   kStored,   ///< Into the per-pair arrays (the reference path).
 };
 
@@ -112,17 +99,6 @@ std::size_t select_sparse(const PairInputs& inputs, std::size_t b0, std::size_t 
   return nt;
 }
 
-/// Pass 1 over the listed pairs list[b0 .. b1) (slot s: pair list[b0 + s]).
-std::size_t select_listed(const PairInputs& inputs, const std::uint32_t* list, std::size_t b0,
-                          std::size_t b1, Block& t) {
-  const PairInputs in = inputs;
-  std::size_t nt = 0;
-  for (std::size_t s = 0; s < b1 - b0; ++s)
-    if (test_one(in, list[b0 + s], s, t)) t.touching[nt++] = static_cast<std::uint32_t>(s);
-  if (nt % 2 == 1) t.touching[nt] = t.touching[nt - 1];
-  return nt;
-}
-
 /// A lane mask from two conditions.
 [[gnu::always_inline]] inline M2 mask2(bool a, bool b) noexcept {
   return M2{-static_cast<std::int64_t>(a), -static_cast<std::int64_t>(b)};
@@ -132,7 +108,7 @@ std::size_t select_listed(const PairInputs& inputs, const std::uint32_t* list, s
 /// other listed pair touches: a branch on it would be mispredicted that often). kStored (the
 /// reference pass): every pair's force is zeroed (pass 2 writes those that touch), so the
 /// gather reads every pair without a branch. kCross: the pairs with j >= end_j (cross pairs,
-/// done before) keep their history and flag and are not selected. !kHist: every history is
+/// done on their own) keep their history and flag and are not selected. !kHist: every history is
 /// +0.0 and stays so (no friction, PairForces::history_zero), so none is read or written.
 template <bool kStored, bool kCross, bool kHist>
 std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b1,
@@ -143,7 +119,14 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
   for (; s + 2 <= n; s += 2) {
     const std::size_t q = b0 + s;
     const Pair p0 = in.pairs[q], p1 = in.pairs[q + 1];
-    W3 d = gather3(in.x, p0.i, p1.i) - gather3(in.x, p0.j, p1.j);
+    // A cross pair's other end belongs to another piece: its lanes are discarded below, so they
+    // read i's data in place of j's, and never a line that another core writes.
+    std::uint32_t j0 = p0.j, j1 = p1.j;
+    if constexpr (kCross) {
+      j0 = j0 >= end_j ? p0.i : j0;
+      j1 = j1 >= end_j ? p1.i : j1;
+    }
+    W3 d = gather3(in.x, p0.i, p1.i) - gather3(in.x, j0, j1);
     std::uint16_t sh0, sh1;  // shift x, y of each pair, tested at once
     std::memcpy(&sh0, p0.shift.data(), sizeof sh0);
     std::memcpy(&sh1, p1.shift.data(), sizeof sh1);
@@ -153,7 +136,7 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
       d.y -= D2{static_cast<double>(p0.shift[1]), static_cast<double>(p1.shift[1])} * splat(in.ly);
     }
     const D2 d2 = dot(d, d);
-    const D2 sum = D2{in.rad[p0.i], in.rad[p1.i]} + D2{in.rad[p0.j], in.rad[p1.j]};
+    const D2 sum = D2{in.rad[p0.i], in.rad[p1.i]} + D2{in.rad[j0], in.rad[j1]};
     M2 touch = d2 < sum * sum;
     M2 keep_h = touch;
     std::uint8_t flag0, flag1;
@@ -203,7 +186,7 @@ std::size_t select_dense(const PairInputs& inputs, std::size_t b0, std::size_t b
   if (s < n) {  // an odd block (the end of a run): its last pair alone
     const std::size_t q = b0 + s;
     if (kCross && in.pairs[q].j >= end_j) {
-      // a cross pair: done before
+      // a cross pair: done on its own (halo.hpp)
     } else if (test_one(in, q, s, t)) {
       t.touching[nt++] = static_cast<std::uint32_t>(s);
     } else if constexpr (kStored) {
@@ -316,11 +299,6 @@ template <bool kDashpot, bool kFriction, bool kHist, Out kOut, class Index>
   if constexpr (kOut == Out::kScatter) {
     add_to_sums<kFriction>(in, i0, j0, f, ncf, 0);
     if (second) add_to_sums<kFriction>(in, i1, j1, f, ncf, 1);
-  } else if constexpr (kOut == Out::kCross) {
-    const auto c0 = static_cast<std::uint32_t>(idx.slot(s0));
-    const auto c1 = static_cast<std::uint32_t>(idx.slot(s1));
-    scatter3(in.cross_f, c0, c1, f);
-    scatter3(in.cross_t, c0, c1, ncf);
   } else {
     scatter3(in.force, q0, q1, f);
     scatter3(in.ncf, q0, q1, ncf);
@@ -369,22 +347,6 @@ ContactTally run_owned(const ContactLaw& c, double mu, double grow_rate, const P
   return acc;
 }
 
-template <bool kDashpot, bool kFriction, bool kHist>
-ContactTally run_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
-                        const std::uint32_t* list, std::size_t c0, std::size_t c1) {
-  Block t;
-  const PairInputs in = inputs;
-  ContactTally acc;
-  for (std::size_t b0 = c0; b0 < c1; b0 += kBlock) {
-    const std::size_t b1 = std::min(c1, b0 + kBlock);
-    const std::size_t nt = select_listed(in, list, b0, b1, t);
-    for (std::size_t s = 0; s < nt; s += 2)
-      respond2<kDashpot, kFriction, kHist, Out::kCross>(c, mu, grow_rate, in, t, Listed{list, b0},
-                                                        s, s + 1 < nt, acc);
-  }
-  return acc;
-}
-
 }  // namespace
 
 ContactTally pairs_owned(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
@@ -417,13 +379,6 @@ void count_touching(const PairInputs& inputs, const PieceLayout& layout,
       }
       out[l] = c;
     }
-  });
-}
-
-ContactTally pairs_listed(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
-                          const std::uint32_t* list, std::size_t c0, std::size_t c1) {
-  return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
-    return run_listed<kDashpot, kFriction, kHist>(c, mu, grow_rate, in, list, c0, c1);
   });
 }
 

@@ -9,6 +9,7 @@
 
 #include "cut_choice.hpp"
 #include "forces.hpp"
+#include "piece_forces.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/dem/measures.hpp"
 #include "mgcd/dem/stability.hpp"
@@ -235,8 +236,8 @@ void Simulation::prepare_pieces() {
     ps.timed_steps = 0;
   }
   detail::build_pieces(want, state_.neighbors.pairs, i_start, ps.leaf_cost, ps.layout);
-  pair_forces_->cross_force.resize(ps.layout.cross_pairs());
-  pair_forces_->cross_ncf.resize(ps.layout.cross_pairs());
+  ps.halo.build(ps.layout, state_.neighbors.pairs, state_.neighbors.history,
+                pair_forces_->touched);
   ps.pieces = want;
   ps.valid = true;
 }
@@ -277,10 +278,10 @@ detail::KickTally Simulation::evaluate_forces(bool growing, bool kick) {
     const detail::StepTally st = detail::piece_forces(
         fa, params_.mu_pp, state_.box, state_.neighbors, sparse, *pieces_, *pair_forces_);
     // One fused pass: its wall time is split in the proportion of its thread seconds.
-    const double wall = seconds_since(t), rest = std::max(0.0, wall - st.cross_seconds);
+    const double wall = seconds_since(t), rest = std::max(0.0, wall - st.halo_seconds);
     const double busy = st.pair_seconds + st.finish_seconds;
     const double pair_share = busy > 0.0 ? st.pair_seconds / busy : 0.5;
-    seconds_.forces += st.cross_seconds + rest * pair_share;
+    seconds_.forces += st.halo_seconds + rest * pair_share;
     seconds_.gather += rest * (1.0 - pair_share);
     pairs = st.pairs;
     g = st.finish;
@@ -325,10 +326,13 @@ RunStatus Simulation::step() {
       options_.force_stage == ForceStage::kPieces && layout.n == p.size() && layout.pieces() > 0;
   // With a partition, the distances of the rank's own particles only.
   const std::uint8_t* owned = partition_ != nullptr ? partition_->owned().data() : nullptr;
+  // Each piece also writes its part of the cut's halo for the forces stage; not with a
+  // partition, whose ghosts get their owners' data after the drift (the forces stage writes it).
+  detail::CutHalo* halo = partition_ == nullptr && layout.pieces() > 1 ? &pieces_->halo : nullptr;
   const detail::TopTwo moved =
-      on_pieces
-          ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first, owned)
-          : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, owned);
+      on_pieces ? detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, layout.first,
+                                     owned, halo)
+                : detail::kick_drift(p, params_.dt, grow_fraction, state_.neighbors, owned);
   last_.rebuilt = detail::list_expired(moved, params_.skin, options_.rebuild_test);
   if (partition_ != nullptr) {
     // The ghosts drifted on partial forces: their owners' data replaces it, and the rebuild

@@ -1,0 +1,76 @@
+#pragma once
+// The cut's halo (internal): what lets every piece of the forces stage compute its cross pairs
+// itself, without reading another core's particle arrays or writing anything another piece
+// owns (docs/scaling.md, "The forces stage over owned pieces").
+//
+// A cross pair (i in piece a, j in a later piece b) is computed twice, once by each side, from
+// the same numbers in the same operations, so both sides see the same force bit for bit:
+// - a (the *outgoing* side) adds it to i's sums after its interior pairs, and writes the pair's
+//   history, touched flag and normal force in the list's arrays (pair q lies in a's run of the
+//   list, so those lines are a's);
+// - b (the *incoming* side) adds it to j's sums before its interior pairs, and keeps the pair's
+//   history and touched flag in a copy of its own (incoming_history, incoming_touched), made
+//   from the list's arrays whenever the cut is made; both copies then evolve in step.
+// Each reads the other end's position, velocity, spin and radius from a packed record written
+// once per step by its owner (GhostRecord: 88 bytes, two lines at most), not from four arrays
+// whose lines the owner writes twice a step.
+//
+// Each particle therefore still receives its pair forces in increasing partner order (the
+// incoming cross pairs, the interior pairs, the outgoing cross pairs: pieces.hpp), and the
+// state is the gather's bitwise (tests/dem/test_force_pieces.cpp).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "forces.hpp"
+#include "mgcd/dem/particle_store.hpp"
+#include "pieces.hpp"
+
+namespace mgcd::dem::detail {
+
+/// One exported particle as the other pieces read it.
+struct GhostRecord {
+  double x[3], v[3], w[3];
+  double radius, target;
+};
+
+struct CutHalo {
+  /// Exported slots (every end of a cross pair), grouped by owning piece, increasing:
+  /// piece m writes records [first[m], first[m+1]).
+  std::vector<std::uint32_t> slot;
+  std::vector<std::uint32_t> first;
+  std::vector<GhostRecord> record;
+  /// Per cross pair c (PieceLayout::cross order): the records of its i and of its j.
+  std::vector<std::uint32_t> ghost_i, ghost_j;
+  /// Per incoming place k (PieceLayout::incoming order): the incoming side's history and flag.
+  std::vector<Vec3d> incoming_history;
+  std::vector<std::uint8_t> incoming_touched;
+  /// The records hold this step's particles for the current layout (set by the integrate
+  /// stage's writes, cleared by the forces stage and by every new cut).
+  bool current = false;
+  std::vector<std::uint32_t> mark;  ///< Scratch of build (one entry per particle).
+
+  /// Lists the exports of `layout` and the cross pairs' records, and copies the cross pairs'
+  /// histories and flags (the list's, as the outgoing sides left them) into the incoming copies.
+  void build(const PieceLayout& layout, const PairList& pairs, const std::vector<Vec3d>& history,
+             const std::vector<std::uint8_t>& touched);
+  /// Piece m's records from the particles (its owner's thread, after the drift).
+  void write(const ParticleStore& p, std::size_t m);
+  /// Asks for piece m's record lines for writing (a hint: changes nothing).
+  void prefetch(std::size_t m) const noexcept;
+};
+
+/// Piece m's cross pairs from its side (cross_pairs.cpp), each force added straight into the
+/// sums of the end it owns:
+/// - incoming_pairs: the pairs whose j it owns, in pair order; their state in the halo's copies;
+///   no tally (the outgoing side counts the contact);
+/// - outgoing_pairs: the pairs whose i it owns, in pair order; their state in the list's arrays.
+/// `in` as for pairs_owned; grow_rate as there.
+void incoming_pairs(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
+                    const PieceLayout& layout, CutHalo& halo, std::size_t m);
+ContactTally outgoing_pairs(const ContactLaw& law, double mu, double grow_rate,
+                            const PairInputs& in, const PieceLayout& layout, const CutHalo& halo,
+                            std::size_t m);
+
+}  // namespace mgcd::dem::detail
