@@ -74,6 +74,17 @@ Law law_of(const ContactLaw& c, double mu, double grow_rate, const PairInputs& i
   return Law{c, mu, grow_rate, in.lx, in.ly, mu != 0.0 || !in.history_zero};
 }
 
+// Pairs ahead whose far record is asked for: a record was written by another core since this
+// one last read it (a round trip of a few hundred ns here), and the outgoing pairs reach their
+// far ends in no order the hardware prefetcher follows.
+constexpr std::size_t kAhead = 16;
+
+[[gnu::always_inline]] inline void prefetch_record(const GhostRecord* r) noexcept {
+  const char* c = reinterpret_cast<const char*>(r);
+  __builtin_prefetch(c);
+  __builtin_prefetch(c + sizeof(GhostRecord) - 1);
+}
+
 [[gnu::always_inline]] inline double eta_of(const ContactLaw& c, const PairInputs& in,
                                             std::size_t q) noexcept {
   return c.damping == DampingModel::kLinearDashpot ? in.eta[q] : 0.0;
@@ -89,7 +100,9 @@ void incoming_pairs(const ContactLaw& c, double mu, double grow_rate, const Pair
   const GhostRecord* __restrict record = halo.record.data();
   double* __restrict hist = raw(halo.incoming_history);
   std::uint8_t* __restrict touched = halo.incoming_touched.data();
-  for (std::size_t k = layout.in_first[m]; k < layout.in_first[m + 1]; ++k) {
+  const std::size_t k1 = layout.in_first[m + 1];
+  for (std::size_t k = layout.in_first[m]; k < k1; ++k) {
+    if (k + kAhead < k1) prefetch_record(record + halo.ghost_i[layout.incoming[k + kAhead]]);
     const std::uint32_t cp = layout.incoming[k];
     const std::size_t q = layout.cross[cp];
     const Pair pr = in.pairs[q];
@@ -118,7 +131,9 @@ ContactTally outgoing_pairs(const ContactLaw& c, double mu, double grow_rate,
   const bool torque = mu != 0.0;
   const GhostRecord* __restrict record = halo.record.data();
   ContactTally acc;
-  for (std::size_t cp = layout.cross_first[m]; cp < layout.cross_first[m + 1]; ++cp) {
+  const std::size_t c1 = layout.cross_first[m + 1];
+  for (std::size_t cp = layout.cross_first[m]; cp < c1; ++cp) {
+    if (cp + kAhead < c1) prefetch_record(record + halo.ghost_j[cp + kAhead]);
     const std::size_t q = layout.cross[cp];
     const Pair pr = in.pairs[q];
     const End a = own_end(in, pr.i), b = ghost_end(record[halo.ghost_j[cp]]);

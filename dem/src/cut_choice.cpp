@@ -13,6 +13,8 @@ std::size_t CutChooser::pieces(std::size_t most) noexcept {
   if (most <= 1) return 1;
   if (most != most_) {  // first call, or the thread count changed: measure again
     most_ = most;
+    probed_ = false;
+    interval_ = kEvery;
     start_probe();
   }
   switch (phase_) {
@@ -51,9 +53,15 @@ void CutChooser::record(std::size_t pieces, double seconds, bool rebuilt) noexce
     return;
   }
   split_ = median;
-  use_single_ = single_ < split_;
+  const bool single = single_ < split_;
+  const bool clear = single ? split_ >= kClear * single_ : single_ >= kClear * split_;
+  interval_ = probed_ && single == use_single_ && clear
+                  ? std::min(2 * interval_, kEvery * kMostSpread)
+                  : kEvery;
+  use_single_ = single;
+  probed_ = true;
   phase_ = Phase::kRun;
-  left_ = kEvery;
+  left_ = interval_;
 }
 
 }  // namespace mgcd::dem::detail

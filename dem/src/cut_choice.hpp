@@ -16,8 +16,13 @@ namespace mgcd::dem::detail {
 
 class CutChooser {
  public:
-  /// Steps between the end of one probe and the start of the next.
+  /// Steps between the end of one probe and the start of the next ...
   static constexpr std::uint32_t kEvery = 2048;
+  /// ... doubled, up to kEvery * kMostSpread, each time a probe finds the same side faster by at
+  /// least kClear (a probe's steps on the slower side are the price of looking), and back to
+  /// kEvery when a probe changes the choice or finds the two sides close.
+  static constexpr std::uint32_t kMostSpread = 8;
+  static constexpr double kClear = 1.25;
   /// Steps timed per side of a probe, after kWarm untimed ones (the first steps after a switch
   /// move the data between cores) and leaving out steps with a neighbour build.
   static constexpr std::uint32_t kTimed = 24;
@@ -33,6 +38,8 @@ class CutChooser {
   [[nodiscard]] double single_seconds() const noexcept { return single_; }
   [[nodiscard]] double split_seconds() const noexcept { return split_; }
   [[nodiscard]] bool probing() const noexcept { return phase_ != Phase::kRun; }
+  /// Steps between the last probe and the next.
+  [[nodiscard]] std::uint32_t interval() const noexcept { return interval_; }
 
  private:
   enum class Phase : std::uint8_t { kSingle, kSplit, kRun };
@@ -46,6 +53,8 @@ class CutChooser {
   std::uint32_t timed_ = 0;               ///< Probe side: steps timed.
   std::array<double, kTimed> samples_{};  ///< Probe side: the timed steps' seconds.
   double single_ = 0.0, split_ = 0.0;
+  bool probed_ = false;  ///< A probe has ended (use_single_ is its choice).
+  std::uint32_t interval_ = kEvery;
 };
 
 }  // namespace mgcd::dem::detail

@@ -4,6 +4,7 @@
 // flip it), and probes again when the thread count changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 
@@ -52,6 +53,38 @@ TEST(CutChoice, KeepsTheFasterSideUntilTheNextProbe) {
     run(c, 4, 1 + kProbe, flipped);
     EXPECT_EQ(c.pieces(4), split_faster ? 1u : 4u);
   }
+}
+
+// A choice that probes keep confirming by a clear margin is probed less and less often (up to
+// kMostSpread times kEvery steps apart); a close call or a changed choice probes at kEvery again.
+TEST(CutChoice, AClearChoiceConfirmedIsProbedLessOften) {
+  CutChooser c;
+  const auto clear = [](std::size_t p) { return p > 1 ? 1.0 : 2.0; };
+  run(c, 2, kProbe, clear);
+  EXPECT_EQ(c.interval(), CutChooser::kEvery) << "a first probe confirms nothing";
+  std::uint32_t want = CutChooser::kEvery;
+  for (int k = 0; k < 5; ++k) {
+    // The steps until the next probe run on the chosen side, then the probe.
+    for (std::uint32_t s = 0; s < c.interval(); ++s) {
+      ASSERT_FALSE(c.probing()) << "probed early, after " << s << " of " << c.interval();
+      ASSERT_EQ(c.pieces(2), 2u);
+      c.record(2, 1.0, false);
+    }
+    EXPECT_TRUE(c.probing());
+    run(c, 2, kProbe, clear);
+    want = std::min(2 * want, CutChooser::kEvery * CutChooser::kMostSpread);
+    EXPECT_EQ(c.interval(), want) << "probe " << k;
+  }
+  // Close: 1.0 against 1.2 is under kClear.
+  for (std::uint32_t s = 0; s < c.interval(); ++s) c.record(c.pieces(2), 1.0, false);
+  run(c, 2, kProbe, [](std::size_t p) { return p > 1 ? 1.0 : 1.2; });
+  EXPECT_EQ(c.pieces(2), 2u);
+  EXPECT_EQ(c.interval(), CutChooser::kEvery);
+  // A clear flip starts again from kEvery too.
+  run(c, 2, static_cast<int>(CutChooser::kEvery), clear);
+  run(c, 2, kProbe, [](std::size_t p) { return p > 1 ? 2.0 : 1.0; });
+  EXPECT_EQ(c.pieces(2), 1u);
+  EXPECT_EQ(c.interval(), CutChooser::kEvery);
 }
 
 TEST(CutChoice, BuildStepsAndWarmUpStepsAreNotTimed) {
