@@ -2,48 +2,59 @@
 
 #include <algorithm>
 
+#include "mgcd/core/parallel.hpp"
+
 namespace mgcd::dem::detail {
 
 void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
                     const std::vector<Vec3d>& history, const std::vector<std::uint8_t>& touched) {
   const std::size_t pieces = layout.pieces();
-  const std::size_t cross = layout.cross_pairs();
-  // Mark every end of a cross pair; a slot's record is its rank among the marked slots, so
-  // each piece's records are a contiguous run in slot order.
+  // Per piece, on its own thread (par::for_pieces, like the passes that use the halo): mark its
+  // slots that are an end of a cross pair (the i of its outgoing pairs, the j of its incoming
+  // ones), then number them in slot order; a slot's record is its number, so each piece's
+  // records are a contiguous run in slot order.
   std::vector<std::uint32_t>& at = mark;
-  at.assign(layout.n, 0);
-  for (std::size_t c = 0; c < cross; ++c) {
-    const Pair& pr = pairs[layout.cross[c]];
-    at[pr.i] = 1;
-    at[pr.j] = 1;
-  }
-  slot.clear();
-  first.assign(pieces + 1, 0);
-  for (std::size_t m = 0; m < pieces; ++m) {
-    first[m] = static_cast<std::uint32_t>(slot.size());
+  at.resize(layout.n);
+  std::vector<std::uint32_t>& count = first;
+  count.assign(pieces + 1, 0);
+  par::for_pieces(pieces, [&](std::size_t m) {
+    std::fill(at.begin() + layout.first[m], at.begin() + layout.first[m + 1], 0u);
+    for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c)
+      at[pairs[layout.cross[c]].i] = 1;
+    for (std::uint32_t k = layout.in_first[m]; k < layout.in_first[m + 1]; ++k)
+      at[pairs[layout.cross[layout.incoming[k]]].j] = 1;
+    std::uint32_t marked = 0;
+    for (std::uint32_t s = layout.first[m]; s < layout.first[m + 1]; ++s) marked += at[s];
+    count[m + 1] = marked;
+  });
+  for (std::size_t m = 0; m < pieces; ++m) first[m + 1] += first[m];
+  slot.resize(first[pieces]);
+  record.resize(slot.size());
+  par::for_pieces(pieces, [&](std::size_t m) {
+    std::uint32_t e = first[m];
     for (std::uint32_t s = layout.first[m]; s < layout.first[m + 1]; ++s)
       if (at[s] != 0) {
-        at[s] = static_cast<std::uint32_t>(slot.size());
-        slot.push_back(s);
+        at[s] = e;
+        slot[e++] = s;
       }
-  }
-  first[pieces] = static_cast<std::uint32_t>(slot.size());
-  record.resize(slot.size());
-  ghost_i.resize(cross);
-  ghost_j.resize(cross);
-  for (std::size_t c = 0; c < cross; ++c) {
-    const Pair& pr = pairs[layout.cross[c]];
-    ghost_i[c] = at[pr.i];
-    ghost_j[c] = at[pr.j];
-  }
-  const std::size_t incoming = layout.incoming.size();
-  incoming_history.resize(incoming);
-  incoming_touched.resize(incoming);
-  for (std::size_t k = 0; k < incoming; ++k) {
-    const std::uint32_t q = layout.cross[layout.incoming[k]];
-    incoming_history[k] = history[q];
-    incoming_touched[k] = touched[q];
-  }
+  });
+  // Each cross pair's two records, and the incoming copies of the histories and flags.
+  ghost_i.resize(layout.cross_pairs());
+  ghost_j.resize(layout.cross_pairs());
+  incoming_history.resize(layout.incoming.size());
+  incoming_touched.resize(layout.incoming.size());
+  par::for_pieces(pieces, [&](std::size_t m) {
+    for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c) {
+      const Pair& pr = pairs[layout.cross[c]];
+      ghost_i[c] = at[pr.i];
+      ghost_j[c] = at[pr.j];
+    }
+    for (std::uint32_t k = layout.in_first[m]; k < layout.in_first[m + 1]; ++k) {
+      const std::uint32_t q = layout.cross[layout.incoming[k]];
+      incoming_history[k] = history[q];
+      incoming_touched[k] = touched[q];
+    }
+  });
   current = false;
 }
 
