@@ -9,6 +9,18 @@ namespace mgcd::dem::detail {
 void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
                     const std::vector<Vec3d>& history, const std::vector<std::uint8_t>& touched) {
   const std::size_t pieces = layout.pieces();
+  current = false;
+  if (pieces <= 1) {  // no cross pairs: nothing to export (and no scratch to hold)
+    slot.clear();
+    first.assign(pieces + 1, 0);
+    record.clear();
+    ghost_i.clear();
+    ghost_j.clear();
+    incoming_history.clear();
+    incoming_touched.clear();
+    std::vector<std::uint32_t>().swap(mark);
+    return;
+  }
   // Per piece, on its own thread (par::for_pieces, like the passes that use the halo): mark its
   // slots that are an end of a cross pair (the i of its outgoing pairs, the j of its incoming
   // ones), then number them in slot order; a slot's record is its number, so each piece's
