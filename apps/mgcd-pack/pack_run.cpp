@@ -173,6 +173,14 @@ class PackRun {
     if (resumed) log_->info("resuming from '{}' at step {}", o.resume, start_step_);
     rec_.threads = threads;
     rec_.warnings = eng_.warnings();
+    // More threads asked for than this process may run on (its CPU affinity: mpirun's binding,
+    // taskset, a container's cpuset): the parallel layer runs what it can, and says so.
+    if (const int wanted = resolve_threads(o, sc); wanted > threads)
+      rec_.warnings.push_back(fmt::format(
+          "{} threads were asked for, but this process may run on {} CPU{} (its CPU affinity: "
+          "mpirun's binding, taskset or a container's cpuset), so it runs {}; under mpirun give "
+          "each rank its cores (--map-by slot:PE={}) or --bind-to none",
+          wanted, threads, threads == 1 ? "" : "s", threads, wanted));
     if (resumed) {
       rec_.resumed_from = start_step_;
       rec_.earlier_wall_seconds =

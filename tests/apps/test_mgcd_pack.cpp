@@ -1,8 +1,11 @@
 // mgcd-pack end to end: a tiny scenario's run folder (summary keys, frame count and times,
-// checkpoint, levels), the thread rule, a blow-up (exit 3), --tune-threads.
+// checkpoint, levels), the thread rule (and more threads than the process may run on), a
+// blow-up (exit 3), --tune-threads.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+
+#include <sched.h>
 
 #include <cmath>
 
@@ -108,6 +111,51 @@ TEST(MgcdPack, TinyScenarioWritesACompleteRunFolder) {
 }
 
 // Eq. 17's plane hangs under the bed's top: a sphere in flight high above does not move it.
+
+// More threads asked for than the process may run on (here its CPU affinity cut to one CPU, as
+// `mpirun -np 1` binds it): the run uses the CPUs it has and says so, on stderr and in
+// summary.json; with its CPUs back, no such warning.
+TEST(MgcdPack, MoreThreadsThanItsCpusRunWhatTheyMayAndSaySo) {
+  cpu_set_t all;
+  ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  if (CPU_COUNT(&all) < 2) GTEST_SKIP() << "this process may run on one CPU only";
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &all)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  ScratchDir dir;
+  mgcd::test::write_file(dir / "tiny.toml", mgcd::test::tiny_scenario());
+  const std::string asked = "2 threads were asked for, but this process may run on 1 CPU";
+  mgcd::test::ProgramResult r;
+  {
+    // (The spawned program inherits this thread's CPU affinity.)
+    struct Restore {
+      cpu_set_t mask;
+      ~Restore() { sched_setaffinity(0, sizeof mask, &mask); }
+    } restore{all};
+    ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+    r = mgcd::test::run_program(
+        kPack, {(dir / "tiny.toml").string(), "--out", (dir / "one").string(), "--threads", "2"},
+        dir.path());
+  }
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(asked), std::string::npos) << r.err;
+  const nlohmann::json s = mgcd::test::read_json(dir / "one" / "summary.json");
+  EXPECT_EQ(s["threads"], 1);
+  bool listed = false;
+  for (const auto& w : s["warnings"]) listed = listed || w.get<std::string>().find(asked) == 0;
+  EXPECT_TRUE(listed) << s["warnings"];
+
+  const auto free = mgcd::test::run_program(
+      kPack, {(dir / "tiny.toml").string(), "--out", (dir / "two").string(), "--threads", "2"},
+      dir.path());
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_EQ(free.err.find("threads were asked for"), std::string::npos) << free.err;
+  EXPECT_EQ(mgcd::test::read_json(dir / "two" / "summary.json")["threads"], 2);
+}
 TEST(MgcdPack, AnAirborneSphereDoesNotMoveTheMeasuringPlane) {
   ScratchDir dir;
   std::string csv = "x,y,z,r,vx,vy,vz\n";
