@@ -27,8 +27,7 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
   // records are a contiguous run in slot order.
   std::vector<std::uint32_t>& at = mark;
   at.resize(layout.n);
-  std::vector<std::uint32_t>& count = first;
-  count.assign(pieces + 1, 0);
+  first.assign(pieces + 1, 0);  // each piece's count at m + 1, then their running sums
   par::for_pieces(pieces, [&](std::size_t m) {
     std::fill(at.begin() + layout.first[m], at.begin() + layout.first[m + 1], 0u);
     for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c)
@@ -37,7 +36,7 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
       at[pairs[layout.cross[layout.incoming[k]]].j] = 1;
     std::uint32_t marked = 0;
     for (std::uint32_t s = layout.first[m]; s < layout.first[m + 1]; ++s) marked += at[s];
-    count[m + 1] = marked;
+    first[m + 1] = marked;
   });
   for (std::size_t m = 0; m < pieces; ++m) first[m + 1] += first[m];
   slot.resize(first[pieces]);

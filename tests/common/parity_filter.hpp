@@ -1,6 +1,7 @@
 #pragma once
-// A PairFilter for the tests: keeps the pairs whose i + j has the given parity (a property of
-// the pair alone, as the contract asks, true of about half of any run).
+// PairFilters for the tests: KeepIf makes one from a test of a single pair; ParityFilter keeps
+// the pairs whose i + j has the given parity (a property of the pair alone, as the contract
+// asks, true of about half of any run).
 #include <cstddef>
 #include <span>
 
@@ -8,16 +9,23 @@
 
 namespace mgcd::testing {
 
-class ParityFilter final : public PairFilter {
+/// A PairFilter from a test of one pair (Derived::kept): keeps, in order, the pairs it accepts.
+template <class Derived>
+class KeepIf : public PairFilter {
+ public:
+  std::size_t keep(std::span<Pair> pairs) const final {
+    const Derived& self = static_cast<const Derived&>(*this);
+    std::size_t k = 0;
+    for (const Pair& p : pairs)
+      if (self.kept(p)) pairs[k++] = p;
+    return k;
+  }
+};
+
+class ParityFilter final : public KeepIf<ParityFilter> {
  public:
   explicit ParityFilter(unsigned parity) : parity_(parity) {}
   [[nodiscard]] bool kept(const Pair& p) const { return (p.i + p.j) % 2 == parity_; }
-  std::size_t keep(std::span<Pair> pairs) const override {
-    std::size_t k = 0;
-    for (const Pair& p : pairs)
-      if (kept(p)) pairs[k++] = p;
-    return k;
-  }
 
  private:
   unsigned parity_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../common/oracle.hpp"
+#include "../common/parity_filter.hpp"
 #include "mgcd/core/pair_filter.hpp"
 #include "mgcd/core/parallel.hpp"
 #include "mgcd/core/workloads.hpp"
@@ -20,7 +21,7 @@ namespace wl = workloads;
 
 // Keeps a pair by a hash of its ids and shift (about `share` of them): a property of the pair
 // alone, as the contract asks, scattered over every run.
-class HashFilter final : public PairFilter {
+class HashFilter final : public testing::KeepIf<HashFilter> {
  public:
   explicit HashFilter(unsigned share_in_8) : share_(share_in_8) {}
   [[nodiscard]] bool kept(const Pair& p) const {
@@ -28,12 +29,6 @@ class HashFilter final : public PairFilter {
     h ^= static_cast<std::uint64_t>(static_cast<std::uint8_t>(p.shift[0])) << 3;
     h *= 0xBF58476D1CE4E5B9ull;
     return (h >> 61) < share_;
-  }
-  std::size_t keep(std::span<Pair> pairs) const override {
-    std::size_t k = 0;
-    for (const Pair& p : pairs)
-      if (kept(p)) pairs[k++] = p;
-    return k;
   }
 
  private:
