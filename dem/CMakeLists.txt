@@ -17,6 +17,7 @@ add_library(mgcd_dem
   src/pieces.cpp
   src/params.cpp
   src/particle_store.cpp
+  src/morton_split.cpp
   src/reorder.cpp
   src/simulation.cpp
   src/stability.cpp

@@ -3,17 +3,13 @@
 #include <algorithm>
 
 #include "mgcd/core/parallel.hpp"
+#include "mgcd/dem/morton_split.hpp"
 
 namespace mgcd::dem::detail {
 
-namespace {
-
 // A piece's work in units of a listed pair's touching test: a touching pair's law costs about
-// three more, a particle's closing kick, wall test and sums about two.
-constexpr std::size_t kTouchingWeight = 3;
-constexpr std::size_t kParticleWeight = 2;
-
-}  // namespace
+// kTouchingWeight more, a particle's closing kick, wall test and sums about kParticleWeight
+// (morton_split.hpp: the renumbering's first cut uses the same estimate).
 
 void make_leaves(std::size_t n, PieceLayout& out) {
   std::vector<std::size_t> bounds;

@@ -6,7 +6,7 @@
 
 #include "mgcd/core/assert.hpp"
 #include "mgcd/core/parallel.hpp"
-#include "mgcd/dem/morton.hpp"
+#include "mgcd/dem/morton_split.hpp"
 
 namespace mgcd::dem::detail {
 
@@ -49,16 +49,19 @@ void reorder_particles(ParticleStore& p, NeighborState& nb, std::vector<Vec3d>& 
         a.hi = std::max(a.hi, b.hi);
         return a;
       });
-  const double z_extent = morton_z_extent(z.lo, z.hi);
+  MortonFrame frame{z.lo, morton_z_extent(z.lo, z.hi)};
+  s.weight.assign(kZCells, 0);
+  add_split_weights(p, box, nb.pairs, frame, {}, nullptr, s.weight);
+  frame.split = balanced_split(s.weight);
   s.key.resize(n);
   s.order.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      s.key[i] = morton_key(p.position[i], box, z.lo, z_extent);
+      s.key[i] = split_morton_key(p.position[i], box, frame);
       s.order[i] = static_cast<std::uint32_t>(i);
     }
   });
-  radix_sort(s.order, s.order_tmp, 3 * kMortonBits, [&](std::uint32_t i) { return s.key[i]; },
+  radix_sort(s.order, s.order_tmp, 3 * kMortonBits + 1, [&](std::uint32_t i) { return s.key[i]; },
              s.radix);
   s.inverse.resize(n);
   par::parallel_for(0, n, kGrain, [&](std::size_t b, std::size_t e) {

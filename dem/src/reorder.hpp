@@ -19,12 +19,13 @@ namespace mgcd::dem::detail {
 
 struct ReorderScratch {
   std::vector<std::uint32_t> order, order_tmp, inverse, pair_order, pair_order_tmp;
-  std::vector<std::uint64_t> key;
+  std::vector<std::uint64_t> key, weight;
   RadixScratch radix;
 };
 
-/// Sorts the particles along a Morton curve of their positions (x, y taken periodically,
-/// z between the lowest and highest centre), then renumbers the listed pairs (i < j again, the
+/// Sorts the particles along the split Morton curve of their positions (morton_split.hpp: x, y
+/// taken periodically, z between the lowest and highest centre, cut first where the estimated
+/// work is halved), then renumbers the listed pairs (i < j again, the
 /// image shift and the history negated where i and j swap), sorts them by (i, j), and permutes
 /// the wall histories and the list's reference positions alongside. The pairs and histories
 /// are permuted through `spare` (NeighborList::spare_pair_buffers: no third copy of the list is

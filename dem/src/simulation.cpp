@@ -117,8 +117,13 @@ Simulation::Simulation(const DemParams& params, const InitialState& initial,
   p.set_mass_properties(params_.density);
   state_.wall_history.assign(n, Vec3d::Zero());
   warnings_ = time_step_warnings(p, params_);
-  // Prime the integrator: the first half kick needs the forces at t = 0.
+  // Prime the integrator: the first half kick needs the forces at t = 0. The first build's
+  // renumbering had no list to weigh the work by (morton_split.hpp): once there is one, the
+  // particles are renumbered by it and the list is built again.
   if (std::string e = build_list(); !e.empty()) throw std::invalid_argument(e);
+  if (options_.reorder_every > 0)
+    if (std::string e = build_list(/*renumber_now=*/true); !e.empty())
+      throw std::invalid_argument(e);
   wall_->prepare(state_.wall_history);
   (void)evaluate_forces(/*growing=*/params_.growing_steps > 0, /*kick=*/false);
 }
@@ -152,9 +157,9 @@ Stage Simulation::stage() const noexcept {
   return state_.step < params_.growing_steps ? Stage::kGrowing : Stage::kSettling;
 }
 
-std::string Simulation::build_list() {
+std::string Simulation::build_list(bool renumber_now) {
   const std::uint32_t every = options_.reorder_every;
-  const bool renumber = every > 0 && state_.neighbors.builds % every == 0;
+  const bool renumber = renumber_now || (every > 0 && state_.neighbors.builds % every == 0);
   if (partition_ != nullptr) {
     // Migration, renumbering and ghosts are the partition's; slots always move.
     std::string e =

@@ -159,6 +159,10 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
     into += std::chrono::duration<double>(now - t).count();
     t = now;
   };
+  // The renumbering's frame, from the list before it is filed away.
+  const dem::MortonFrame frame =
+      renumber ? global_frame(comm_, s.particles, s.box, s.neighbors.pairs, slot_, owned_)
+               : dem::MortonFrame{};
   // The owned particles, each with the springs of its pairs.
   Bundle local;
   local.particles = std::move(s.particles);
@@ -175,7 +179,7 @@ std::string RankPartition::rebuild(dem::SimulationState& s, dem::NeighborList& l
       x[q] = local.particles.position[owned_at_[q]];
       slot[q] = local.global_slot[owned_at_[q]];
     }
-    global_renumber(comm_, s.box, x, slot, renumbered);
+    global_renumber(comm_, s.box, frame, x, slot, renumbered);
     for (std::size_t q = 0; q < owned_at_.size(); ++q)
       local.global_slot[owned_at_[q]] = renumbered[q];
   }

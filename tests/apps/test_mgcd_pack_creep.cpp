@@ -148,21 +148,22 @@ mgcd::test::ProgramResult pack(const mgcd::test::ScratchDir& dir,
 TEST(MgcdPackCreep, TheRuleEndsTheRunAtTheSameStepAfterAResumeElsewhere) {
   mgcd::test::ScratchDir dir;
   mgcd::test::write_file(dir / "rule.toml", creeping("300000", true));
-  mgcd::test::write_file(dir / "part.toml", creeping("130000", false));
   const fs::path a = dir / "a", b = dir / "b", c = dir / "c";
   auto r = pack(dir, {(dir / "rule.toml").string(), "--out", a.string(), "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json whole = mgcd::test::read_json(a / "summary.json");
   ASSERT_EQ(whole["end"], "settled") << whole.dump();
   const int steps = whole["steps"].get<int>();
-  // The resume below lands inside the window that ended the run, so the rows carried over from
-  // the first part's folder decide.
-  EXPECT_LT(0.75 * steps, 130000.0) << steps;
-  EXPECT_GT(steps, 130000);
+  EXPECT_GT(steps, 40000);
+  // The resume below lands inside the window that ended the run (its last quarter of the steps),
+  // so the rows carried over from the first part's folder decide.
+  const int part = (steps - steps / 8) / 200 * 200;
+  ASSERT_LT(0.75 * steps, part) << steps;
+  mgcd::test::write_file(dir / "part.toml", creeping(std::to_string(part), false));
   EXPECT_NE(whole["end_message"].get<std::string>().find("stopped creeping"), std::string::npos);
   const auto rows = mgcd::test::read_csv_rows(a / "history.csv");
   EXPECT_EQ(rows.back()[0], std::to_string(steps));
-  // The first 130,000 steps without the rule, then resumed under it into another folder (at
+  // The first `part` steps without the rule, then resumed under it into another folder (at
   // another thread count): the same end, state and history.
   ASSERT_EQ(pack(dir, {(dir / "part.toml").string(), "--out", b.string()}).exit_code, 0);
   r = pack(dir, {(dir / "rule.toml").string(), "--resume", (b / "checkpoint.bin").string(),

@@ -9,6 +9,7 @@ add_executable(mgcd_dem_tests
   test_halo.cpp
   test_measures.cpp
   test_morton.cpp
+  test_morton_split.cpp
   test_neighbors_determinism.cpp
   test_owned_tally.cpp
   test_periodic_and_energy.cpp
@@ -16,8 +17,8 @@ add_executable(mgcd_dem_tests
   test_run_control.cpp
 )
 target_link_libraries(mgcd_dem_tests PRIVATE mgcd::dem mgcd_warnings GTest::gtest_main)
-# test_cut_choice.cpp, test_fixed_point.cpp, test_halo.cpp and test_owned_tally.cpp test internals
-# of dem/src.
+# test_cut_choice.cpp, test_fixed_point.cpp, test_halo.cpp, test_morton_split.cpp and
+# test_owned_tally.cpp test internals of dem/src.
 target_include_directories(mgcd_dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 gtest_discover_tests(mgcd_dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "dem")
 

@@ -122,7 +122,13 @@ TEST(GlobalOrder, RenumberingIsTheOneProcessRenumbering) {
       x.push_back(s.position[k]);
       old_slot.push_back(k);
     }
-  global_renumber(c, s.box, x, old_slot, new_slot);
+  // (No list here: the frame's weights are the particles'; the runs' tests cover the pairs'.)
+  dem::ParticleStore mine;
+  mine.resize(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) mine.position[k] = x[k];
+  const std::vector<std::uint8_t> owned(x.size(), 1);
+  const dem::MortonFrame frame = global_frame(c, mine, s.box, {}, old_slot, owned);
+  global_renumber(c, s.box, frame, x, old_slot, new_slot);
   std::size_t wrong = 0;
   for (std::size_t k = 0; k < x.size(); ++k) wrong += p.id[new_slot[k]] != old_slot[k] ? 1 : 0;
   EXPECT_EQ(wrong, 0u);

@@ -224,9 +224,9 @@ class Simulation {
  private:
   /// Per-pair and per-particle derived data of the current list (after a resume).
   void prepare_derived();
-  /// Renumbers (every reorder_every-th build), rebuilds the list, and redoes the derived data
-  /// the build invalidated.
-  [[nodiscard]] std::string build_list();
+  /// Renumbers (every reorder_every-th build, or now), rebuilds the list, and redoes the
+  /// derived data the build invalidated.
+  [[nodiscard]] std::string build_list(bool renumber_now = false);
   detail::KickTally evaluate_forces(bool growing, bool kick);
   /// With a partition: the step's figures of all ranks into last_, and the guards on them.
   void partitioned_figures();
