@@ -126,6 +126,12 @@ inline constexpr std::uint32_t kNoCross = 0xFFFFFFFFu;
 ContactTally pairs_owned(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
                          std::size_t b, std::size_t e, std::uint32_t end_j, bool sparse);
 
+/// pairs_stored: pairs [b, e) in order, on the calling thread, each pair's force and n x F_t
+/// stored per pair (in.force, in.ncf: zero for the pairs apart), with its normal force, history
+/// and flag (the cut's cross pairs on a side's own list: halo.hpp).
+ContactTally pairs_stored(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
+                          std::size_t b, std::size_t e);
+
 /// Reference forces stage: every listed pair in parallel, stored per pair (force, n_cross_ft),
 /// for gather_and_kick.
 ContactTally compute_pair_forces(const ContactLaw& law, double mu, double grow_rate,

@@ -6,8 +6,38 @@
 
 namespace mgcd::dem::detail {
 
+namespace {
+
+/// Sizes a side for `places` pairs (two particles each).
+void size_side(CutHalo::Side& s, std::size_t places, bool dashpot) {
+  s.pairs.resize(places);
+  s.eta.resize(dashpot ? places : 0);
+  s.x.resize(6 * places);
+  s.v.resize(6 * places);
+  s.w.resize(6 * places);
+  s.radius.resize(2 * places);
+  s.target.resize(2 * places);
+  s.force.resize(3 * places);
+  s.ncf.resize(3 * places);
+  s.normal.resize(places);
+}
+
+/// Place k of a side (k0: its piece's first place) holds pair pr as the side's pair (2(k - k0),
+/// 2(k - k0) + 1).
+void place(CutHalo::Side& s, std::size_t k, std::size_t k0, const Pair& pr, std::size_t q,
+           const std::vector<double>& eta) {
+  Pair local = pr;
+  local.i = static_cast<std::uint32_t>(2 * (k - k0));
+  local.j = local.i + 1;
+  s.pairs[k] = local;
+  if (!s.eta.empty()) s.eta[k] = eta[q];
+}
+
+}  // namespace
+
 void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
-                    const std::vector<Vec3d>& history, const std::vector<std::uint8_t>& touched) {
+                    const std::vector<Vec3d>& history, const std::vector<std::uint8_t>& touched,
+                    const std::vector<double>& eta) {
   const std::size_t pieces = layout.pieces();
   current = false;
   if (pieces <= 1) {  // no cross pairs: nothing to export (and no scratch to hold)
@@ -18,6 +48,10 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
     ghost_j.clear();
     incoming_history.clear();
     incoming_touched.clear();
+    outgoing_history.clear();
+    outgoing_touched.clear();
+    in_side = Side{};
+    out_side = Side{};
     std::vector<std::uint32_t>().swap(mark);
     return;
   }
@@ -54,16 +88,26 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
   ghost_j.resize(layout.cross_pairs());
   incoming_history.resize(layout.incoming.size());
   incoming_touched.resize(layout.incoming.size());
+  outgoing_history.resize(layout.cross_pairs());
+  outgoing_touched.resize(layout.cross_pairs());
+  size_side(in_side, layout.incoming.size(), !eta.empty());
+  size_side(out_side, layout.cross_pairs(), !eta.empty());
   par::for_pieces(pieces, [&](std::size_t m) {
-    for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c) {
-      const Pair& pr = pairs[layout.cross[c]];
+    const std::uint32_t c0 = layout.cross_first[m], k0 = layout.in_first[m];
+    for (std::uint32_t c = c0; c < layout.cross_first[m + 1]; ++c) {
+      const std::uint32_t q = layout.cross[c];
+      const Pair& pr = pairs[q];
       ghost_i[c] = at[pr.i];
       ghost_j[c] = at[pr.j];
+      outgoing_history[c] = history[q];
+      outgoing_touched[c] = touched[q];
+      place(out_side, c, c0, pr, q, eta);
     }
-    for (std::uint32_t k = layout.in_first[m]; k < layout.in_first[m + 1]; ++k) {
+    for (std::uint32_t k = k0; k < layout.in_first[m + 1]; ++k) {
       const std::uint32_t q = layout.cross[layout.incoming[k]];
       incoming_history[k] = history[q];
       incoming_touched[k] = touched[q];
+      place(in_side, k, k0, pairs[q], q, eta);
     }
   });
   current = false;

@@ -46,31 +46,51 @@ struct CutHalo {
   /// Per incoming place k (PieceLayout::incoming order): the incoming side's history and flag.
   std::vector<Vec3d> incoming_history;
   std::vector<std::uint8_t> incoming_touched;
+  /// Per outgoing place c (PieceLayout::cross order): the outgoing side's history and flag, the
+  /// list's copied in when the cut is made and copied back to the list after every pass.
+  std::vector<Vec3d> outgoing_history;
+  std::vector<std::uint8_t> outgoing_touched;
+
+  /// One side's cross pairs as a pair list of their own, so that the pair kernel's lanes
+  /// compute them (cross_pairs.cpp): the pair of place k joins the side's particles 2k (its i)
+  /// and 2k + 1 (its j) -- numbered from the piece's first place -- with the pair's image shift,
+  /// and the particles' data are copied in before every pass (one end from the particle arrays,
+  /// the other from its record). The kernel stores one force per place.
+  struct Side {
+    std::vector<Pair> pairs;
+    std::vector<double> eta;                 ///< Per place (the dashpot's; else empty).
+    std::vector<double> x, v, w;             ///< 3 per particle.
+    std::vector<double> radius, target;      ///< Per particle.
+    std::vector<double> force, ncf, normal;  ///< Per place: 3, 3, 1.
+  };
+  Side in_side, out_side;
   /// The records hold this step's particles for the current layout (set by the integrate
   /// stage's writes, cleared by the forces stage and by every new cut).
   bool current = false;
   std::vector<std::uint32_t> mark;  ///< Scratch of build (one entry per particle).
 
-  /// Lists the exports of `layout` and the cross pairs' records, and copies the cross pairs'
-  /// histories and flags (the list's, as the outgoing sides left them) into the incoming copies.
+  /// Lists the exports of `layout` and the cross pairs' records, copies the cross pairs'
+  /// histories and flags (the list's, as the outgoing sides left them) into both sides' copies,
+  /// and lays out the sides' pair lists (eta: the list's dashpot coefficients, or empty).
   void build(const PieceLayout& layout, const PairList& pairs, const std::vector<Vec3d>& history,
-             const std::vector<std::uint8_t>& touched);
+             const std::vector<std::uint8_t>& touched, const std::vector<double>& eta);
   /// Piece m's records from the particles (its owner's thread, after the drift).
   void write(const ParticleStore& p, std::size_t m);
   /// Asks for piece m's record lines for writing (a hint: changes nothing).
   void prefetch(std::size_t m) const noexcept;
 };
 
-/// Piece m's cross pairs from its side (cross_pairs.cpp), each force added straight into the
-/// sums of the end it owns:
+/// Piece m's cross pairs from its side (cross_pairs.cpp), through the pair kernel on the side's
+/// own pair list (CutHalo::Side), each force then added into the sums of the end it owns:
 /// - incoming_pairs: the pairs whose j it owns, in pair order; their state in the halo's copies;
 ///   no tally (the outgoing side counts the contact);
-/// - outgoing_pairs: the pairs whose i it owns, in pair order; their state in the list's arrays.
+/// - outgoing_pairs: the pairs whose i it owns, in pair order; their state in the halo's copies,
+///   copied back into the list's arrays (history, flag, normal force).
 /// `in` as for pairs_owned; grow_rate as there.
 void incoming_pairs(const ContactLaw& law, double mu, double grow_rate, const PairInputs& in,
                     const PieceLayout& layout, CutHalo& halo, std::size_t m);
 ContactTally outgoing_pairs(const ContactLaw& law, double mu, double grow_rate,
-                            const PairInputs& in, const PieceLayout& layout, const CutHalo& halo,
+                            const PairInputs& in, const PieceLayout& layout, CutHalo& halo,
                             std::size_t m);
 
 }  // namespace mgcd::dem::detail

@@ -361,6 +361,23 @@ ContactTally pairs_owned(const ContactLaw& c, double mu, double grow_rate, const
   });
 }
 
+ContactTally pairs_stored(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
+                          std::size_t b, std::size_t e) {
+  return with_law(c, mu, in.history_zero, [&]<bool kDashpot, bool kFriction, bool kHist>() {
+    Block t;
+    const PairInputs local = in;  // (as run_owned)
+    ContactTally acc;
+    for (std::size_t b0 = b; b0 < e; b0 += kBlock) {
+      const std::size_t b1 = std::min(e, b0 + kBlock);
+      const std::size_t nt = select_dense<true, false, kHist>(local, b0, b1, 0, t);
+      for (std::size_t s = 0; s < nt; s += 2)
+        respond2<kDashpot, kFriction, kHist, Out::kStored>(c, mu, grow_rate, local, t, Run{b0}, s,
+                                                           s + 1 < nt, acc);
+    }
+    return acc;
+  });
+}
+
 void count_touching(const PairInputs& inputs, const PieceLayout& layout,
                     const std::vector<std::uint32_t>& i_start, std::vector<std::uint32_t>& out) {
   const std::size_t leaves = layout.leaf.size() - 1;

@@ -242,7 +242,7 @@ void Simulation::prepare_pieces() {
   }
   detail::build_pieces(want, state_.neighbors.pairs, i_start, ps.leaf_cost, ps.layout);
   ps.halo.build(ps.layout, state_.neighbors.pairs, state_.neighbors.history,
-                pair_forces_->touched);
+                pair_forces_->touched, pair_forces_->eta);
   ps.pieces = want;
   ps.valid = true;
 }

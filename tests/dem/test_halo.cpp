@@ -39,7 +39,11 @@ Cut make_cut(std::uint32_t n, std::size_t pieces, std::uint64_t seed) {
     }
   }
   Cut c;
-  for (const auto& [i, j] : set) c.pairs.push_back(Pair{i, j, {0, 0, 0}, 0});
+  for (const auto& [i, j] : set)  // (image shifts of -1, 0, 1: the halo carries them)
+    c.pairs.push_back(Pair{i, j,
+                           {static_cast<std::int8_t>(static_cast<int>((i + j) % 3) - 1),
+                            static_cast<std::int8_t>(static_cast<int>((i * j) % 3) - 1), 0},
+                           0});
   c.i_start.assign(n + 1, 0);
   for (const Pair& p : c.pairs) ++c.i_start[p.i + 1];
   for (std::uint32_t i = 0; i < n; ++i) c.i_start[i + 1] += c.i_start[i];
@@ -69,7 +73,7 @@ TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
     }
     CutHalo h;
     h.current = true;
-    h.build(l, c.pairs, history, touched);
+    h.build(l, c.pairs, history, touched, {});
     EXPECT_FALSE(h.current) << "a new cut's halo is not current";
 
     // The exports are exactly the ends of the pairs whose ends lie in two pieces.
@@ -105,6 +109,28 @@ TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
       EXPECT_EQ(h.incoming_history[k], history[q]);
       EXPECT_EQ(h.incoming_touched[k], touched[q]);
     }
+    // So does the outgoing side's copy; each side's own list joins its particles 2k and 2k + 1
+    // (counted from the piece's first place) with the pair's image shift.
+    ASSERT_EQ(h.outgoing_history.size(), l.cross_pairs());
+    ASSERT_EQ(h.out_side.pairs.size(), l.cross_pairs());
+    ASSERT_EQ(h.in_side.pairs.size(), l.incoming.size());
+    for (std::size_t m = 0; m < pieces; ++m) {
+      for (std::uint32_t k = l.cross_first[m]; k < l.cross_first[m + 1]; ++k) {
+        const Pair& p = c.pairs[l.cross[k]];
+        EXPECT_EQ(h.outgoing_history[k], history[l.cross[k]]);
+        EXPECT_EQ(h.outgoing_touched[k], touched[l.cross[k]]);
+        EXPECT_EQ(h.out_side.pairs[k].i, 2 * (k - l.cross_first[m]));
+        EXPECT_EQ(h.out_side.pairs[k].j, 2 * (k - l.cross_first[m]) + 1);
+        EXPECT_EQ(h.out_side.pairs[k].shift, p.shift);
+      }
+      for (std::uint32_t k = l.in_first[m]; k < l.in_first[m + 1]; ++k) {
+        const Pair& p = c.pairs[l.cross[l.incoming[k]]];
+        EXPECT_EQ(h.in_side.pairs[k].i, 2 * (k - l.in_first[m]));
+        EXPECT_EQ(h.in_side.pairs[k].j, 2 * (k - l.in_first[m]) + 1);
+        EXPECT_EQ(h.in_side.pairs[k].shift, p.shift);
+      }
+    }
+    EXPECT_TRUE(h.out_side.eta.empty()) << "no dashpot coefficients given, none copied";
   }
 }
 
@@ -112,7 +138,7 @@ TEST(CutHalo, APiecesRecordsHoldItsParticlesData) {
   const Cut c = make_cut(1500, 3, 5);
   CutHalo h;
   h.build(c.layout, c.pairs, std::vector<Vec3d>(c.pairs.size(), Vec3d::Zero()),
-          std::vector<std::uint8_t>(c.pairs.size(), 0));
+          std::vector<std::uint8_t>(c.pairs.size(), 0), {});
   ParticleStore p;
   p.resize(1500);
   for (std::size_t s = 0; s < p.size(); ++s) {
