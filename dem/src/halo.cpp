@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "mgcd/core/parallel.hpp"
 
 namespace mgcd::dem::detail {
@@ -122,21 +126,21 @@ void CutHalo::write(const ParticleStore& p, std::size_t m) {
   GhostRecord* __restrict out = record.data();
   for (std::uint32_t e = first[m]; e < first[m + 1]; ++e) {
     const std::size_t s = slot[e];
-    GhostRecord& g = out[e];
-    for (int d = 0; d < 3; ++d) {
-      g.x[d] = x[3 * s + d];
-      g.v[d] = v[3 * s + d];
-      g.w[d] = w[3 * s + d];
-    }
-    g.radius = r[s];
-    g.target = t[s];
+    alignas(64) const double g[16] = {x[3 * s], x[3 * s + 1], x[3 * s + 2], v[3 * s],
+                                      v[3 * s + 1], v[3 * s + 2], w[3 * s], w[3 * s + 1],
+                                      w[3 * s + 2], r[s], t[s], 0.0, 0.0, 0.0, 0.0, 0.0};
+    double* d = reinterpret_cast<double*>(out + e);
+#if defined(__SSE2__)
+    // Streaming stores: the lines go out whole, without first being fetched from the core
+    // that read them last step.
+    for (int k = 0; k < 16; k += 2) _mm_stream_pd(d + k, _mm_load_pd(g + k));
+#else
+    for (int k = 0; k < 16; ++k) d[k] = g[k];
+#endif
   }
-}
-
-void CutHalo::prefetch(std::size_t m) const noexcept {
-  const char* b = reinterpret_cast<const char*>(record.data() + first[m]);
-  const char* e = reinterpret_cast<const char*>(record.data() + first[m + 1]);
-  for (const char* c = b; c < e; c += 64) __builtin_prefetch(c, /*write=*/1, /*locality=*/3);
+#if defined(__SSE2__)
+  _mm_sfence();  // (streaming stores are not ordered with the call's release)
+#endif
 }
 
 }  // namespace mgcd::dem::detail

@@ -12,8 +12,8 @@
 //   history and touched flag in a copy of its own (incoming_history, incoming_touched), made
 //   from the list's arrays whenever the cut is made; both copies then evolve in step.
 // Each reads the other end's position, velocity, spin and radius from a packed record written
-// once per step by its owner (GhostRecord: 88 bytes, two lines at most), not from four arrays
-// whose lines the owner writes twice a step.
+// once per step by its owner (GhostRecord: two whole cache lines), not from four arrays whose
+// lines the owner writes twice a step.
 //
 // Each particle therefore still receives its pair forces in increasing partner order (the
 // incoming cross pairs, the interior pairs, the outgoing cross pairs: pieces.hpp), and the
@@ -30,10 +30,12 @@
 namespace mgcd::dem::detail {
 
 /// One exported particle as the other pieces read it.
-struct GhostRecord {
+struct alignas(64) GhostRecord {
   double x[3], v[3], w[3];
   double radius, target;
+  double unused[5];  ///< Two whole cache lines: written with streaming stores (halo.cpp).
 };
+static_assert(sizeof(GhostRecord) == 128);
 
 struct CutHalo {
   /// Exported slots (every end of a cross pair), grouped by owning piece, increasing:
@@ -74,10 +76,10 @@ struct CutHalo {
   /// and lays out the sides' pair lists (eta: the list's dashpot coefficients, or empty).
   void build(const PieceLayout& layout, const PairList& pairs, const std::vector<Vec3d>& history,
              const std::vector<std::uint8_t>& touched, const std::vector<double>& eta);
-  /// Piece m's records from the particles (its owner's thread, after the drift).
+  /// Piece m's records from the particles (its owner's thread, after the drift), with streaming
+  /// stores: the other cores read these lines since the last write, and a plain store would
+  /// first fetch each of them back (a round trip of a few hundred ns here).
   void write(const ParticleStore& p, std::size_t m);
-  /// Asks for piece m's record lines for writing (a hint: changes nothing).
-  void prefetch(std::size_t m) const noexcept;
 };
 
 /// Piece m's cross pairs from its side (cross_pairs.cpp), through the pair kernel on the side's

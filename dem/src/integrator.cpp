@@ -90,9 +90,6 @@ TopTwo kick_drift(ParticleStore& p, double dt, double grow_fraction, const Neigh
   const std::size_t pieces = first.size() - 1;
   std::vector<Moved> moved(pieces);  // (a few entries: one per piece)
   par::for_pieces(pieces, [&](std::size_t m) {
-    // The halo's lines were read by the other cores since this piece last wrote them: ask for
-    // them now, so that they come while the piece drifts.
-    if (halo != nullptr) halo->prefetch(m);
     moved[m] = kick_drift_range(p, dt, grow_fraction, nb, owned, first[m], first[m + 1], Moved{});
     if (halo != nullptr) halo->write(p, m);
   });
