@@ -6,6 +6,10 @@
 // then adds the stored forces into the sums of the ends it owns, in pair order.
 #include "halo.hpp"
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 namespace mgcd::dem::detail {
 
 namespace {
@@ -45,7 +49,7 @@ constexpr std::size_t kAhead = 16;
   s.target[l] = in.target[k];
 }
 
-/// The kernel's inputs over places [k0, ...) of a side, with the side's history and flags.
+/// The kernel's inputs over places [k0, ...) of the incoming list, with its histories and flags.
 PairInputs side_inputs(CutHalo::Side& s, std::size_t k0, std::vector<Vec3d>& history,
                        std::vector<std::uint8_t>& touched, const PairInputs& in) noexcept {
   return PairInputs{s.x.data() + 6 * k0,
@@ -67,29 +71,61 @@ PairInputs side_inputs(CutHalo::Side& s, std::size_t k0, std::vector<Vec3d>& his
                     in.history_zero};
 }
 
-}  // namespace
-
-void incoming_pairs(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
-                    const PieceLayout& layout, CutHalo& halo, std::size_t m) {
-  const PairInputs in = inputs;  // a local copy: the stores below cannot alias its pointers
-  const bool torque = mu != 0.0;  // (else the torque sums stay +0.0: pair_forces.cpp)
+/// Piece b's incoming pairs through the kernel: the far end (the pair's i) from its record, the
+/// own end (j) from the arrays; the forces stored per place, the tally in b's task.
+void compute_incoming(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
+                      const PieceLayout& layout, CutHalo& halo, std::size_t b) {
   const GhostRecord* __restrict record = halo.record.data();
   CutHalo::Side& side = halo.in_side;
-  const std::size_t k0 = layout.in_first[m], k1 = layout.in_first[m + 1];
-  if (k0 == k1) return;
-  // The far end (the pair's i) from its record, the own end (j) from the arrays.
+  const std::size_t k0 = layout.in_first[b], k1 = layout.in_first[b + 1];
   for (std::size_t k = k0; k < k1; ++k) {
     if (k + kAhead < k1) prefetch_record(record + halo.ghost_i[layout.incoming[k + kAhead]]);
     const std::uint32_t cp = layout.incoming[k];
     put(side, 2 * k, record[halo.ghost_i[cp]]);
     put(side, 2 * k + 1, in, in.pairs[layout.cross[cp]].j);
   }
-  // (No tally: the outgoing side counts the contact.)
-  (void)pairs_stored(c, mu, grow_rate,
-                     side_inputs(side, k0, halo.incoming_history, halo.incoming_touched, in), 0,
-                     k1 - k0);
-  const double* __restrict force = side.force.data();
-  const double* __restrict ncf = side.ncf.data();
+  ContactTally acc =
+      pairs_stored(c, mu, grow_rate,
+                   side_inputs(side, k0, halo.incoming_history, halo.incoming_touched, in), 0,
+                   k1 - k0);
+  // The kernel named the list's particle 2 (k - k0) as the worst: its pair's i. (The tally's
+  // pick among equal ratios is the lowest slot; joined over pieces in any order, the same.)
+  if (acc.contacts > 0)
+    acc.worst = in.pairs[layout.cross[layout.incoming[k0 + acc.worst / 2]]].i;
+  halo.task[b].tally = acc;
+}
+
+/// Piece b's incoming pairs computed, by this thread if no other has claimed them; returns the
+/// seconds spent waiting for another thread's (not the piece's work: the cut's rebalance leaves
+/// them out).
+double ensure_incoming(const ContactLaw& c, double mu, double grow_rate, const PairInputs& in,
+                       const PieceLayout& layout, CutHalo& halo, std::size_t b) {
+  std::atomic<std::uint32_t>& state = halo.task[b].state;
+  std::uint32_t s = state.load(std::memory_order_acquire);
+  if (s == 0 && state.compare_exchange_strong(s, 1, std::memory_order_acquire)) {
+    compute_incoming(c, mu, grow_rate, in, layout, halo, b);
+    state.store(2, std::memory_order_release);
+    return 0.0;
+  }
+  if (s == 2) return 0.0;
+  // Claimed by a thread that is computing them now (it waits on nothing).
+  const auto start = std::chrono::steady_clock::now();
+  for (unsigned spin = 0; state.load(std::memory_order_acquire) != 2; ++spin)
+    if (spin > 1024) std::this_thread::yield();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+double incoming_pairs(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
+                      const PieceLayout& layout, CutHalo& halo, std::size_t m) {
+  const PairInputs in = inputs;  // a local copy: the stores below cannot alias its pointers
+  const std::size_t k0 = layout.in_first[m], k1 = layout.in_first[m + 1];
+  if (k0 == k1) return 0.0;
+  const double waited = ensure_incoming(c, mu, grow_rate, in, layout, halo, m);
+  const bool torque = mu != 0.0;  // (else the torque sums stay +0.0: pair_forces.cpp)
+  const double* __restrict force = halo.in_side.force.data();
+  const double* __restrict ncf = halo.in_side.ncf.data();
   const std::uint8_t* __restrict on = halo.incoming_touched.data();
   for (std::size_t k = k0; k < k1; ++k) {
     if (on[k] == 0) continue;
@@ -105,55 +141,44 @@ void incoming_pairs(const ContactLaw& c, double mu, double grow_rate, const Pair
       t[2] += ncf[3 * k + 2];
     }
   }
+  return waited;
 }
 
-ContactTally outgoing_pairs(const ContactLaw& c, double mu, double grow_rate,
-                            const PairInputs& inputs, const PieceLayout& layout, CutHalo& halo,
-                            std::size_t m) {
+double outgoing_pairs(const ContactLaw& c, double mu, double grow_rate, const PairInputs& inputs,
+                      const PieceLayout& layout, CutHalo& halo, std::size_t m) {
   const PairInputs in = inputs;
-  const bool torque = mu != 0.0;
-  const GhostRecord* __restrict record = halo.record.data();
-  CutHalo::Side& side = halo.out_side;
   const std::size_t c0 = layout.cross_first[m], c1 = layout.cross_first[m + 1];
-  if (c0 == c1) return ContactTally{};
-  // The own end (the pair's i) from the arrays, the far end (j) from its record.
-  for (std::size_t cp = c0; cp < c1; ++cp) {
-    if (cp + kAhead < c1) prefetch_record(record + halo.ghost_j[cp + kAhead]);
-    put(side, 2 * cp, in, in.pairs[layout.cross[cp]].i);
-    put(side, 2 * cp + 1, record[halo.ghost_j[cp]]);
-  }
-  ContactTally acc =
-      pairs_stored(c, mu, grow_rate,
-                   side_inputs(side, c0, halo.outgoing_history, halo.outgoing_touched, in), 0,
-                   c1 - c0);
-  // The kernel named the side's particle 2 (cp - c0) as the worst: its pair's i. (Places run in
-  // pair order, so their i do not decrease: the lowest slot among equals stays the lowest.)
-  if (acc.contacts > 0) acc.worst = in.pairs[layout.cross[c0 + acc.worst / 2]].i;
-  const double* __restrict force = side.force.data();
-  const double* __restrict ncf = side.ncf.data();
-  const double* __restrict normal = side.normal.data();
-  const std::uint8_t* __restrict on = halo.outgoing_touched.data();
+  if (c0 == c1) return 0.0;
+  double waited = 0.0;
+  for (std::uint32_t t = halo.to_first[m]; t < halo.to_first[m + 1]; ++t)
+    waited += ensure_incoming(c, mu, grow_rate, in, layout, halo, halo.to[t]);
+  const bool torque = mu != 0.0;
+  const double* __restrict force = halo.in_side.force.data();
+  const double* __restrict ncf = halo.in_side.ncf.data();
+  const double* __restrict normal = halo.in_side.normal.data();
+  const std::uint8_t* __restrict on = halo.incoming_touched.data();
+  const Vec3d* __restrict state = halo.incoming_history.data();
   Vec3d* history = reinterpret_cast<Vec3d*>(in.hist);  // (the list's histories, as raw() made it)
   for (std::size_t cp = c0; cp < c1; ++cp) {
-    // The pair's state back into the list's arrays (its piece's lines: pair q lies in its run).
-    const std::size_t q = layout.cross[cp];
-    history[q] = halo.outgoing_history[cp];
-    in.touched[q] = on[cp];
-    if (on[cp] == 0) continue;
-    in.normal[q] = normal[cp];
+    // The pair's state back into the list's arrays (this piece's lines: pair q lies in its run).
+    const std::size_t q = layout.cross[cp], k = halo.place_of[cp];
+    history[q] = state[k];
+    in.touched[q] = on[k];
+    if (on[k] == 0) continue;
+    in.normal[q] = normal[k];
     const std::size_t i = in.pairs[q].i;
     double* f = in.acc_f + 3 * i;
-    f[0] += force[3 * cp];
-    f[1] += force[3 * cp + 1];
-    f[2] += force[3 * cp + 2];
+    f[0] += force[3 * k];
+    f[1] += force[3 * k + 1];
+    f[2] += force[3 * k + 2];
     if (torque) {
       double* t = in.acc_t + 3 * i;
-      t[0] += ncf[3 * cp];
-      t[1] += ncf[3 * cp + 1];
-      t[2] += ncf[3 * cp + 2];
+      t[0] += ncf[3 * k];
+      t[1] += ncf[3 * k + 1];
+      t[2] += ncf[3 * k + 2];
     }
   }
-  return acc;
+  return waited;
 }
 
 }  // namespace mgcd::dem::detail

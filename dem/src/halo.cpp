@@ -49,20 +49,22 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
     first.assign(pieces + 1, 0);
     record.clear();
     ghost_i.clear();
-    ghost_j.clear();
+    place_of.clear();
+    to.clear();
+    to_first.assign(pieces + 1, 0);
     incoming_history.clear();
     incoming_touched.clear();
-    outgoing_history.clear();
-    outgoing_touched.clear();
     in_side = Side{};
-    out_side = Side{};
     std::vector<std::uint32_t>().swap(mark);
     return;
   }
+  if (tasks != pieces) {
+    task = std::make_unique<Task[]>(pieces);
+    tasks = pieces;
+  }
   // Per piece, on its own thread (par::for_pieces, like the passes that use the halo): mark its
-  // slots that are an end of a cross pair (the i of its outgoing pairs, the j of its incoming
-  // ones), then number them in slot order; a slot's record is its number, so each piece's
-  // records are a contiguous run in slot order.
+  // slots that are the i of a cross pair, then number them in slot order; a slot's record is
+  // its number, so each piece's records are a contiguous run in slot order.
   std::vector<std::uint32_t>& at = mark;
   at.resize(layout.n);
   first.assign(pieces + 1, 0);  // each piece's count at m + 1, then their running sums
@@ -70,8 +72,6 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
     std::fill(at.begin() + layout.first[m], at.begin() + layout.first[m + 1], 0u);
     for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c)
       at[pairs[layout.cross[c]].i] = 1;
-    for (std::uint32_t k = layout.in_first[m]; k < layout.in_first[m + 1]; ++k)
-      at[pairs[layout.cross[layout.incoming[k]]].j] = 1;
     std::uint32_t marked = 0;
     for (std::uint32_t s = layout.first[m]; s < layout.first[m + 1]; ++s) marked += at[s];
     first[m + 1] = marked;
@@ -87,34 +87,48 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
         slot[e++] = s;
       }
   });
-  // Each cross pair's two records, and the incoming copies of the histories and flags.
+  // Each cross pair's record and incoming place, each piece's receivers, the incoming copies
+  // of the histories and flags, and the incoming pair list.
   ghost_i.resize(layout.cross_pairs());
-  ghost_j.resize(layout.cross_pairs());
+  place_of.resize(layout.cross_pairs());
   incoming_history.resize(layout.incoming.size());
   incoming_touched.resize(layout.incoming.size());
-  outgoing_history.resize(layout.cross_pairs());
-  outgoing_touched.resize(layout.cross_pairs());
   size_side(in_side, layout.incoming.size(), !eta.empty());
-  size_side(out_side, layout.cross_pairs(), !eta.empty());
+  std::vector<std::vector<std::uint32_t>> receivers(pieces);
   par::for_pieces(pieces, [&](std::size_t m) {
-    const std::uint32_t c0 = layout.cross_first[m], k0 = layout.in_first[m];
-    for (std::uint32_t c = c0; c < layout.cross_first[m + 1]; ++c) {
-      const std::uint32_t q = layout.cross[c];
-      const Pair& pr = pairs[q];
-      ghost_i[c] = at[pr.i];
-      ghost_j[c] = at[pr.j];
-      outgoing_history[c] = history[q];
-      outgoing_touched[c] = touched[q];
-      place(out_side, c, c0, pr, q, eta);
+    std::vector<std::uint32_t>& r = receivers[m];
+    for (std::uint32_t c = layout.cross_first[m]; c < layout.cross_first[m + 1]; ++c) {
+      const std::uint32_t j = pairs[layout.cross[c]].j;
+      ghost_i[c] = at[pairs[layout.cross[c]].i];
+      const auto b = static_cast<std::uint32_t>(
+          std::upper_bound(layout.first.begin(), layout.first.end(), j) - layout.first.begin() -
+          1);
+      if (std::find(r.begin(), r.end(), b) == r.end()) r.push_back(b);
     }
+    std::sort(r.begin(), r.end());
+    const std::uint32_t k0 = layout.in_first[m];
     for (std::uint32_t k = k0; k < layout.in_first[m + 1]; ++k) {
       const std::uint32_t q = layout.cross[layout.incoming[k]];
+      place_of[layout.incoming[k]] = k;
       incoming_history[k] = history[q];
       incoming_touched[k] = touched[q];
       place(in_side, k, k0, pairs[q], q, eta);
     }
   });
+  to.clear();
+  to_first.assign(1, 0);
+  for (const std::vector<std::uint32_t>& r : receivers) {
+    to.insert(to.end(), r.begin(), r.end());
+    to_first.push_back(static_cast<std::uint32_t>(to.size()));
+  }
   current = false;
+}
+
+void CutHalo::open_tasks() noexcept {
+  for (std::size_t m = 0; m < tasks; ++m) {
+    task[m].state.store(0, std::memory_order_relaxed);
+    task[m].tally = ContactTally{};
+  }
 }
 
 void CutHalo::write(const ParticleStore& p, std::size_t m) {

@@ -31,18 +31,18 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
   pf.check_touched = false;
 
   // Per piece: its incoming cross pairs, its interior pairs, its outgoing cross pairs, each
-  // force straight into the sums of the particles it owns; then its finish.
+  // force straight into the sums of the particles it owns; then its finish. (Every cross pair
+  // is computed once, for its incoming side: halo.hpp.)
   auto own_piece = [&](std::size_t m) {
     PieceTally t;
     Clock::time_point clock = Clock::now();
     const std::uint32_t end_j = m + 1 < pieces ? layout.first[m + 1] : kNoCross;
-    if (pieces > 1) incoming_pairs(a.law, mu, a.grow_rate, in, layout, halo, m);
+    double waited = 0.0;
+    if (pieces > 1) waited += incoming_pairs(a.law, mu, a.grow_rate, in, layout, halo, m);
     t.pairs = pairs_owned(a.law, mu, a.grow_rate, in, layout.pair_first[m],
                           layout.pair_first[m + 1], end_j, sparse);
-    if (pieces > 1)
-      t.pairs =
-          ContactTally::join(t.pairs, outgoing_pairs(a.law, mu, a.grow_rate, in, layout, halo, m));
-    t.pair_seconds = since(clock);
+    if (pieces > 1) waited += outgoing_pairs(a.law, mu, a.grow_rate, in, layout, halo, m);
+    t.pair_seconds = std::max(0.0, since(clock) - waited);
     for (std::size_t l = layout.leaf_of[m]; l < layout.leaf_of[m + 1]; ++l)
       t.finish = GatherTally::join(
           t.finish, finish_from_sums(a, layout.leaf[l], layout.leaf[l + 1], pf, mu != 0.0));
@@ -65,6 +65,7 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
     }
     std::vector<PieceTally>& own_tally = scratch.own_tally;
     own_tally.resize(pieces);
+    halo.open_tasks();
     {
       par::ProfileLabel label("forces: pieces");
       par::for_pieces(pieces, [&](std::size_t m) { own_tally[m] = own_piece(m); });
@@ -72,6 +73,8 @@ StepTally piece_forces(const FinishArgs& a, double mu, const PackingBox& box, Ne
     halo.current = false;
     scratch.piece_seconds.resize(pieces, 0.0);
     for (std::size_t m = 0; m < pieces; ++m) {
+      // (The cross pairs' tally, from their incoming task: joined in any order, the same.)
+      own_tally[m].pairs = ContactTally::join(own_tally[m].pairs, halo.task[m].tally);
       own = PieceTally::join(own, own_tally[m]);
       scratch.piece_seconds[m] += own_tally[m].pair_seconds + own_tally[m].finish_seconds;
     }

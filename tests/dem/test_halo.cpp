@@ -59,7 +59,7 @@ std::size_t piece_of(const PieceLayout& l, std::uint32_t s) {
          1;
 }
 
-TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
+TEST(CutHalo, ExportsTheIOfEveryCrossPairOnceInItsOwnersRun) {
   for (std::size_t pieces : {2u, 3u, 7u}) {
     const Cut c = make_cut(2000, pieces, 11 + pieces);
     const PieceLayout& l = c.layout;
@@ -76,13 +76,21 @@ TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
     h.build(l, c.pairs, history, touched, {});
     EXPECT_FALSE(h.current) << "a new cut's halo is not current";
 
-    // The exports are exactly the ends of the pairs whose ends lie in two pieces.
+    // The exports are exactly the i of the pairs whose ends lie in two pieces (the far end of
+    // the incoming side, which computes the pair); and each piece's receivers are exactly the
+    // pieces of the j of its cross pairs.
     std::set<std::uint32_t> ends;
+    std::vector<std::set<std::uint32_t>> receivers(pieces);
     for (const Pair& p : c.pairs)
       if (piece_of(l, p.i) != piece_of(l, p.j)) {
         ends.insert(p.i);
-        ends.insert(p.j);
+        receivers[piece_of(l, p.i)].insert(static_cast<std::uint32_t>(piece_of(l, p.j)));
       }
+    ASSERT_EQ(h.to_first.size(), pieces + 1);
+    for (std::size_t m = 0; m < pieces; ++m)
+      EXPECT_EQ(std::vector<std::uint32_t>(h.to.begin() + h.to_first[m],
+                                           h.to.begin() + h.to_first[m + 1]),
+                std::vector<std::uint32_t>(receivers[m].begin(), receivers[m].end()));
     EXPECT_EQ(std::set<std::uint32_t>(h.slot.begin(), h.slot.end()), ends);
     ASSERT_EQ(h.slot.size(), ends.size()) << "an end exported twice";
     ASSERT_EQ(h.first.size(), pieces + 1);
@@ -95,12 +103,13 @@ TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
           EXPECT_LT(h.slot[e - 1], h.slot[e]);
         }
       }
-    // Every cross pair points at its two ends' records.
+    // Every cross pair points at its i's record and at its incoming place.
     ASSERT_EQ(h.ghost_i.size(), l.cross_pairs());
+    ASSERT_EQ(h.place_of.size(), l.cross_pairs());
     for (std::size_t k = 0; k < l.cross_pairs(); ++k) {
       const Pair& p = c.pairs[l.cross[k]];
       EXPECT_EQ(h.slot[h.ghost_i[k]], p.i);
-      EXPECT_EQ(h.slot[h.ghost_j[k]], p.j);
+      EXPECT_EQ(l.incoming[h.place_of[k]], k);
     }
     // The incoming side starts from the list's history and flag.
     ASSERT_EQ(h.incoming_history.size(), l.incoming.size());
@@ -109,28 +118,17 @@ TEST(CutHalo, ExportsEveryEndOfACrossPairOnceInItsOwnersRun) {
       EXPECT_EQ(h.incoming_history[k], history[q]);
       EXPECT_EQ(h.incoming_touched[k], touched[q]);
     }
-    // So does the outgoing side's copy; each side's own list joins its particles 2k and 2k + 1
-    // (counted from the piece's first place) with the pair's image shift.
-    ASSERT_EQ(h.outgoing_history.size(), l.cross_pairs());
-    ASSERT_EQ(h.out_side.pairs.size(), l.cross_pairs());
+    // The incoming list joins its particles 2k and 2k + 1 (counted from the piece's first
+    // place) with the pair's image shift.
     ASSERT_EQ(h.in_side.pairs.size(), l.incoming.size());
-    for (std::size_t m = 0; m < pieces; ++m) {
-      for (std::uint32_t k = l.cross_first[m]; k < l.cross_first[m + 1]; ++k) {
-        const Pair& p = c.pairs[l.cross[k]];
-        EXPECT_EQ(h.outgoing_history[k], history[l.cross[k]]);
-        EXPECT_EQ(h.outgoing_touched[k], touched[l.cross[k]]);
-        EXPECT_EQ(h.out_side.pairs[k].i, 2 * (k - l.cross_first[m]));
-        EXPECT_EQ(h.out_side.pairs[k].j, 2 * (k - l.cross_first[m]) + 1);
-        EXPECT_EQ(h.out_side.pairs[k].shift, p.shift);
-      }
+    for (std::size_t m = 0; m < pieces; ++m)
       for (std::uint32_t k = l.in_first[m]; k < l.in_first[m + 1]; ++k) {
         const Pair& p = c.pairs[l.cross[l.incoming[k]]];
         EXPECT_EQ(h.in_side.pairs[k].i, 2 * (k - l.in_first[m]));
         EXPECT_EQ(h.in_side.pairs[k].j, 2 * (k - l.in_first[m]) + 1);
         EXPECT_EQ(h.in_side.pairs[k].shift, p.shift);
       }
-    }
-    EXPECT_TRUE(h.out_side.eta.empty()) << "no dashpot coefficients given, none copied";
+    EXPECT_TRUE(h.in_side.eta.empty()) << "no dashpot coefficients given, none copied";
   }
 }
 
