@@ -10,6 +10,7 @@ add_library(mgcd_dem
   src/initial_state.cpp
   src/integrator.cpp
   src/measures.cpp
+  src/morton_split.cpp
   src/neighbor_list.cpp
   src/owned_tally.cpp
   src/pair_forces.cpp
@@ -17,7 +18,6 @@ add_library(mgcd_dem
   src/pieces.cpp
   src/params.cpp
   src/particle_store.cpp
-  src/morton_split.cpp
   src/reorder.cpp
   src/simulation.cpp
   src/stability.cpp
@@ -34,6 +34,11 @@ target_link_libraries(mgcd_dem PUBLIC mgcd::core Eigen3::Eigen PRIVATE mgcd_warn
 # sqrt never sets errno here (arguments are squared norms): lets it compile to one instruction.
 # Values are unchanged, so determinism is not affected.
 target_compile_options(mgcd_dem PRIVATE -fno-math-errno)
+# The pair kernel's functions and loops start on 64-byte boundaries, wherever the link puts the
+# file: its speed moved by 6 % (M late, one thread) with an unrelated change elsewhere in the
+# library, and back with this.
+set_source_files_properties(src/pair_forces.cpp PROPERTIES COMPILE_OPTIONS
+  "-falign-functions=64;-falign-loops=32")
 
 install(TARGETS mgcd_dem EXPORT mgcdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
