@@ -3,13 +3,18 @@
 #include <algorithm>
 
 #include "mgcd/core/parallel.hpp"
-#include "mgcd/dem/morton_split.hpp"
 
 namespace mgcd::dem::detail {
 
+namespace {
+
 // A piece's work in units of a listed pair's touching test: a touching pair's law costs about
-// kTouchingWeight more, a particle's closing kick, wall test and sums about kParticleWeight
-// (morton_split.hpp: the renumbering's first cut uses the same estimate).
+// three more, a particle's closing kick, wall test and sums about two. (The renumbering's first
+// split weighs a particle more: morton_split.hpp.)
+constexpr std::size_t kTouchingCost = 3;
+constexpr std::size_t kParticleCost = 2;
+
+}  // namespace
 
 void make_leaves(std::size_t n, PieceLayout& out) {
   std::vector<std::size_t> bounds;
@@ -27,7 +32,7 @@ void leaf_costs(const std::vector<std::uint32_t>& i_start,
     const std::uint32_t b = layout.leaf[l], e = layout.leaf[l + 1];
     const std::size_t touching = l < leaf_touching.size() ? leaf_touching[l] : 0;
     out[l] = static_cast<double>(std::size_t{i_start[e] - i_start[b]} +
-                                 kTouchingWeight * touching + kParticleWeight * (e - b));
+                                 kTouchingCost * touching + kParticleCost * (e - b));
   }
 }
 

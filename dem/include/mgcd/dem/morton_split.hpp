@@ -8,8 +8,11 @@
 /// and each of the two parts gets a Morton curve of its own over its own z range; two pieces
 /// then meet on (nearly) a plane.
 ///
-/// The estimate is the forces stage's leaf cost (pieces.cpp): per particle kParticleWeight, per
-/// listed pair 1 plus kTouchingWeight if its ends touch, counted at the pair's lower-slot end.
+/// The estimate: per particle kParticleWeight, per listed pair 1 plus kTouchingWeight if its ends
+/// touch, counted at the pair's lower-slot end. It weighs a particle more than the cut's own
+/// first estimate does (pieces.cpp), because it must guess where the cut ends up once the
+/// pieces' measured times have moved it (on M late and the default scenario's bed, toward equal
+/// particle counts), and the clock, which depends on the thread count, cannot be used here.
 /// It is a function of the state alone (positions, radii, the list), so the order does not
 /// depend on the thread count, and the distributed renumbering (mgcd::dist) gives the same
 /// weights from its ranks' pieces of the list, summed.
@@ -25,7 +28,7 @@
 
 namespace mgcd::dem {
 
-/// The forces stage's cost estimate, per particle and per touching pair (a listed pair counts 1).
+/// The split's cost estimate, per particle and per touching pair (a listed pair counts 1).
 inline constexpr std::uint64_t kParticleWeight = 4;
 inline constexpr std::uint64_t kTouchingWeight = 1;
 
