@@ -1,9 +1,9 @@
-// The cross pairs of the forces stage, each computed by the piece of one of its ends from the
-// cut's halo (halo.hpp). Each side lays its pairs out as a pair list of its own (CutHalo::Side:
-// two particles per pair, copied in from the particle arrays and the records), runs the pair
-// kernel's lanes over it (pairs_stored: the same operations as for every other pair, so a cross
-// pair's force is the one the kernel would give it anywhere, on either side, bit for bit), and
-// then adds the stored forces into the sums of the ends it owns, in pair order.
+// The cross pairs of the forces stage (halo.hpp), each computed once, for its incoming side: the
+// receiving piece's pairs laid out as a pair list of their own (CutHalo::Side: two particles per
+// pair, the far i copied from its record, the own j from the particle arrays) go through the
+// pair kernel's lanes (pairs_stored: the same operations as for every other pair, so a cross
+// pair's force is the one the kernel would give it anywhere, bit for bit); each of the two
+// pieces then adds the stored forces into the sums of the end it owns, in pair order.
 #include "halo.hpp"
 
 #include <atomic>
@@ -15,7 +15,7 @@ namespace mgcd::dem::detail {
 namespace {
 
 // Places ahead whose far record is asked for: a record was written by another core since this
-// one last read it (a round trip of a few hundred ns here), and the outgoing pairs reach their
+// one last read it (a round trip of a few hundred ns here), and the incoming pairs reach their
 // far ends in no order the hardware prefetcher follows.
 constexpr std::size_t kAhead = 16;
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The renumbering's curve with its first cut where the work is halved (docs/scaling.md, "The
-/// cut along z"). The plain Morton key (morton.hpp) first splits z at the middle of the
+/// forces stage over owned pieces"). The plain Morton key (morton.hpp) first splits z at the middle of the
 /// centres' range; the forces stage then cuts the slots where the estimated work is halved,
 /// which in a bed (dense at the bottom, loose at the top) lies well inside the lower half, on a
 /// staircase of the curve's smaller blocks: two or three times the cross pairs of a plane. Here
