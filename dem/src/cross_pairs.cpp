@@ -49,6 +49,26 @@ constexpr std::size_t kAhead = 16;
   s.target[l] = in.target[k];
 }
 
+/// A stored cross-pair force f and n x F_t c added to the sums of the pair's end e, as the
+/// scatter adds a pair (pair_forces.cpp, add_to_sums): F_j -= f (kToJ) or F_i += f, and c to
+/// the torque sum of either end when there is friction.
+template <bool kToJ>
+[[gnu::always_inline]] inline void add_stored(const PairInputs& in, std::size_t e,
+                                              const double* f, const double* c,
+                                              bool torque) noexcept {
+  double* sf = in.acc_f + 3 * e;
+  for (int d = 0; d < 3; ++d) {
+    if constexpr (kToJ)
+      sf[d] -= f[d];
+    else
+      sf[d] += f[d];
+  }
+  if (torque) {
+    double* st = in.acc_t + 3 * e;
+    for (int d = 0; d < 3; ++d) st[d] += c[d];
+  }
+}
+
 /// The kernel's inputs over places [k0, ...) of the incoming list, with its histories and flags.
 PairInputs side_inputs(CutHalo::Side& s, std::size_t k0, std::vector<Vec3d>& history,
                        std::vector<std::uint8_t>& touched, const PairInputs& in) noexcept {
@@ -127,20 +147,10 @@ double incoming_pairs(const ContactLaw& c, double mu, double grow_rate, const Pa
   const double* __restrict force = halo.in_side.force.data();
   const double* __restrict ncf = halo.in_side.ncf.data();
   const std::uint8_t* __restrict on = halo.incoming_touched.data();
-  for (std::size_t k = k0; k < k1; ++k) {
-    if (on[k] == 0) continue;
-    const std::size_t j = in.pairs[layout.cross[layout.incoming[k]]].j;
-    double* f = in.acc_f + 3 * j;
-    f[0] -= force[3 * k];
-    f[1] -= force[3 * k + 1];
-    f[2] -= force[3 * k + 2];
-    if (torque) {
-      double* t = in.acc_t + 3 * j;
-      t[0] += ncf[3 * k];
-      t[1] += ncf[3 * k + 1];
-      t[2] += ncf[3 * k + 2];
-    }
-  }
+  for (std::size_t k = k0; k < k1; ++k)
+    if (on[k] != 0)
+      add_stored</*kToJ=*/true>(in, in.pairs[layout.cross[layout.incoming[k]]].j, force + 3 * k,
+                                ncf + 3 * k, torque);
   return waited;
 }
 
@@ -166,17 +176,7 @@ double outgoing_pairs(const ContactLaw& c, double mu, double grow_rate, const Pa
     in.touched[q] = on[k];
     if (on[k] == 0) continue;
     in.normal[q] = normal[k];
-    const std::size_t i = in.pairs[q].i;
-    double* f = in.acc_f + 3 * i;
-    f[0] += force[3 * k];
-    f[1] += force[3 * k + 1];
-    f[2] += force[3 * k + 2];
-    if (torque) {
-      double* t = in.acc_t + 3 * i;
-      t[0] += ncf[3 * k];
-      t[1] += ncf[3 * k + 1];
-      t[2] += ncf[3 * k + 2];
-    }
+    add_stored</*kToJ=*/false>(in, in.pairs[q].i, force + 3 * k, ncf + 3 * k, torque);
   }
   return waited;
 }

@@ -121,7 +121,6 @@ void CutHalo::build(const PieceLayout& layout, const PairList& pairs,
     to.insert(to.end(), r.begin(), r.end());
     to_first.push_back(static_cast<std::uint32_t>(to.size()));
   }
-  current = false;
 }
 
 void CutHalo::open_tasks() noexcept {
